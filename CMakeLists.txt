@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.20)
+project(softpath VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SOFTPATH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(SOFTPATH_BUILD_TESTS "Build the tests and benchmarks" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+# Warnings for the project's own targets only (CGAL/OMPL headers are system headers).
+add_library(softpath_warnings INTERFACE)
+target_compile_options(softpath_warnings INTERFACE -Wall -Wextra)
+if(SOFTPATH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(cmake/Dependencies.cmake)
+
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(solvers)
+add_subdirectory(planning)
+add_subdirectory(experiments)
+if(SOFTPATH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,152 @@
+#pragma once
+// Experiment configuration: one struct per section of the YAML file (CONTRACT.md). Defaults live
+// here; experiments/ConfigLoader fills these from YAML and validates every key. Keys that scale
+// with the robot hold NaN for "auto" and are resolved by experiments::prepareExperiment() once
+// the robot is built.
+#include <Eigen/Core>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace softpath::core {
+
+inline constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
+inline bool isAuto(double v) { return std::isnan(v); }
+
+struct MeshObstacleConfig {
+  std::string mesh;  // path, resolved against the config file's folder
+  double scale = 1.0;
+  Eigen::Vector3d translate = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotate_deg = Eigen::Vector3d::Zero();  // XYZ Euler angles
+};
+struct SphereObstacleConfig {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 1.0;
+  int subdivisions = 3;
+};
+struct BoxObstacleConfig {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Ones();
+};
+// A cup: closed solid of revolution with a rim narrower than its cavity (geometry/Primitives.h).
+struct CupObstacleConfig {
+  Eigen::Vector3d base_center = Eigen::Vector3d::Zero();
+  double outer_radius = 1.45;
+  double rim_radius = 0.9;      // inner radius of the opening
+  double cavity_radius = 1.3;   // inner radius of the cavity below the rim
+  double height = 2.6;
+  double wall = 0.15;           // floor thickness and rim lip height scale
+  int segments = 42;
+};
+struct ObstacleConfig {
+  enum class Kind { Mesh, Sphere, Box, Cup } kind = Kind::Box;
+  MeshObstacleConfig mesh;
+  SphereObstacleConfig sphere;
+  BoxObstacleConfig box;
+  CupObstacleConfig cup;
+};
+
+struct WorkspaceConfig {
+  Eigen::Vector3d min = Eigen::Vector3d::Zero();
+  Eigen::Vector3d max = Eigen::Vector3d::Ones();
+};
+
+struct RobotShapeConfig {
+  enum class Kind { Icosphere, Cylinder, Mesh } kind = Kind::Icosphere;
+  // icosphere
+  double radius = 1.0;
+  int subdivisions = 2;
+  // cylinder (radius shared with icosphere)
+  double length = 3.0;
+  int segments = 24;
+  int rings = 14;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
+  // mesh
+  std::string mesh;
+};
+
+struct SpringsConfig {
+  // Per-edge stiffness per unit of robot mass [N/m per kg = 1/s^2]: k_edge = stiffness * mass,
+  // so a heavier robot keeps the same natural frequencies and the same dt.
+  double stiffness = 200.0;
+  // Mass-proportional damping [1/s]: C = damping * M (the paper's diagonal C).
+  double damping = 2.0;
+  // Extra springs across every edge (between the two opposite vertices of its two faces), as a
+  // fraction of the edge stiffness; they resist folding where pressure alone cannot. 0 disables.
+  double bending = 0.0;
+};
+
+struct PressureConfig {
+  double nRT = kAuto;  // auto: nRT = bulk_ratio * (k_edge / R) * V0
+  double bulk_ratio = 4.0;  // gas bulk modulus nRT/V0 in units of k_edge / R
+};
+
+struct LimitsConfig {
+  double max_strain = 0.35;           // |L - L0| / L0 per spring
+  double max_pressure_change = 0.25;  // |P_gauge| / (nRT / V0), i.e. relative to the rest pressure
+};
+
+struct RobotConfig {
+  RobotShapeConfig shape;
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  double mass = 1.0;
+  SpringsConfig springs;
+  PressureConfig pressure;
+  LimitsConfig limits;
+};
+
+struct RoadmapConfig {
+  std::string planner = "prm";  // prm | prm_star | lazy_prm
+  int milestones = 400;
+  int neighbors = 10;
+  double clearance_weight = 0.0;
+  int max_milestones = 4000;  // growth cap while start and goal are not connected
+};
+
+struct SimulationConfig {
+  std::string integrator = "implicit_euler";  // explicit | implicit_euler
+  std::string linear_solver = "cholmod";      // cholmod | ldlt | cg
+  // every_step: factorise the implicit system every step; when_needed: reuse the last factor as
+  // a preconditioner and refactor only when it stops converging quickly (same answer, cheaper).
+  std::string refactor = "when_needed";
+  double dt = 0.0025;
+  int max_steps = 20000;
+  double goal_tolerance = kAuto;   // length; auto = 0.1 R
+  double path_gain = 600.0;        // kp [1/s^2] of the path-following acceleration
+  double path_damping = kAuto;     // kd [1/s]; auto = 2 sqrt(kp) (critical)
+  double lookahead = kAuto;        // carrot distance along the path; auto = R
+  double stall_time = 1.0;         // simulated seconds without progress before a link is pruned
+  double max_wall_s = 3600.0;
+};
+
+struct VolumeConfig {
+  std::string method = "local_pressure";
+  double tolerance = 0.02;
+};
+
+struct ContactConfig {
+  double tolerance = kAuto;  // length; auto = 0.01 R
+};
+
+struct OutputConfig {
+  int frames_every = 10;
+};
+
+struct ExperimentConfig {
+  std::string name;
+  int seed = 1;
+  WorkspaceConfig workspace;
+  std::vector<ObstacleConfig> obstacles;
+  RobotConfig robot;
+  RoadmapConfig roadmap;
+  SimulationConfig simulation;
+  VolumeConfig volume;
+  ContactConfig contact;
+  OutputConfig output;
+  std::string base_dir;  // folder of the config file; mesh paths are relative to it
+};
+
+}  // namespace softpath::core

@@ -1,0 +1,14 @@
+#pragma once
+// Bad input of any kind (config, mesh, parameters). The message names the file and the key or
+// line, so that the user can act on it; the CLI turns it into exit code 2.
+#include <stdexcept>
+#include <string>
+
+namespace softpath::core {
+
+class InputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace softpath::core

@@ -1,0 +1,30 @@
+#include "core/Limits.h"
+
+namespace softpath::core {
+
+std::string toString(LimitViolation v) {
+  switch (v) {
+    case LimitViolation::None: return "none";
+    case LimitViolation::Strain: return "max_strain";
+    case LimitViolation::Pressure: return "max_pressure_change";
+    case LimitViolation::Inverted: return "inverted";
+  }
+  return "unknown";
+}
+
+LimitCheck checkLimits(const SpringNetwork& net, const PressureModel& gas,
+                       const Eigen::Ref<const Eigen::VectorXd>& X, const LimitsConfig& limits) {
+  LimitCheck c;
+  c.max_strain = net.maxEdgeStrain(X, &c.max_strain_spring);
+  c.volume = prismVolume(X, net.faces());
+  if (!(c.volume > 0)) {
+    c.violation = LimitViolation::Inverted;
+    return c;
+  }
+  c.pressure_change = gas.nRT() > 0 ? gas.relativePressureChange(c.volume) : 0.0;
+  if (c.max_strain > limits.max_strain) c.violation = LimitViolation::Strain;
+  else if (c.pressure_change > limits.max_pressure_change) c.violation = LimitViolation::Pressure;
+  return c;
+}
+
+}  // namespace softpath::core

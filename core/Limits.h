@@ -1,0 +1,30 @@
+#pragma once
+// The paper's local relaxation of volume preservation (V.A): instead of min E(X) s.t.
+// |dV| <= eps, every step checks that no edge spring is strained beyond max_strain and that the
+// gas pressure has not moved beyond max_pressure_change of its rest value. The check says which
+// limit broke so that the planner can report why a link was pruned.
+#include <Eigen/Core>
+#include <string>
+
+#include "core/Config.h"
+#include "core/PressureModel.h"
+#include "core/SpringNetwork.h"
+
+namespace softpath::core {
+
+enum class LimitViolation { None, Strain, Pressure, Inverted };
+std::string toString(LimitViolation v);
+
+struct LimitCheck {
+  LimitViolation violation = LimitViolation::None;
+  double max_strain = 0;
+  int max_strain_spring = -1;
+  double pressure_change = 0;  // |P_gauge| / (nRT / V0)
+  double volume = 0;
+  bool ok() const { return violation == LimitViolation::None; }
+};
+
+LimitCheck checkLimits(const SpringNetwork& net, const PressureModel& gas,
+                       const Eigen::Ref<const Eigen::VectorXd>& X, const LimitsConfig& limits);
+
+}  // namespace softpath::core

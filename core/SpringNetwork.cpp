@@ -1,0 +1,95 @@
+#include "core/SpringNetwork.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include <Eigen/Geometry>
+
+#include "core/SpringKernels.h"
+
+namespace softpath::core {
+
+SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams& p) : faces_(rest.F) {
+  const int n = rest.numVertices();
+  if (n < 4 || rest.numFaces() < 4) throw std::invalid_argument("SpringNetwork: mesh too small");
+  if (!(p.mass > 0) || !(p.edge_stiffness > 0) || !(p.bending_fraction >= 0))
+    throw std::invalid_argument("SpringNetwork: mass and stiffness must be positive");
+  rest_ = stackPositions(rest);
+
+  // Lumped masses: each vertex takes a third of the area of its faces.
+  Eigen::VectorXd area = Eigen::VectorXd::Zero(n);
+  // Edge -> the vertices opposite it in its (two) faces, for the bending springs.
+  std::map<std::pair<int, int>, std::vector<int>> opposite;
+  for (int f = 0; f < faces_.rows(); ++f) {
+    const Eigen::Vector3d a = rest.vertex(faces_(f, 0)), b = rest.vertex(faces_(f, 1)),
+                          c = rest.vertex(faces_(f, 2));
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    for (int k = 0; k < 3; ++k) {
+      area[faces_(f, k)] += A / 3.0;
+      const int u = faces_(f, k), v = faces_(f, (k + 1) % 3);
+      opposite[{std::min(u, v), std::max(u, v)}].push_back(faces_(f, (k + 2) % 3));
+    }
+  }
+  if (!(area.sum() > 0)) throw std::invalid_argument("SpringNetwork: mesh has no area");
+  masses_ = p.mass * area / area.sum();
+  // A vertex in no face would get zero mass and a singular system.
+  for (int i = 0; i < n; ++i)
+    if (!(masses_[i] > 0)) throw std::invalid_argument("SpringNetwork: vertex without faces");
+
+  auto restLength = [&](int i, int j) { return (rest_.segment<3>(3 * j) - rest_.segment<3>(3 * i)).norm(); };
+  for (const auto& [edge, opp] : opposite) {
+    const double L = restLength(edge.first, edge.second);
+    springs_.push_back({edge.first, edge.second, L, p.edge_stiffness, false});
+    longest_edge_ = std::max(longest_edge_, L);
+  }
+  num_edge_springs_ = static_cast<int>(springs_.size());
+  if (p.bending_fraction > 0) {
+    for (const auto& [edge, opp] : opposite) {
+      if (opp.size() != 2) continue;
+      springs_.push_back({std::min(opp[0], opp[1]), std::max(opp[0], opp[1]), restLength(opp[0], opp[1]),
+                          p.bending_fraction * p.edge_stiffness, true});
+    }
+  }
+  rest_volume_ = prismVolume(rest_, faces_);
+  if (!(rest_volume_ > 0)) throw std::invalid_argument("SpringNetwork: rest volume is not positive (inward faces?)");
+  radius_ = std::cbrt(3.0 * rest_volume_ / (4.0 * std::numbers::pi));
+}
+
+double SpringNetwork::elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+  double E = 0;
+  for (const Spring& s : springs_)
+    E += springEnergy(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length, s.stiffness);
+  return E;
+}
+
+void SpringNetwork::addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& X,
+                                       Eigen::Ref<Eigen::VectorXd> g) const {
+  for (const Spring& s : springs_) {
+    const Eigen::Vector3d fj = springForceOnJ(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length, s.stiffness);
+    g.segment<3>(3 * s.j) -= fj;
+    g.segment<3>(3 * s.i) += fj;
+  }
+}
+
+double SpringNetwork::maxEdgeStrain(const Eigen::Ref<const Eigen::VectorXd>& X, int* which) const {
+  double best = 0;
+  int arg = -1;
+  for (int k = 0; k < num_edge_springs_; ++k) {
+    const Spring& s = springs_[k];
+    const double e = springStrain(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length);
+    if (e > best) best = e, arg = k;
+  }
+  if (which) *which = arg;
+  return best;
+}
+
+Eigen::Vector3d SpringNetwork::centroid(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i = 0; i < numNodes(); ++i) c += masses_[i] * X.segment<3>(3 * i);
+  return c / masses_.sum();
+}
+
+}  // namespace softpath::core

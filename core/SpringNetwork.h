@@ -1,0 +1,65 @@
+#pragma once
+// The deformable robot as a mass-spring network built from a closed triangle surface (paper V):
+// nodes with lumped masses, springs on the mesh edges and, optionally, "bending" springs across
+// every edge (joining the two vertices opposite it), and the faces that carry the pressure.
+// Positions are stacked as a 3N vector X = (x0 y0 z0 x1 ...) everywhere.
+#include <Eigen/Core>
+#include <vector>
+
+#include "core/TriangleMesh.h"
+#include "core/Volume.h"
+
+namespace softpath::core {
+
+struct Spring {
+  int i = -1, j = -1;
+  double rest_length = 0;
+  double stiffness = 0;
+  bool bending = false;
+};
+
+struct SpringNetworkParams {
+  double mass = 1.0;            // total, spread over the nodes by lumped (one third) face area
+  double edge_stiffness = 200;  // k per edge spring [N/m]
+  double bending_fraction = 0;  // k of a bending spring as a fraction of edge_stiffness
+};
+
+class SpringNetwork {
+ public:
+  // `rest` must be closed and outward oriented (geometry::loadMesh checks it for files).
+  SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams& params);
+
+  int numNodes() const { return static_cast<int>(masses_.size()); }
+  int numDofs() const { return 3 * numNodes(); }
+  int numEdgeSprings() const { return num_edge_springs_; }
+  const std::vector<Spring>& springs() const { return springs_; }
+  const Faces& faces() const { return faces_; }
+  const Eigen::VectorXd& masses() const { return masses_; }          // N
+  const Eigen::VectorXd& restPositions() const { return rest_; }     // 3N
+  double restVolume() const { return rest_volume_; }
+  // Radius of the sphere of the rest volume: the length every auto default scales with.
+  double characteristicRadius() const { return radius_; }
+  double longestRestEdge() const { return longest_edge_; }
+  double totalMass() const { return masses_.sum(); }
+
+  // E(X) = sum_j k_j/2 (|d_j| - L_j)^2 and its gradient dE/dX (3N).
+  double elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const;
+  void addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& X, Eigen::Ref<Eigen::VectorXd> g) const;
+  // |L - L0| / L0 per spring, and the largest with its index (edge springs only: bending springs
+  // measure folding, not stretch).
+  double maxEdgeStrain(const Eigen::Ref<const Eigen::VectorXd>& X, int* which = nullptr) const;
+  Eigen::Vector3d centroid(const Eigen::Ref<const Eigen::VectorXd>& X) const;  // mass weighted
+
+  TriangleMesh surface(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+    return unstackPositions(X, faces_);
+  }
+
+ private:
+  Faces faces_;
+  std::vector<Spring> springs_;
+  int num_edge_springs_ = 0;
+  Eigen::VectorXd masses_, rest_;
+  double rest_volume_ = 0, radius_ = 0, longest_edge_ = 0;
+};
+
+}  // namespace softpath::core

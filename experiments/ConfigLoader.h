@@ -1,0 +1,38 @@
+#pragma once
+// Experiment config files (CONTRACT.md, docs/config-reference.md): YAML -> core::ExperimentConfig,
+// every key validated, and back to JSON/YAML with every default spelled out, so that a run can be
+// repeated from the config stored in its result.json.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/Config.h"
+
+namespace softpath::experiments {
+
+// Reads and validates a config file. `overrides` are `--set` strings `key.path=value` (the value
+// is parsed as YAML, e.g. `robot.start=[0,0,5]`; list items are addressed as `obstacles[1].scale`)
+// applied to the YAML tree before validation. base_dir is the config file's folder (absolute);
+// mesh paths are resolved against it, checked for existence and stored absolute.
+// Throws core::InputError with one message naming the file, the key and, where known, the line.
+core::ExperimentConfig loadConfig(const std::string& path,
+                                  const std::vector<std::string>& overrides = {});
+
+// Same as loadConfig, from text: source_name is used in messages, base_dir resolves mesh paths
+// (made absolute against the working directory if relative).
+core::ExperimentConfig parseConfig(const std::string& yaml_text, const std::string& source_name,
+                                   const std::string& base_dir,
+                                   const std::vector<std::string>& overrides = {});
+
+// The fully resolved config in the YAML key structure of the config file; auto values are the
+// string "auto". Loading it back (JSON is valid YAML) gives the same config.
+nlohmann::json configToJson(const core::ExperimentConfig& cfg);
+
+// configToJson as a YAML document, keys in the order of the config reference.
+std::string configToYaml(const core::ExperimentConfig& cfg);
+
+// Every dotted key path, sections included, in reference order. Keys of list items are written
+// with `[]`: `obstacles[].sphere.radius`.
+std::vector<std::string> knownKeys();
+
+}  // namespace softpath::experiments

@@ -1,0 +1,262 @@
+#include "experiments/Experiment.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "core/Error.h"
+#include "core/Volume.h"
+#include "experiments/ConfigLoader.h"
+#include "experiments/OutputWriter.h"
+#include "planning/RoadmapBuilder.h"
+#include "solvers/ContactResolver.h"
+#include "solvers/Integrator.h"
+#include "solvers/RobotDynamics.h"
+
+namespace softpath::experiments {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double orAuto(double value, double fallback) { return core::isAuto(value) ? fallback : value; }
+std::string vec(const Eigen::Vector3d& p) {
+  char b[96];
+  std::snprintf(b, sizeof b, "(%g, %g, %g)", p.x(), p.y(), p.z());
+  return b;
+}
+nlohmann::json toJson(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+}  // namespace
+
+nlohmann::json ResolvedParameters::toJson() const {
+  return {{"radius", radius},
+          {"edge_stiffness", edge_stiffness},
+          {"nRT", nRT},
+          {"goal_tolerance", goal_tolerance},
+          {"contact_tolerance", contact_tolerance},
+          {"lookahead", lookahead},
+          {"path_damping", path_damping},
+          {"explicit_dt_limit", explicit_dt_limit}};
+}
+
+planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
+  const core::SimulationConfig& s = config.simulation;
+  planning::PathQueryParams p;
+  p.dt = s.dt;
+  p.max_steps = s.max_steps;
+  p.goal_tolerance = resolved.goal_tolerance;
+  p.path_gain = s.path_gain;
+  p.path_damping = resolved.path_damping;
+  p.lookahead = resolved.lookahead;
+  p.stall_time = s.stall_time;
+  p.stall_distance = 0.02 * resolved.radius;
+  p.max_wall_s = s.max_wall_s;
+  p.limits = config.robot.limits;
+  p.workspace = Eigen::AlignedBox3d(config.workspace.min, config.workspace.max);
+  return p;
+}
+
+PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
+  PreparedExperiment e;
+  e.config = cfg;
+  e.scene = buildScene(cfg);
+  for (const auto& r : e.scene.reports)
+    for (const auto& w : r.warnings) e.warnings.push_back(r.path + ": " + w);
+
+  const core::RobotConfig& rc = cfg.robot;
+  e.resolved.edge_stiffness = rc.springs.stiffness * rc.mass;
+  core::SpringNetwork rest(e.scene.robot, {rc.mass, e.resolved.edge_stiffness, rc.springs.bending});
+  // Place the robot with its mass centroid at the start.
+  core::TriangleMesh placed = e.scene.robot;
+  placed.transform(1.0, Eigen::Matrix3d::Identity(), rc.start - rest.centroid(rest.restPositions()));
+  e.robot = std::make_unique<core::SpringNetwork>(placed, core::SpringNetworkParams{rc.mass, e.resolved.edge_stiffness,
+                                                                                    rc.springs.bending});
+  const double R = e.robot->characteristicRadius();
+  e.resolved.radius = R;
+  e.resolved.nRT = core::isAuto(rc.pressure.nRT)
+                       ? core::PressureModel::autoNRT(rc.pressure.bulk_ratio, e.resolved.edge_stiffness, R,
+                                                      e.robot->restVolume())
+                       : rc.pressure.nRT;
+  e.gas = std::make_unique<core::PressureModel>(e.resolved.nRT, e.robot->restVolume());
+  const core::SimulationConfig& s = cfg.simulation;
+  e.resolved.goal_tolerance = orAuto(s.goal_tolerance, 0.1 * R);
+  e.resolved.contact_tolerance = orAuto(cfg.contact.tolerance, 0.01 * R);
+  e.resolved.lookahead = orAuto(s.lookahead, R);
+  e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
+
+  // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
+  // (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
+  Eigen::VectorXd ksum = Eigen::VectorXd::Zero(e.robot->numNodes());
+  for (const auto& sp : e.robot->springs()) ksum[sp.i] += sp.stiffness, ksum[sp.j] += sp.stiffness;
+  double w2 = 0;
+  for (int i = 0; i < e.robot->numNodes(); ++i) w2 = std::max(w2, 4.0 * ksum[i] / e.robot->masses()[i]);
+  e.resolved.explicit_dt_limit = 2.0 / std::sqrt(w2);
+  if (s.integrator == "explicit" && s.dt > e.resolved.explicit_dt_limit)
+    e.warnings.push_back("simulation.dt: " + std::to_string(s.dt) + " is above the explicit integrator's stability limit of about " +
+                         std::to_string(e.resolved.explicit_dt_limit) + " for this robot; expect divergence (use implicit_euler or a smaller dt)");
+
+  for (std::size_t i = 0; i < e.scene.obstacles.size(); ++i) e.obstacles.add(e.scene.obstacles[i]);
+  const double margin = std::max(2.0 * e.robot->longestRestEdge(), 4.0 * e.resolved.contact_tolerance);
+  e.obstacles.finalize(e.robot->longestRestEdge(), margin);
+  if (!e.obstacles.empty() && !e.obstacles.closed())
+    e.warnings.push_back("obstacles are not all closed: inside tests fall back to surface distance");
+
+  if (e.obstacles.isInside(rc.start)) throw core::InputError("robot.start: " + vec(rc.start) + " is inside an obstacle");
+  if (e.obstacles.isInside(rc.goal)) throw core::InputError("robot.goal: " + vec(rc.goal) + " is inside an obstacle");
+  const Eigen::VectorXd& X0 = e.robot->restPositions();
+  for (int i = 0; i < e.robot->numNodes(); ++i)
+    if (e.obstacles.isInside(X0.segment<3>(3 * i)))
+      throw core::InputError("robot.start: the robot placed at " + vec(rc.start) + " overlaps an obstacle (node " +
+                             std::to_string(i) + " is inside)");
+  const Eigen::AlignedBox3d ws(cfg.workspace.min, cfg.workspace.max);
+  if (!ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().minCoeff()) ||
+      !ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().maxCoeff()))
+    e.warnings.push_back("robot.start: the robot at the start reaches outside the workspace");
+  return e;
+}
+
+namespace {
+
+// Collects log rows, frames and path estimates while the path query runs.
+class RunRecorder final : public planning::PathQueryObserver {
+ public:
+  RunRecorder(OutputWriter& out, const core::SpringNetwork& robot, int frames_every, bool progress,
+              const Eigen::Vector3d& goal)
+      : out_(out), robot_(robot), frames_every_(frames_every), progress_(progress), goal_(goal) {}
+
+  void onPath(const std::vector<int>& ids) override { paths.push_back(ids); }
+  void onPrune(int, int, const std::string&) override { ++prunes; }
+  void onStep(const planning::StepRecord& r, const Eigen::VectorXd& X) override {
+    out_.logStep(r);
+    last_step = r.step;
+    last_X = X;
+    if (frames_every_ > 0 && r.step % frames_every_ == 0) {
+      out_.writeFrame(r.step, robot_.surface(X));
+      last_frame = r.step;
+    }
+    if (progress_ && Clock::now() - last_print_ > std::chrono::milliseconds(200)) {
+      last_print_ = Clock::now();
+      std::fprintf(stdout, "\r  step %d  t %.3f s  distance to goal %.4g  replans %d   ", r.step, r.t,
+                   (r.centroid - goal_).norm(), prunes);
+      std::fflush(stdout);
+    }
+  }
+  void finishProgress() const {
+    if (progress_) std::fprintf(stdout, "\r%80s\r", "");
+  }
+
+  std::vector<std::vector<int>> paths;
+  int prunes = 0, last_step = 0, last_frame = -1;
+  Eigen::VectorXd last_X;
+
+ private:
+  OutputWriter& out_;
+  const core::SpringNetwork& robot_;
+  int frames_every_;
+  bool progress_;
+  Eigen::Vector3d goal_;
+  Clock::time_point last_print_ = Clock::now();
+};
+
+}  // namespace
+
+RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
+  const core::ExperimentConfig& cfg = e.config;
+  const auto t_total = Clock::now();
+  OutputWriter out(options.out_dir);
+  const core::SpringNetwork& robot = *e.robot;
+  out.writeMesh("rest.obj", robot.surface(robot.restPositions()));
+  out.writeMesh("scene.obj", e.obstacles.merged());
+
+  // 1. Roadmap for a point robot, start and goal included.
+  const auto t_roadmap = Clock::now();
+  planning::Roadmap roadmap;
+  auto builder = planning::RoadmapBuilder::create(cfg.roadmap.planner);
+  const planning::RoadmapQuery query =
+      builder->build(e.obstacles, cfg.workspace, cfg.roadmap, cfg.robot.start, cfg.robot.goal,
+                     static_cast<std::uint32_t>(cfg.seed), roadmap);
+  const double roadmap_s = secondsSince(t_roadmap);
+
+  // 2-3. Path estimate and path query (the constraint-based simulation).
+  solvers::RobotDynamics dynamics(robot, *e.gas, cfg.robot.springs.damping);
+  auto integrator = solvers::Integrator::create(cfg.simulation.integrator, {cfg.simulation.linear_solver, cfg.simulation.refactor});
+  solvers::ContactResolver contact(e.obstacles, robot, e.resolved.contact_tolerance);
+  auto validate = [&](int a, int b) {
+    return !e.obstacles.segmentCollides(roadmap.milestone(a).position, roadmap.milestone(b).position);
+  };
+  planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, e.pathQueryParams(), validate);
+  RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal);
+  const Eigen::VectorXd X0 = robot.restPositions();
+  planning::StepRecord first;
+  first.step = 0;
+  first.centroid = robot.centroid(X0);
+  first.volume = robot.restVolume();
+  first.energy = dynamics.potentialEnergy(X0);
+  first.min_clearance = std::numeric_limits<double>::infinity();
+  first.target_milestone = query.start;
+  out.logStep(first);
+  if (cfg.output.frames_every > 0) out.writeFrame(0, robot.surface(X0));
+  const planning::PathQueryOutcome r =
+      path_query.run(X0, Eigen::VectorXd::Zero(X0.size()), &recorder, options.interrupt);
+  recorder.finishProgress();
+  // The last step is always a frame.
+  if (cfg.output.frames_every > 0 && r.steps > 0 && recorder.last_frame != r.steps)
+    out.writeFrame(r.steps, robot.surface(r.X));
+  out.flush();
+  out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
+
+  nlohmann::json j;
+  j["name"] = cfg.name;
+  j["success"] = r.success;
+  j["stopped"] = r.stopped;
+  j["seed"] = cfg.seed;
+  j["obstacle_triangles"] = e.obstacles.numTriangles();
+  j["robot_triangles"] = robot.faces().rows();
+  j["robot_nodes"] = robot.numNodes();
+  j["robot_springs"] = static_cast<int>(robot.springs().size());
+  const double total_s = secondsSince(t_total);
+  j["timing"] = {{"roadmap_s", roadmap_s},
+                 {"path_estimation_s", r.path_estimation_s},
+                 {"simulation_s", r.simulation_s},
+                 {"steps", r.steps},
+                 {"mean_step_s", r.steps > 0 ? r.simulation_s / r.steps : 0.0},
+                 {"total_s", total_s}};
+  nlohmann::json ms = nlohmann::json::array();
+  double length = 0;
+  for (std::size_t k = 0; k < r.followed.size(); ++k) {
+    const Eigen::Vector3d p = roadmap.milestone(r.followed[k]).position;
+    ms.push_back(toJson(p));
+    if (k > 0) length += (p - roadmap.milestone(r.followed[k - 1]).position).norm();
+  }
+  j["path"] = {{"milestones", ms},
+               {"length", length},
+               {"replans", r.replans},
+               {"pruned_links", roadmap.numPruned()},
+               {"prune_reasons", r.prune_reasons}};
+  j["physics"] = {{"max_volume_error", r.max_volume_error},
+                  {"max_strain", r.max_strain},
+                  {"max_penetration", r.max_penetration},
+                  {"final_goal_distance", r.final_goal_distance},
+                  {"max_pressure_change", r.max_pressure_change},
+                  {"simulated_time", r.simulated_time}};
+  j["roadmap"] = {{"milestones", roadmap.numMilestones()}, {"links", roadmap.numLinks()}, {"connected", query.connected}};
+  j["resolved"] = e.resolved.toJson();
+  j["warnings"] = e.warnings;
+  j["config"] = configToJson(cfg);
+  out.writeResult(j);
+
+  RunSummary s;
+  s.exit_code = r.success ? 0 : 1;
+  s.result = j;
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%s: %s (%s) steps %d, sim %.3f s, mean step %.3f ms, roadmap %.3f s, total %.3f s, replans %d, "
+                "max volume error %.4f, max strain %.3f, max penetration %.2g, goal distance %.3g -> %s",
+                cfg.name.c_str(), r.success ? "success" : "failed", r.stopped.c_str(), r.steps, r.simulated_time,
+                1e3 * (r.steps > 0 ? r.simulation_s / r.steps : 0.0), roadmap_s, total_s, r.replans, r.max_volume_error,
+                r.max_strain, r.max_penetration, r.final_goal_distance, options.out_dir.c_str());
+  s.line = line;
+  return s;
+}
+
+}  // namespace softpath::experiments

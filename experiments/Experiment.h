@@ -1,0 +1,58 @@
+#pragma once
+// One experiment, prepared from its config: the scene built, the robot's network and gas set up,
+// every "auto" parameter resolved against the robot's size and mass, and the start and goal
+// checked against the obstacles. Shared by `softpath run` and `softpath validate`.
+#include <atomic>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "core/Config.h"
+#include "core/PressureModel.h"
+#include "core/SpringNetwork.h"
+#include "experiments/Scene.h"
+#include "geometry/ObstacleSet.h"
+#include "planning/PathQuery.h"
+
+namespace softpath::experiments {
+
+// The numbers the simulation actually uses, after "auto" is resolved (written to result.json).
+struct ResolvedParameters {
+  double radius = 0;          // characteristic radius R of the robot (sphere of its volume)
+  double edge_stiffness = 0;  // springs.stiffness * mass
+  double nRT = 0;
+  double goal_tolerance = 0, contact_tolerance = 0, lookahead = 0, path_damping = 0;
+  double explicit_dt_limit = 0;  // largest stable dt of the explicit integrator (estimate)
+  nlohmann::json toJson() const;
+};
+
+struct PreparedExperiment {
+  core::ExperimentConfig config;
+  SceneParts scene;
+  geometry::ObstacleSet obstacles;
+  std::unique_ptr<core::SpringNetwork> robot;  // rest positions placed at robot.start
+  std::unique_ptr<core::PressureModel> gas;
+  ResolvedParameters resolved;
+  std::vector<std::string> warnings;
+  planning::PathQueryParams pathQueryParams() const;
+};
+
+// Throws core::InputError on bad input (names the key).
+PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg);
+
+struct RunOptions {
+  std::string out_dir;
+  bool progress = false;  // a progress line on the terminal
+  const std::atomic<bool>* interrupt = nullptr;
+};
+
+struct RunSummary {
+  int exit_code = 1;  // 0 goal reached, 1 honest failure
+  nlohmann::json result;
+  std::string line;  // one-line summary
+};
+
+// Runs roadmap, path estimate, simulation; writes the output directory (CONTRACT.md).
+RunSummary runExperiment(PreparedExperiment& experiment, const RunOptions& options);
+
+}  // namespace softpath::experiments

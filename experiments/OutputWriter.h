@@ -1,0 +1,38 @@
+#pragma once
+// Writes an experiment's output directory (CONTRACT.md): result.json, log.csv, rest.obj,
+// frames/frame_NNNNNN.obj, scene.obj and roadmap.json. Files that describe a finished state are
+// written to a temporary name and renamed, so a reader never sees half a file.
+#include <Eigen/Core>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "core/TriangleMesh.h"
+#include "planning/PathQuery.h"
+#include "planning/Roadmap.h"
+
+namespace softpath::experiments {
+
+void writeFileAtomically(const std::string& path, const std::string& contents);
+std::string objText(const core::TriangleMesh& mesh);
+
+class OutputWriter {
+ public:
+  // Creates out_dir and out_dir/frames (throws core::InputError if it cannot).
+  explicit OutputWriter(std::string out_dir);
+
+  const std::string& dir() const { return dir_; }
+  void writeMesh(const std::string& name, const core::TriangleMesh& mesh) const;  // rest.obj, scene.obj
+  void writeFrame(int step, const core::TriangleMesh& surface) const;
+  void logStep(const planning::StepRecord& r);  // appends one row to log.csv
+  void writeRoadmap(const planning::Roadmap& roadmap, int start, int goal, const std::vector<std::vector<int>>& paths) const;
+  void writeResult(const nlohmann::json& result) const;
+  void flush() { log_.flush(); }
+
+ private:
+  std::string dir_;
+  std::ofstream log_;
+};
+
+}  // namespace softpath::experiments

@@ -1,0 +1,133 @@
+// softpath: the command line (CONTRACT.md). Bad input of any kind ends with one message and exit
+// code 2; planning outcomes are 0 (goal reached) or 1 (honest failure).
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "core/Error.h"
+#include "experiments/ConfigLoader.h"
+#include "experiments/Experiment.h"
+#include "geometry/ExactVolume.h"
+
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void onSignal(int) { g_interrupted.store(true); }
+
+namespace fs = std::filesystem;
+using namespace softpath;
+
+fs::path scenesDir() {
+  if (const char* env = std::getenv("SOFTPATH_EXPERIMENTS")) return env;
+  return fs::path(SOFTPATH_SOURCE_DIR) / "experiments";
+}
+
+int cmdRun(const std::string& config_path, const std::string& out, int seed, const std::vector<std::string>& sets,
+           bool quiet) {
+  std::vector<std::string> overrides = sets;
+  if (seed >= 0) overrides.push_back("seed=" + std::to_string(seed));
+  core::ExperimentConfig cfg = experiments::loadConfig(config_path, overrides);
+  experiments::PreparedExperiment e = experiments::prepareExperiment(cfg);
+  for (const auto& w : e.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  experiments::RunOptions opt;
+  opt.out_dir = out.empty() ? (fs::path("out") / cfg.name).string() : out;
+  opt.progress = !quiet && isatty(STDOUT_FILENO);
+  opt.interrupt = &g_interrupted;
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  const experiments::RunSummary s = experiments::runExperiment(e, opt);
+  std::printf("%s\n", s.line.c_str());
+  return s.exit_code;
+}
+
+int cmdValidate(const std::string& config_path) {
+  core::ExperimentConfig cfg = experiments::loadConfig(config_path);
+  experiments::PreparedExperiment e = experiments::prepareExperiment(cfg);
+  std::printf("config %s: valid\n", config_path.c_str());
+  for (std::size_t i = 0; i < e.scene.obstacles.size(); ++i) {
+    const auto& m = e.scene.obstacles[i];
+    std::printf("  %s: %d triangles, %d vertices, volume %.6g\n", e.scene.obstacle_labels[i].c_str(), m.numFaces(),
+                m.numVertices(), geometry::exactVolume(m));
+  }
+  for (const auto& r : e.scene.reports)
+    std::printf("  mesh %s: %d -> %d faces, merged %d vertices, removed %d degenerate and %d duplicate faces, "
+                "reoriented %d of %d components, %s\n",
+                r.path.c_str(), r.input_faces, r.input_faces - r.removed_degenerate - r.removed_duplicate, r.merged_vertices,
+                r.removed_degenerate, r.removed_duplicate, r.reoriented_components, r.components,
+                r.closed ? "closed" : "open");
+  std::printf("  obstacles: %d triangles in all, %s\n", e.obstacles.numTriangles(),
+              e.obstacles.closed() ? "closed" : "not closed (inside tests fall back to surface distance)");
+  const auto& robot = *e.robot;
+  std::printf("  robot: %d nodes, %d triangles, %d springs (%d on edges), volume %.6g (exact %.6g), radius %.4g, mass %g\n",
+              robot.numNodes(), static_cast<int>(robot.faces().rows()), static_cast<int>(robot.springs().size()),
+              robot.numEdgeSprings(), robot.restVolume(), geometry::exactVolume(robot.surface(robot.restPositions())),
+              robot.characteristicRadius(), robot.totalMass());
+  std::printf("  resolved: %s\n", e.resolved.toJson().dump().c_str());
+  for (const auto& w : e.warnings) std::printf("  warning: %s\n", w.c_str());
+  return 0;
+}
+
+int cmdScenes() {
+  const fs::path dir = scenesDir();
+  std::vector<fs::path> files;
+  if (fs::is_directory(dir))
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.path().extension() == ".yaml") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  for (const auto& f : files) {
+    std::ifstream in(f);
+    std::string first;
+    std::getline(in, first);
+    if (first.rfind("#", 0) == 0) first = first.substr(first.find_first_not_of("# "));
+    else first.clear();
+    std::printf("%-28s %s\n", f.string().c_str(), first.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"softpath: constraint-based motion planning of deformable robots"};
+  app.require_subcommand(1);
+  std::string config_path, out;
+  int seed = -1;
+  std::vector<std::string> sets;
+  bool quiet = false;
+
+  auto* run = app.add_subcommand("run", "run one experiment: roadmap, path estimate, simulation, output");
+  run->add_option("config", config_path, "experiment config (YAML)")->required();
+  run->add_option("--out", out, "output directory (default out/<name>)");
+  run->add_option("--seed", seed, "random seed (overrides the config's seed)")->check(CLI::NonNegativeNumber);
+  run->add_option("--set", sets, "override a config key: --set simulation.dt=0.001 (repeatable)");
+  run->add_flag("--quiet", quiet, "no progress line");
+
+  auto* validate = app.add_subcommand("validate", "load and check a config and its meshes; run nothing");
+  validate->add_option("config", config_path, "experiment config (YAML)")->required();
+
+  app.add_subcommand("scenes", "list the built-in experiment configs");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (run->parsed()) return cmdRun(config_path, out, seed, sets, quiet);
+    if (validate->parsed()) return cmdValidate(config_path);
+    return cmdScenes();
+  } catch (const core::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "internal error: %s\n", e.what());
+    return 3;
+  }
+}

@@ -1,0 +1,274 @@
+// The OMPL roadmap builders: prm, prm_star and lazy_prm over a 3D point robot.
+//
+// Determinism: OMPL seeds every ompl::RNG from one process-wide seed sequence, which
+// RNG::setSeed can only fix before the first RNG exists (later calls log an error and the
+// sequence depends on what ran before). So each build installs its own state sampler allocator
+// whose samplers re-seed their RNG locally from the build seed (RNG::setLocalSeed), in allocation
+// order; the samplers are the only randomness that reaches the roadmap (the nearest-neighbour
+// structure's own RNG only shapes its tree, its k-nearest answers are exact). Growth runs in the
+// calling thread (growRoadmap, never solve) until a milestone count is reached.
+//
+// Export reads the planners' boost graphs rather than getPlannerData(), which in OMPL 1.5 drops
+// the milestones that have no edge; the graphs also keep the sampling order of the milestones.
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/planners/prm/ConnectionStrategy.h>
+#include <ompl/geometric/planners/prm/LazyPRM.h>
+#include <ompl/geometric/planners/prm/PRM.h>
+#include <ompl/geometric/planners/prm/PRMstar.h>
+
+#include <algorithm>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
+
+#include "core/Error.h"
+#include "planning/RoadmapBuilder.h"
+
+namespace softpath::planning {
+
+namespace {
+
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+// Wall-time guard for a build whose free space is too small to sample in; never reached by a
+// sane scene (a 4000-milestone build takes well under a second of sampling).
+constexpr std::chrono::seconds kWallTimeSafety{300};
+
+Eigen::Vector3d toPoint(const ob::State* s) {
+  const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
+  return {v[0], v[1], v[2]};
+}
+
+// Exact segment test; the last valid point of a colliding motion is found by bisection.
+class SegmentMotionValidator : public ob::MotionValidator {
+ public:
+  SegmentMotionValidator(ob::SpaceInformation* si, const geometry::ObstacleSet& obstacles)
+      : ob::MotionValidator(si), obstacles_(obstacles) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = !obstacles_.segmentCollides(toPoint(s1), toPoint(s2));
+    ++(ok ? valid_ : invalid_);
+    return ok;
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& lastValid) const override {
+    if (checkMotion(s1, s2)) return true;
+    const Eigen::Vector3d a = toPoint(s1), b = toPoint(s2);
+    double lo = 0, hi = 1;  // a..a+lo(b-a) is free, a..a+hi(b-a) is not
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (obstacles_.segmentCollides(a, a + mid * (b - a)) ? hi : lo) = mid;
+    }
+    if (lastValid.first) si_->getStateSpace()->interpolate(s1, s2, lo, lastValid.first);
+    lastValid.second = lo;
+    return false;
+  }
+
+ private:
+  const geometry::ObstacleSet& obstacles_;
+};
+
+// splitmix64: well-spread, reproducible per-sampler seeds from (build seed, sampler index).
+std::uint32_t deriveSeed(std::uint32_t seed, std::uint32_t index) {
+  std::uint64_t z = (std::uint64_t{seed} << 32 | index) + 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return static_cast<std::uint32_t>(z ^ (z >> 31));
+}
+
+class SeededSampler : public ob::RealVectorStateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint32_t seed)
+      : ob::RealVectorStateSampler(space) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+// LazyPRM grows only inside solve(), which needs a query; this exposes the growth step, with
+// milestones restricted to free space (only links are lazy) and plain k-nearest connections.
+class GrowableLazyPRM : public og::LazyPRM {
+ public:
+  using og::LazyPRM::LazyPRM;
+  ~GrowableLazyPRM() override { freeMemory(); }  // OMPL 1.5's ~LazyPRM leaks the states
+
+  void connectNearest(unsigned int k) { setConnectionStrategy(og::KStrategy<Vertex>(k, nn_)); }
+
+  void grow(const ob::PlannerTerminationCondition& ptc) {
+    ob::State* s = si_->allocState();
+    while (!ptc) {
+      sampler_->sampleUniform(s);
+      if (si_->isValid(s)) addMilestone(si_->cloneState(s));
+    }
+    si_->freeState(s);
+  }
+
+  const Graph& roadmap() const { return g_; }
+};
+
+using MilestoneFn = std::function<void(const Eigen::Vector3d&)>;
+using LinkFn = std::function<void(int, int)>;
+
+// Milestones in graph order (ids from 0), then every edge once, in insertion order.
+template <class Graph, class StateTag>
+void visitGraph(const Graph& g, StateTag tag, const MilestoneFn& milestone, const LinkFn& link) {
+  const auto state = boost::get(tag, g);
+  std::map<typename boost::graph_traits<Graph>::vertex_descriptor, int> index;
+  typename boost::graph_traits<Graph>::vertex_iterator v, vend;
+  for (boost::tie(v, vend) = boost::vertices(g); v != vend; ++v) {
+    index.emplace(*v, static_cast<int>(index.size()));
+    milestone(toPoint(state[*v]));
+  }
+  typename boost::graph_traits<Graph>::edge_iterator e, eend;
+  for (boost::tie(e, eend) = boost::edges(g); e != eend; ++e) {
+    const int a = index.at(boost::source(*e, g)), b = index.at(boost::target(*e, g));
+    link(std::min(a, b), std::max(a, b));
+  }
+}
+
+// What a build needs of an OMPL roadmap planner (set up, with its problem definition).
+struct OmplPlanner {
+  std::shared_ptr<ob::Planner> planner;
+  std::function<void(const ob::PlannerTerminationCondition&)> grow;
+  std::function<unsigned long()> milestones;
+  std::function<void(const MilestoneFn&, const LinkFn&)> visit;
+};
+using MakePlanner = OmplPlanner (*)(const ob::SpaceInformationPtr&,
+                                    const ob::ProblemDefinitionPtr&, const core::RoadmapConfig&);
+
+template <class Prm>
+OmplPlanner prmPlanner(std::shared_ptr<Prm> p, const ob::ProblemDefinitionPtr& pdef) {
+  p->setProblemDefinition(pdef);
+  p->setup();
+  Prm* raw = p.get();
+  return {p, [raw](const ob::PlannerTerminationCondition& ptc) { raw->growRoadmap(ptc); },
+          [raw] { return raw->milestoneCount(); },
+          [raw](const MilestoneFn& m, const LinkFn& l) {
+            visitGraph(raw->getRoadmap(), typename Prm::vertex_state_t(), m, l);
+          }};
+}
+
+OmplPlanner makePrm(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+                    const core::RoadmapConfig& cfg) {
+  auto p = std::make_shared<og::PRM>(si);
+  p->setMaxNearestNeighbors(static_cast<unsigned int>(cfg.neighbors));
+  return prmPlanner(p, pdef);
+}
+
+OmplPlanner makePrmStar(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+                        const core::RoadmapConfig&) {
+  return prmPlanner(std::make_shared<og::PRMstar>(si), pdef);
+}
+
+OmplPlanner makeLazyPrm(const ob::SpaceInformationPtr& si, const ob::ProblemDefinitionPtr& pdef,
+                        const core::RoadmapConfig& cfg) {
+  auto p = std::make_shared<GrowableLazyPRM>(si);
+  p->setProblemDefinition(pdef);
+  p->setRange(si->getMaximumExtent());  // unused by k-nearest; set so setup does not log it
+  p->setup();  // creates the nearest-neighbour structure the strategy queries
+  p->connectNearest(static_cast<unsigned int>(cfg.neighbors));
+  GrowableLazyPRM* raw = p.get();
+  return {p, [raw](const ob::PlannerTerminationCondition& ptc) { raw->grow(ptc); },
+          [raw] { return raw->milestoneCount(); },
+          [raw](const MilestoneFn& m, const LinkFn& l) {
+            visitGraph(raw->roadmap(), og::LazyPRM::vertex_state_t(), m, l);
+          }};
+}
+
+class OmplRoadmapBuilder final : public RoadmapBuilder {
+ public:
+  OmplRoadmapBuilder(MakePlanner make, bool lazy) : make_(make), lazy_(lazy) {}
+  bool lazy() const override { return lazy_; }
+
+ protected:
+  RoadmapQuery doBuild(const geometry::ObstacleSet& obstacles,
+                       const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
+                       const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                       std::uint32_t seed, Roadmap& out) override;
+
+ private:
+  void exportRoadmap(const OmplPlanner& planner, const geometry::ObstacleSet& obstacles,
+                     const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
+                     Roadmap& out) const;
+
+  MakePlanner make_;
+  bool lazy_;
+};
+
+RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
+                                         const core::WorkspaceConfig& workspace,
+                                         const core::RoadmapConfig& cfg,
+                                         const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                         std::uint32_t seed, Roadmap& out) {
+  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
+  ob::RealVectorBounds bounds(3);
+  for (int i = 0; i < 3; ++i) {
+    bounds.setLow(i, workspace.min[i]);
+    bounds.setHigh(i, workspace.max[i]);
+  }
+  space->setBounds(bounds);
+  auto allocated = std::make_shared<std::uint32_t>(0);
+  space->setStateSamplerAllocator([seed, allocated](const ob::StateSpace* s) {
+    return std::make_shared<SeededSampler>(s, deriveSeed(seed, (*allocated)++));
+  });
+
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(
+      [&obstacles](const ob::State* s) { return !obstacles.isInside(toPoint(s)); });
+  si->setMotionValidator(std::make_shared<SegmentMotionValidator>(si.get(), obstacles));
+  si->setup();
+  OmplPlanner planner = make_(si, std::make_shared<ob::ProblemDefinition>(si), cfg);
+
+  const auto deadline = std::chrono::steady_clock::now() + kWallTimeSafety;
+  const auto cap = static_cast<unsigned long>(cfg.max_milestones);
+  auto target = static_cast<unsigned long>(cfg.milestones);
+  for (;;) {
+    planner.grow(ob::PlannerTerminationCondition([&] {
+      return planner.milestones() >= target || std::chrono::steady_clock::now() > deadline;
+    }));
+    if (planner.milestones() < target)
+      throw core::InputError("roadmap: sampled only " + std::to_string(planner.milestones()) +
+                             " of " + std::to_string(target) + " free milestones in " +
+                             std::to_string(kWallTimeSafety.count()) +
+                             " s; is the free part of the workspace empty?");
+    out = Roadmap();
+    exportRoadmap(planner, obstacles, workspace, cfg, out);
+    const RoadmapQuery q = addQueryMilestones(obstacles, workspace, cfg, start, goal, out);
+    if (q.connected || target >= cap) return q;
+    // Not connected yet: grow by half again (the samples so far are kept), then re-export.
+    target = std::min(cap, target + std::max(1ul, target / 2));
+  }
+}
+
+void OmplRoadmapBuilder::exportRoadmap(const OmplPlanner& planner,
+                                       const geometry::ObstacleSet& obstacles,
+                                       const core::WorkspaceConfig& workspace,
+                                       const core::RoadmapConfig& cfg, Roadmap& out) const {
+  planner.visit(
+      [&](const Eigen::Vector3d& p) { out.addMilestone(p, milestoneClearance(obstacles, cfg, p)); },
+      [&](int a, int b) {
+        out.addLink(a, b, linkWeight(obstacles, workspace, cfg, out.milestone(a), out.milestone(b)),
+                    !lazy_);
+      });
+}
+
+}  // namespace
+
+// Registered in RoadmapBuilder.cpp.
+std::unique_ptr<RoadmapBuilder> makeOmplPrmBuilder() {
+  return std::make_unique<OmplRoadmapBuilder>(&makePrm, false);
+}
+std::unique_ptr<RoadmapBuilder> makeOmplPrmStarBuilder() {
+  return std::make_unique<OmplRoadmapBuilder>(&makePrmStar, false);
+}
+std::unique_ptr<RoadmapBuilder> makeOmplLazyPrmBuilder() {
+  return std::make_unique<OmplRoadmapBuilder>(&makeLazyPrm, true);
+}
+
+}  // namespace softpath::planning

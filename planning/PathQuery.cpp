@@ -1,0 +1,179 @@
+#include "planning/PathQuery.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "planning/PathFollower.h"
+
+namespace softpath::planning {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+PathQuery::PathQuery(Roadmap& roadmap, RoadmapQuery query, const solvers::RobotDynamics& dynamics,
+                     solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
+                     std::function<bool(int, int)> validate_link)
+    : roadmap_(roadmap),
+      query_(query),
+      dynamics_(dynamics),
+      integrator_(integrator),
+      contact_(contact),
+      params_(params),
+      validate_link_(std::move(validate_link)) {}
+
+PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer,
+                                const std::atomic<bool>* interrupt) {
+  const core::SpringNetwork& net = dynamics_.network();
+  const core::PressureModel& gas = dynamics_.gas();
+  const Eigen::VectorXd& masses = net.masses();
+  const double total_mass = net.totalMass();
+  const Eigen::Vector3d goal = roadmap_.milestone(query_.goal).position;
+  const double workspace_slack = params_.workspace.diagonal().norm();
+  const double reach = 0.5 * params_.lookahead;
+
+  PathQueryOutcome out;
+  out.followed.push_back(query_.start);
+  const auto t_start = Clock::now();
+  double path_time = 0;
+
+  // Path estimate (Dijkstra) from a milestone; timed apart from the simulation.
+  auto plan = [&](int from) {
+    const auto t0 = Clock::now();
+    std::vector<int> ids = roadmap_.shortestPath(from, query_.goal, validate_link_);
+    path_time += secondsSince(t0);
+    if (observer && !ids.empty()) observer->onPath(ids);
+    return ids;
+  };
+  auto positions = [&](const std::vector<int>& ids) {
+    std::vector<Eigen::Vector3d> p;
+    for (int id : ids) p.push_back(id >= 0 ? roadmap_.milestone(id).position : Eigen::Vector3d::Zero());
+    return p;
+  };
+  auto finish = [&](const std::string& why) {
+    out.stopped = why;
+    out.success = why == "goal";
+    out.path_estimation_s = path_time;
+    out.simulation_s = secondsSince(t_start) - path_time;
+    out.final_goal_distance = (net.centroid(X) - goal).norm();
+    out.X = X;
+    out.V = V;
+    return out;
+  };
+
+  std::vector<int> poly_ids = plan(query_.start);
+  if (poly_ids.empty()) return finish("no_path");
+  PathFollower follower(positions(poly_ids), params_.lookahead, reach);
+  int reached = 0;
+  double best_progress = -std::numeric_limits<double>::infinity(), progress_time = 0, t = 0;
+
+  Eigen::VectorXd external(X.size()), X_prev, V_prev;
+  for (int step = 1; step <= params_.max_steps; ++step) {
+    if (interrupt && interrupt->load()) return finish("interrupted");
+    if (secondsSince(t_start) > params_.max_wall_s) return finish("max_wall");
+
+    const Eigen::Vector3d c = net.centroid(X);
+    Eigen::Vector3d vc = Eigen::Vector3d::Zero();
+    for (int i = 0; i < net.numNodes(); ++i) vc += masses[i] * V.segment<3>(3 * i);
+    vc /= total_mass;
+    follower.update(c);
+    for (; reached < follower.lastReached(); ++reached) {
+      const int id = poly_ids[reached + 1];
+      if (id >= 0 && out.followed.back() != id) out.followed.push_back(id);
+    }
+    const Eigen::Vector3d a = follower.acceleration(c, vc, params_.path_gain, params_.path_damping);
+    for (int i = 0; i < net.numNodes(); ++i) external.segment<3>(3 * i) = masses[i] * a;
+
+    X_prev = X;
+    V_prev = V;
+    const solvers::StepStats ss = integrator_.step(dynamics_, external, params_.dt, X, V);
+    if (!ss.ok) {
+      X = X_prev;
+      V = V_prev;
+      return finish("diverged");
+    }
+    const solvers::ContactStats cs = contact_.resolve(X_prev, X, V);
+    const core::LimitCheck check = core::checkLimits(net, gas, X, params_.limits);
+    const Eigen::Vector3d c_new = net.centroid(X);
+    const bool blown_up = !X.allFinite() || !V.allFinite() ||
+                          params_.workspace.exteriorDistance(c_new) > workspace_slack ||
+                          check.max_strain > 10 * params_.limits.max_strain;
+    if (blown_up) {
+      X = X_prev;
+      V = V_prev;
+      return finish("diverged");
+    }
+    t += params_.dt;
+    out.steps = step;
+    out.simulated_time = t;
+
+    // A failed hard constraint or a stall prunes the link being followed and replans.
+    std::string failure;
+    if (!check.ok()) failure = core::toString(check.violation);
+    const double p = follower.progress();
+    if (p > best_progress + params_.stall_distance) {
+      best_progress = p;
+      progress_time = t;
+    } else if (failure.empty() && t - progress_time > params_.stall_time) {
+      failure = "stalled";
+    }
+    if (!failure.empty()) {
+      if (!check.ok()) X = X_prev;  // the failing step is undone
+      V.setZero();
+      const int seg = follower.lastReached();
+      int a_id = poly_ids[seg], b_id = poly_ids[std::min<int>(seg + 1, poly_ids.size() - 1)];
+      if (a_id < 0 && poly_ids.size() > 2) {  // failed on the way back: give up the link after it
+        a_id = poly_ids[1];
+        b_id = poly_ids[2];
+      }
+      const int last_valid = a_id >= 0 ? a_id : poly_ids[1];
+      if (a_id >= 0 && b_id >= 0 && roadmap_.prune(a_id, b_id)) {
+        out.prune_reasons.push_back(std::to_string(a_id) + "-" + std::to_string(b_id) + ": " + failure);
+        if (observer) observer->onPrune(a_id, b_id, failure);
+      }
+      if (++out.replans > params_.max_replans) return finish("no_path");
+      std::vector<int> ids = plan(last_valid);
+      if (ids.empty()) return finish("no_path");
+      // The milestones after last_valid were not part of the path finally followed.
+      auto it = std::find(out.followed.rbegin(), out.followed.rend(), last_valid);
+      if (it != out.followed.rend()) out.followed.erase(it.base(), out.followed.end());
+      poly_ids.assign(1, -1);
+      poly_ids.insert(poly_ids.end(), ids.begin(), ids.end());
+      std::vector<Eigen::Vector3d> pts = positions(poly_ids);
+      pts[0] = net.centroid(X);
+      follower = PathFollower(std::move(pts), params_.lookahead, reach);
+      reached = 0;
+      best_progress = -std::numeric_limits<double>::infinity();
+      progress_time = t;
+      continue;
+    }
+
+    const double volume_error = std::abs(check.volume - net.restVolume()) / net.restVolume();
+    out.max_volume_error = std::max(out.max_volume_error, volume_error);
+    out.max_strain = std::max(out.max_strain, check.max_strain);
+    out.max_pressure_change = std::max(out.max_pressure_change, check.pressure_change);
+    out.max_penetration = std::max({out.max_penetration, cs.node_penetration, cs.feature_penetration});
+    if (observer) {
+      StepRecord r;
+      r.step = step;
+      r.t = t;
+      r.centroid = c_new;
+      r.volume = check.volume;
+      r.energy = dynamics_.potentialEnergy(X);
+      r.max_strain = check.max_strain;
+      r.min_clearance = cs.min_clearance;
+      r.target_milestone = poly_ids[follower.target()];
+      observer->onStep(r, X);
+    }
+    if ((c_new - goal).norm() <= params_.goal_tolerance) {
+      if (out.followed.back() != query_.goal) out.followed.push_back(query_.goal);
+      return finish("goal");
+    }
+  }
+  return finish("max_steps");
+}
+
+}  // namespace softpath::planning

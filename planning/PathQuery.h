@@ -1,0 +1,88 @@
+#pragma once
+// The runtime path query (paper IV.B): the constraint-based simulation of the deformable robot
+// along the roadmap path. Every step: path-following force toward the carrot, one integration
+// step, contact resolution (non-penetration), then the hard-constraint check (strain, pressure).
+// When a constraint fails, or the robot makes no progress for stall_time, the link being
+// followed is pruned, the state goes back to before the failing step, the last valid milestone
+// becomes the next destination and the path is replanned from it. No path left: "no_path".
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/Config.h"
+#include "core/Limits.h"
+#include "planning/Roadmap.h"
+#include "planning/RoadmapBuilder.h"
+#include "solvers/ContactResolver.h"
+#include "solvers/Integrator.h"
+#include "solvers/RobotDynamics.h"
+
+namespace softpath::planning {
+
+struct PathQueryParams {
+  double dt = 0.005;
+  int max_steps = 20000;
+  double goal_tolerance = 0.1;
+  double path_gain = 600, path_damping = 49, lookahead = 1;
+  double stall_time = 1.0;
+  double stall_distance = 0.02;  // progress that counts, as a length
+  double max_wall_s = 3600;
+  int max_replans = 100;
+  core::LimitsConfig limits;
+  Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
+};
+
+struct StepRecord {
+  int step = 0;
+  double t = 0;
+  Eigen::Vector3d centroid;
+  double volume = 0, energy = 0, max_strain = 0, min_clearance = 0;
+  int target_milestone = -1;  // roadmap id, -1 while returning to the last valid milestone
+};
+
+struct PathQueryOutcome {
+  std::string stopped;  // goal | no_path | max_steps | diverged | interrupted | max_wall
+  bool success = false;
+  int steps = 0;
+  double simulated_time = 0;
+  std::vector<int> followed;  // roadmap ids of the milestones reached, start to the last one
+  int replans = 0;
+  std::vector<std::string> prune_reasons;  // one per pruned link: "a-b: reason"
+  double path_estimation_s = 0;            // Dijkstra (and lazy link checks) time
+  double simulation_s = 0;                 // wall time of the stepping loop
+  double max_volume_error = 0, max_strain = 0, max_penetration = 0, max_pressure_change = 0;
+  double final_goal_distance = 0;
+  Eigen::VectorXd X, V;  // the last good state
+};
+
+class PathQueryObserver {
+ public:
+  virtual ~PathQueryObserver() = default;
+  virtual void onPath(const std::vector<int>& /*milestone ids*/) {}
+  virtual void onStep(const StepRecord& /*record*/, const Eigen::VectorXd& /*X*/) {}
+  virtual void onPrune(int /*a*/, int /*b*/, const std::string& /*reason*/) {}
+};
+
+class PathQuery {
+ public:
+  PathQuery(Roadmap& roadmap, RoadmapQuery query, const solvers::RobotDynamics& dynamics,
+            solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
+            std::function<bool(int, int)> validate_link = {});
+
+  PathQueryOutcome run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer = nullptr,
+                       const std::atomic<bool>* interrupt = nullptr);
+
+ private:
+  Roadmap& roadmap_;
+  RoadmapQuery query_;
+  const solvers::RobotDynamics& dynamics_;
+  solvers::Integrator& integrator_;
+  solvers::ContactResolver& contact_;
+  PathQueryParams params_;
+  std::function<bool(int, int)> validate_link_;
+};
+
+}  // namespace softpath::planning

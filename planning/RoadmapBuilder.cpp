@@ -1,0 +1,154 @@
+#include "planning/RoadmapBuilder.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+#include "core/Error.h"
+
+namespace softpath::planning {
+
+// The registry: one X(config name, factory) line per builder; each factory is defined in its
+// builder's own file. An explicit list rather than static self-registration, because the linker
+// drops the objects of a static library that nothing references, registrars included.
+#define SOFTPATH_ROADMAP_BUILDERS(X)     \
+  X("prm", makeOmplPrmBuilder)           \
+  X("prm_star", makeOmplPrmStarBuilder)  \
+  X("lazy_prm", makeOmplLazyPrmBuilder)
+
+#define SOFTPATH_DECLARE_BUILDER(name, factory) std::unique_ptr<RoadmapBuilder> factory();
+SOFTPATH_ROADMAP_BUILDERS(SOFTPATH_DECLARE_BUILDER)
+#undef SOFTPATH_DECLARE_BUILDER
+
+namespace {
+
+struct Registered {
+  const char* name;
+  std::unique_ptr<RoadmapBuilder> (*make)();
+};
+
+#define SOFTPATH_LIST_BUILDER(name, factory) Registered{name, &factory},
+const Registered kBuilders[] = {SOFTPATH_ROADMAP_BUILDERS(SOFTPATH_LIST_BUILDER)};
+#undef SOFTPATH_LIST_BUILDER
+
+std::string format(const Eigen::Vector3d& p) {
+  std::ostringstream s;
+  s << '(' << p.x() << ", " << p.y() << ", " << p.z() << ')';
+  return s.str();
+}
+
+void checkQueryPoint(const geometry::ObstacleSet& obstacles,
+                     const core::WorkspaceConfig& workspace, const Eigen::Vector3d& p,
+                     const char* key) {
+  if (!p.allFinite() || (p.array() < workspace.min.array()).any() ||
+      (p.array() > workspace.max.array()).any())
+    throw core::InputError(std::string(key) + ": " + format(p) + " is outside the workspace " +
+                           format(workspace.min) + " - " + format(workspace.max));
+  if (obstacles.isInside(p))
+    throw core::InputError(std::string(key) + ": " + format(p) + " is inside an obstacle");
+}
+
+// Obstacle-free distance, with "no obstacle at all" (infinite or NaN) as plain distance.
+double finiteClearance(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& p) {
+  const double c = obstacles.clearance(p);
+  return std::isfinite(c) ? std::max(c, 0.0) : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
+                                   const core::WorkspaceConfig& workspace,
+                                   const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
+                                   const Eigen::Vector3d& goal, std::uint32_t seed,
+                                   Roadmap& out) {
+  if (!workspace.min.allFinite() || !workspace.max.allFinite() ||
+      (workspace.min.array() >= workspace.max.array()).any())
+    throw core::InputError("workspace: min " + format(workspace.min) +
+                           " must be below max " + format(workspace.max) + " on every axis");
+  if (cfg.milestones < 1)
+    throw core::InputError("roadmap.milestones: must be >= 1, got " +
+                           std::to_string(cfg.milestones));
+  if (cfg.neighbors < 1)
+    throw core::InputError("roadmap.neighbors: must be >= 1, got " +
+                           std::to_string(cfg.neighbors));
+  if (cfg.max_milestones < cfg.milestones)
+    throw core::InputError("roadmap.max_milestones: must be >= roadmap.milestones (" +
+                           std::to_string(cfg.milestones) + "), got " +
+                           std::to_string(cfg.max_milestones));
+  if (!std::isfinite(cfg.clearance_weight) || cfg.clearance_weight < 0)
+    throw core::InputError("roadmap.clearance_weight: must be a finite number >= 0");
+  checkQueryPoint(obstacles, workspace, start, "robot.start");
+  checkQueryPoint(obstacles, workspace, goal, "robot.goal");
+  out = Roadmap();
+  return doBuild(obstacles, workspace, cfg, start, goal, seed, out);
+}
+
+std::unique_ptr<RoadmapBuilder> RoadmapBuilder::create(const std::string& name) {
+  for (const Registered& r : kBuilders)
+    if (name == r.name) return r.make();
+  std::string known;
+  for (const std::string& n : names()) known += (known.empty() ? "" : ", ") + n;
+  throw core::InputError("roadmap.planner: unknown planner '" + name + "' (known: " + known +
+                         ")");
+}
+
+std::vector<std::string> RoadmapBuilder::names() {
+  std::vector<std::string> out;
+  for (const Registered& r : kBuilders) out.emplace_back(r.name);
+  return out;
+}
+
+double RoadmapBuilder::milestoneClearance(const geometry::ObstacleSet& obstacles,
+                                          const core::RoadmapConfig& cfg,
+                                          const Eigen::Vector3d& p) {
+  return cfg.clearance_weight > 0 ? finiteClearance(obstacles, p) : 0.0;
+}
+
+double RoadmapBuilder::linkWeight(const geometry::ObstacleSet& obstacles,
+                                  const core::WorkspaceConfig& workspace,
+                                  const core::RoadmapConfig& cfg, const Milestone& a,
+                                  const Milestone& b) {
+  const double length = (a.position - b.position).norm();
+  if (cfg.clearance_weight <= 0) return length;
+  const double scale = (workspace.max - workspace.min).norm() / 100.0;
+  double c = std::min(a.clearance, b.clearance);
+  for (double t : {0.25, 0.5, 0.75})
+    c = std::min(c, finiteClearance(obstacles, a.position + t * (b.position - a.position)));
+  if (!std::isfinite(c)) return length;
+  return length * (1.0 + cfg.clearance_weight * scale / (c + 1e-3 * scale));
+}
+
+RoadmapQuery RoadmapBuilder::addQueryMilestones(const geometry::ObstacleSet& obstacles,
+                                                const core::WorkspaceConfig& workspace,
+                                                const core::RoadmapConfig& cfg,
+                                                const Eigen::Vector3d& start,
+                                                const Eigen::Vector3d& goal, Roadmap& out) {
+  const auto add = [&](const Eigen::Vector3d& p) {
+    const int id = out.addMilestone(p, milestoneClearance(obstacles, cfg, p));
+    // Nearest first, ties by id, so the links do not depend on anything but the roadmap.
+    std::vector<int> order(id);
+    std::iota(order.begin(), order.end(), 0);
+    std::vector<double> d2(id);
+    for (int i = 0; i < id; ++i) d2[i] = (out.milestone(i).position - p).squaredNorm();
+    std::sort(order.begin(), order.end(),
+              [&](int i, int j) { return d2[i] < d2[j] || (d2[i] == d2[j] && i < j); });
+    int linked = 0;
+    for (int j : order) {
+      if (linked >= cfg.neighbors) break;
+      if (obstacles.segmentCollides(p, out.milestone(j).position)) continue;
+      out.addLink(id, j, linkWeight(obstacles, workspace, cfg, out.milestone(id), out.milestone(j)),
+                  true);
+      ++linked;
+    }
+    return id;
+  };
+  RoadmapQuery q;
+  q.start = add(start);
+  q.goal = add(goal);
+  q.connected = out.connected(q.start, q.goal);
+  return q;
+}
+
+}  // namespace softpath::planning

@@ -1,0 +1,60 @@
+#pragma once
+// Extension point: builds the point-robot roadmap over the workspace box. Implementations are
+// registered by config name (roadmap.planner): prm, prm_star, lazy_prm (OMPL inside the .cpp).
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/Config.h"
+#include "geometry/ObstacleSet.h"
+#include "planning/Roadmap.h"
+
+namespace softpath::planning {
+
+struct RoadmapQuery {
+  int start = -1, goal = -1;  // milestone ids of the start and goal in the roadmap
+  bool connected = false;     // a path exists between them (for lazy planners: before lazy checks)
+};
+
+class RoadmapBuilder {
+ public:
+  virtual ~RoadmapBuilder() = default;
+  // Samples cfg.milestones milestones in the free part of `workspace`, links each to its
+  // neighbours with exact segment tests (unless lazy), adds start and goal as milestones linked
+  // to their nearest visible milestones, and keeps growing (up to cfg.max_milestones) while
+  // start and goal are not connected. Deterministic for a given seed.
+  RoadmapQuery build(const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
+                     const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
+                     const Eigen::Vector3d& goal, std::uint32_t seed, Roadmap& out);
+  virtual bool lazy() const { return false; }
+
+  static std::unique_ptr<RoadmapBuilder> create(const std::string& name);  // throws InputError
+  static std::vector<std::string> names();
+
+ protected:
+  virtual RoadmapQuery doBuild(const geometry::ObstacleSet& obstacles,
+                               const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
+                               const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                               std::uint32_t seed, Roadmap& out) = 0;
+
+  // Steps shared by implementations.
+  // Milestone::clearance for a new milestone at p: the obstacle distance when
+  // cfg.clearance_weight > 0 (infinite without obstacles), else 0.
+  static double milestoneClearance(const geometry::ObstacleSet& obstacles,
+                                   const core::RoadmapConfig& cfg, const Eigen::Vector3d& p);
+  // Link weight between two milestones whose clearances are filled (formula at Link::weight).
+  static double linkWeight(const geometry::ObstacleSet& obstacles,
+                           const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
+                           const Milestone& a, const Milestone& b);
+  // Adds start, then goal, as milestones, each linked (exactly checked) to its cfg.neighbors
+  // nearest milestones with a collision-free segment; connected is over usable links.
+  static RoadmapQuery addQueryMilestones(const geometry::ObstacleSet& obstacles,
+                                         const core::WorkspaceConfig& workspace,
+                                         const core::RoadmapConfig& cfg,
+                                         const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                                         Roadmap& out);
+};
+
+}  // namespace softpath::planning

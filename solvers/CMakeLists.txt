@@ -1,0 +1,3 @@
+file(GLOB SOFTPATH_SOLVERS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(softpath_solvers STATIC ${SOFTPATH_SOLVERS_SOURCES})
+target_link_libraries(softpath_solvers PUBLIC softpath_geometry PRIVATE softpath_cholmod softpath_warnings)

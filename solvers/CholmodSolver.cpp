@@ -1,0 +1,112 @@
+// CHOLMOD (SuiteSparse) Cholesky: symbolic analysis once per pattern, numeric factorisation per
+// new values. BLAS and OpenMP are pinned to one thread: on small systems and shared cores their
+// default thread pools made factorisations 4 to 7 times slower (PERF-NOTES.md).
+#include <cholmod.h>
+#include <dlfcn.h>
+
+#include <stdexcept>
+
+#include "solvers/LinearSolver.h"
+
+extern "C" void omp_set_num_threads(int);
+
+namespace softpath::solvers {
+
+namespace {
+
+// Debian's BLAS and LAPACK alternatives are separate copies of OpenBLAS, each with its own
+// thread pool: pin every copy that is loaded, not just the one this binary links.
+void pinBlasThreads() {
+  for (const char* lib : {"libopenblas.so.0", "libblas.so.3", "liblapack.so.3"}) {
+    void* handle = dlopen(lib, RTLD_LAZY | RTLD_NOLOAD);
+    if (!handle) continue;
+    if (auto set = reinterpret_cast<void (*)(int)>(dlsym(handle, "openblas_set_num_threads"))) set(1);
+    dlclose(handle);
+  }
+  omp_set_num_threads(1);
+}
+
+class CholmodSolver final : public LinearSolver {
+ public:
+  CholmodSolver() {
+    pinBlasThreads();
+    cholmod_start(&common_);
+    common_.print = 0;
+    common_.error_handler = nullptr;  // failures are reported through return values
+    // LL^T also in simplicial mode: its LDL^T would accept an indefinite matrix without a word.
+    common_.final_ll = 1;
+  }
+  ~CholmodSolver() override {
+    if (factor_) cholmod_free_factor(&factor_, &common_);
+    if (Y_) cholmod_free_dense(&Y_, &common_);
+    if (E_) cholmod_free_dense(&E_, &common_);
+    if (X_) cholmod_free_dense(&X_, &common_);
+    cholmod_finish(&common_);
+  }
+  CholmodSolver(const CholmodSolver&) = delete;
+  CholmodSolver& operator=(const CholmodSolver&) = delete;
+
+  std::string name() const override { return "cholmod"; }
+  LinearSolverCaps caps() const override { return {true, true}; }
+
+  void analyzePattern(const Matrix& A) override {
+    if (factor_) cholmod_free_factor(&factor_, &common_);
+    cholmod_sparse view = wrap(A);
+    factor_ = cholmod_analyze(&view, &common_);
+    if (!factor_) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
+  }
+
+  bool factorize(const Matrix& A) override {
+    if (!factor_) analyzePattern(A);
+    cholmod_sparse view = wrap(A);
+    const int ok = cholmod_factorize(&view, factor_, &common_);
+    return ok && common_.status == CHOLMOD_OK && factor_->minor == factor_->n;
+  }
+
+  bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    if (!factor_) return false;
+    cholmod_dense B;
+    B.nrow = b.size();
+    B.ncol = 1;
+    B.nzmax = b.size();
+    B.d = b.size();
+    B.x = const_cast<double*>(b.data());
+    B.z = nullptr;
+    B.xtype = CHOLMOD_REAL;
+    B.dtype = CHOLMOD_DOUBLE;
+    // solve2 keeps its workspace (Y_, E_) and result (X_) across calls: no allocation per step.
+    if (!cholmod_solve2(CHOLMOD_A, factor_, &B, nullptr, &X_, nullptr, &Y_, &E_, &common_)) return false;
+    x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X_->x), b.size());
+    return x.allFinite();
+  }
+
+ private:
+  // A view of Eigen's compressed column storage (both triangles are stored; CHOLMOD reads one).
+  static cholmod_sparse wrap(const Matrix& A) {
+    if (!A.isCompressed()) throw std::logic_error("CHOLMOD needs a compressed matrix");
+    cholmod_sparse s{};
+    s.nrow = A.rows();
+    s.ncol = A.cols();
+    s.nzmax = A.nonZeros();
+    s.p = const_cast<int*>(A.outerIndexPtr());
+    s.i = const_cast<int*>(A.innerIndexPtr());
+    s.x = const_cast<double*>(A.valuePtr());
+    s.stype = 1;  // upper triangle: CHOLMOD factorises it without transposing
+    s.itype = CHOLMOD_INT;
+    s.xtype = CHOLMOD_REAL;
+    s.dtype = CHOLMOD_DOUBLE;
+    s.sorted = 1;
+    s.packed = 1;
+    return s;
+  }
+
+  cholmod_common common_{};
+  cholmod_factor* factor_ = nullptr;
+  cholmod_dense *X_ = nullptr, *Y_ = nullptr, *E_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> makeCholmodSolver() { return std::make_unique<CholmodSolver>(); }
+
+}  // namespace softpath::solvers

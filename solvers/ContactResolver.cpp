@@ -1,0 +1,292 @@
+#include "solvers/ContactResolver.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <unordered_map>
+
+#include "geometry/TriangleKernels.h"
+
+namespace softpath::solvers {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct CellKey {
+  static std::int64_t of(const Eigen::Vector3d& p, double inv_cell) {
+    const auto ix = static_cast<std::int64_t>(std::floor(p.x() * inv_cell)) + (1 << 20);
+    const auto iy = static_cast<std::int64_t>(std::floor(p.y() * inv_cell)) + (1 << 20);
+    const auto iz = static_cast<std::int64_t>(std::floor(p.z() * inv_cell)) + (1 << 20);
+    return (ix << 42) | (iy << 21) | iz;
+  }
+  static std::int64_t offset(std::int64_t key, int dx, int dy, int dz) {
+    return key + (static_cast<std::int64_t>(dx) << 42) + (static_cast<std::int64_t>(dy) << 21) + dz;
+  }
+};
+}  // namespace
+
+struct ContactResolver::Impl {
+  const geometry::ObstacleSet& obstacles;
+  const core::SpringNetwork& robot;
+  double cell = 0, inv_cell = 0, push = 0, margin = 0;
+  // Static obstacle feature points (sharp vertices and samples along sharp edges), hashed by cell.
+  std::vector<Eigen::Vector3d> features;
+  std::unordered_map<std::int64_t, std::vector<int>> feature_grid;
+  // Robot topology: faces incident to each node (CSR).
+  std::vector<int> node_face_begin, node_faces;
+  // Per-step scratch.
+  std::vector<int> near_nodes, feature_stamp, candidate_features;
+  std::vector<std::vector<int>> feature_nodes;
+  int stamp = 0;
+  mutable std::vector<int> face_stamp;
+  mutable std::vector<std::pair<int, Eigen::Vector3d>> ties;
+  mutable int face_round = 0;
+
+  Impl(const geometry::ObstacleSet& o, const core::SpringNetwork& r, double tol) : obstacles(o), robot(r) {
+    cell = r.longestRestEdge();
+    inv_cell = 1.0 / cell;
+    push = 0.1 * tol;       // projected nodes land this far outside, clear of round-off
+    margin = std::max(2.0 * tol, cell);  // nodes this close look for obstacle features
+    buildFeatures();
+    buildTopology();
+    feature_stamp.assign(features.size(), -1);
+    face_stamp.assign(r.faces().rows(), -1);
+    feature_nodes.resize(features.size());
+  }
+
+  void buildFeatures() {
+    if (obstacles.empty()) return;
+    const auto& mesh = obstacles.merged();
+    std::vector<int> verts;
+    std::vector<std::pair<int, int>> edges;
+    obstacles.sharpFeaturesIn(obstacles.bounds(), verts, edges);
+    for (int v : verts) features.push_back(mesh.vertex(v));
+    const double spacing = 0.5 * cell;
+    for (const auto& [a, b] : edges) {
+      const Eigen::Vector3d pa = mesh.vertex(a), pb = mesh.vertex(b);
+      const int pieces = static_cast<int>(std::ceil((pb - pa).norm() / spacing));
+      for (int k = 1; k < pieces; ++k) features.push_back(pa + (pb - pa) * (double(k) / pieces));
+    }
+    for (int i = 0; i < static_cast<int>(features.size()); ++i)
+      feature_grid[CellKey::of(features[i], inv_cell)].push_back(i);
+  }
+
+  void buildTopology() {
+    const auto& F = robot.faces();
+    const int n = robot.numNodes();
+    node_face_begin.assign(n + 1, 0);
+    for (int f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) ++node_face_begin[F(f, k) + 1];
+    for (int i = 0; i < n; ++i) node_face_begin[i + 1] += node_face_begin[i];
+    node_faces.resize(node_face_begin[n]);
+    std::vector<int> fill(node_face_begin.begin(), node_face_begin.end() - 1);
+    for (int f = 0; f < F.rows(); ++f)
+      for (int k = 0; k < 3; ++k) node_faces[fill[F(f, k)]++] = f;
+  }
+
+  static void removeInwardVelocity(Eigen::Ref<Eigen::Vector3d> v, const Eigen::Vector3d& outward) {
+    const double vn = v.dot(outward);
+    if (vn < 0) v -= vn * outward;
+  }
+
+  // Winding number of the robot surface about q (robot faces are outward oriented): the exact
+  // inside test, used where the local test below cannot decide.
+  bool insideRobot(const Eigen::VectorXd& X, const Eigen::Vector3d& q) const {
+    const auto& F = robot.faces();
+    double omega = 0;
+    for (int f = 0; f < F.rows(); ++f)
+      omega += geometry::solidAngle(q, X.segment<3>(3 * F(f, 0)), X.segment<3>(3 * F(f, 1)), X.segment<3>(3 * F(f, 2)));
+    return omega > 2.0 * std::numbers::pi;
+  }
+
+  // Closest robot face to q among the faces of `nodes`, with the side of the surface q is on.
+  struct FaceHit {
+    int face = -1;
+    Eigen::Vector3d bary, point, normal;
+    double distance = kInf;
+    double signed_distance = kInf;  // < 0: q is behind the surface (inside the robot)
+  };
+  FaceHit closestFace(const Eigen::VectorXd& X, const Eigen::Vector3d& q, const std::vector<int>& nodes) const {
+    const auto& F = robot.faces();
+    FaceHit best;
+    ++face_round;
+    ties.clear();
+    for (int node : nodes)
+      for (int k = node_face_begin[node]; k < node_face_begin[node + 1]; ++k) {
+        const int f = node_faces[k];
+        if (face_stamp[f] == face_round) continue;  // faces are shared by up to three nodes
+        face_stamp[f] = face_round;
+        const Eigen::Vector3d a = X.segment<3>(3 * F(f, 0)), b = X.segment<3>(3 * F(f, 1)), c = X.segment<3>(3 * F(f, 2));
+        Eigen::Vector3d bary;
+        const Eigen::Vector3d cp = geometry::closestPointOnTriangle(q, a, b, c, &bary);
+        const double d = (q - cp).norm();
+        if (d < best.distance - 1e-12) {
+          best = {f, bary, cp, (b - a).cross(c - a).normalized(), d, kInf};
+          ties.clear();
+        }
+        if (std::abs(d - best.distance) <= 1e-12) ties.push_back({f, bary});
+      }
+    if (best.face < 0) return best;
+    // Several faces share the closest point when it lies on an edge or a vertex: their
+    // angle-weighted normals (Baerentzen and Aanaes' pseudo-normal) decide the side.
+    Eigen::Vector3d pseudo = Eigen::Vector3d::Zero();
+    for (const auto& [f, bary] : ties) {
+      const Eigen::Vector3d a = X.segment<3>(3 * F(f, 0)), b = X.segment<3>(3 * F(f, 1)), c = X.segment<3>(3 * F(f, 2));
+      double weight = 1.0;
+      for (int v = 0; v < 3; ++v)
+        if (bary[v] == 1.0) {
+          const Eigen::Vector3d p0 = X.segment<3>(3 * F(f, v)), p1 = X.segment<3>(3 * F(f, (v + 1) % 3)),
+                                p2 = X.segment<3>(3 * F(f, (v + 2) % 3));
+          weight = std::acos(std::clamp((p1 - p0).normalized().dot((p2 - p0).normalized()), -1.0, 1.0));
+        }
+      pseudo += weight * (b - a).cross(c - a).normalized();
+    }
+    best.signed_distance = (q - best.point).dot(pseudo) >= 0 ? best.distance : -best.distance;
+    return best;
+  }
+
+  // Collects the feature points within one cell of any node in `near_nodes`, and the nodes near
+  // each of them.
+  void gatherFeatures(const Eigen::VectorXd& X) {
+    ++stamp;
+    candidate_features.clear();
+    for (int node : near_nodes) {
+      const std::int64_t key = CellKey::of(X.segment<3>(3 * node), inv_cell);
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dz = -1; dz <= 1; ++dz) {
+            auto it = feature_grid.find(CellKey::offset(key, dx, dy, dz));
+            if (it == feature_grid.end()) continue;
+            for (int fp : it->second) {
+              // Only nodes within two rest edge lengths can own a face that q pokes through.
+              if ((features[fp] - X.segment<3>(3 * node)).squaredNorm() > 4 * cell * cell) continue;
+              if (feature_stamp[fp] != stamp) {
+                feature_stamp[fp] = stamp;
+                feature_nodes[fp].clear();
+                candidate_features.push_back(fp);
+              }
+              feature_nodes[fp].push_back(node);
+            }
+          }
+    }
+  }
+
+  // Depth of the deepest feature point inside the robot, among those near `near_nodes`.
+  double deepestFeature(const Eigen::VectorXd& X) {
+    if (near_nodes.empty() || features.empty()) return 0;
+    gatherFeatures(X);
+    double worst = 0;
+    for (int fp : candidate_features) {
+      const FaceHit hit = closestFace(X, features[fp], feature_nodes[fp]);
+      // Features near the surface are decided locally; the rest by the winding number.
+      if (hit.signed_distance < 0 || (hit.face < 0 && insideRobot(X, features[fp])))
+        worst = std::max(worst, hit.distance);
+    }
+    return worst;
+  }
+
+  // Pushes robot faces off feature points that poke through them. Returns the number pushed.
+  int resolveFeatures(Eigen::VectorXd& X, Eigen::VectorXd& V) {
+    if (features.empty() || near_nodes.empty()) return 0;
+    gatherFeatures(X);
+    const auto& F = robot.faces();
+    int pushed = 0;
+    for (int fp : candidate_features) {
+      const Eigen::Vector3d& q = features[fp];
+      const FaceHit hit = closestFace(X, q, feature_nodes[fp]);
+      if (hit.face < 0) continue;
+      if (hit.signed_distance >= 0) continue;
+      const double depth = hit.distance + push;
+      const double w2 = hit.bary.squaredNorm();
+      for (int k = 0; k < 3; ++k) {
+        const int node = F(hit.face, k);
+        X.segment<3>(3 * node) -= (hit.bary[k] * depth / w2) * hit.normal;
+        removeInwardVelocity(V.segment<3>(3 * node), -hit.normal);
+      }
+      ++pushed;
+    }
+    return pushed;
+  }
+};
+
+ContactResolver::ContactResolver(const geometry::ObstacleSet& obstacles, const core::SpringNetwork& robot,
+                                 double tolerance)
+    : impl_(std::make_unique<Impl>(obstacles, robot, tolerance)), tolerance_(tolerance) {}
+
+ContactResolver::~ContactResolver() = default;
+
+int ContactResolver::numFeaturePoints() const { return static_cast<int>(impl_->features.size()); }
+
+ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V) {
+  Impl& m = *impl_;
+  ContactStats stats;
+  stats.min_clearance = kInf;
+  m.near_nodes.clear();
+  if (m.obstacles.empty()) return stats;
+  const int n = m.robot.numNodes();
+  for (int i = 0; i < n; ++i) {
+    auto x = X.segment<3>(3 * i);
+    auto v = V.segment<3>(3 * i);
+    // 1. Swept test: stop at the entry and slide along the tangent plane (a few bounces at most).
+    Eigen::Vector3d from = X_prev.segment<3>(3 * i);
+    for (int bounce = 0; bounce < 3; ++bounce) {
+      const auto hit = m.obstacles.firstEntry(from, x);
+      if (!hit) break;
+      ++stats.swept_entries;
+      const Eigen::Vector3d rest = x - hit->point;
+      from = hit->point + m.push * hit->normal;
+      x = from + rest - rest.dot(hit->normal) * hit->normal;
+      m.removeInwardVelocity(v, hit->normal);
+    }
+    // 2. Discrete test of where the node ended up.
+    const auto prox = m.obstacles.proximity(x, m.margin);
+    if (!prox) continue;
+    m.near_nodes.push_back(i);
+    if (prox->inside) {
+      x = prox->point + m.push * prox->normal;
+      ++stats.projections;
+    }
+    if (prox->inside || prox->distance <= tolerance_) {
+      m.removeInwardVelocity(v, prox->normal);
+      ++stats.nodes_in_contact;
+    }
+    stats.min_clearance = std::min(stats.min_clearance, prox->inside ? 0.0 : prox->distance);
+  }
+  // 3. Obstacle features through robot faces; the pushed nodes are checked once more.
+  stats.feature_pushes = m.resolveFeatures(X, V);
+  for (int i : m.near_nodes) {
+    auto x = X.segment<3>(3 * i);
+    const auto prox = m.obstacles.proximity(x, m.margin);
+    if (!prox) continue;
+    if (prox->inside) {
+      x = prox->point + m.push * prox->normal;
+      m.removeInwardVelocity(V.segment<3>(3 * i), prox->normal);
+      const auto again = m.obstacles.proximity(x, m.margin);
+      if (again && again->inside) stats.node_penetration = std::max(stats.node_penetration, again->distance);
+    }
+  }
+  // Features that could not be pushed out (e.g. a spike deeper than a face) are measured.
+  if (stats.feature_pushes > 0) stats.feature_penetration = m.deepestFeature(X);
+  return stats;
+}
+
+double ContactResolver::nodePenetration(const Eigen::VectorXd& X) const {
+  double worst = 0;
+  for (int i = 0; i < impl_->robot.numNodes(); ++i) {
+    const auto prox = impl_->obstacles.proximity(X.segment<3>(3 * i), 0.0);
+    if (prox && prox->inside) worst = std::max(worst, prox->distance);
+  }
+  return worst;
+}
+
+double ContactResolver::featurePenetration(const Eigen::VectorXd& X) const {
+  Impl& m = *impl_;
+  // Every node that is near an obstacle gathers the features around it.
+  m.near_nodes.clear();
+  for (int i = 0; i < m.robot.numNodes(); ++i)
+    if (m.obstacles.proximity(X.segment<3>(3 * i), m.margin)) m.near_nodes.push_back(i);
+  return m.deepestFeature(X);
+}
+
+}  // namespace softpath::solvers

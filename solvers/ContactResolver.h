@@ -1,0 +1,52 @@
+#pragma once
+// The hard non-penetration constraint (paper V.D), enforced after every integration step:
+//  1. continuous collision of each node's motion in the step: a node whose path enters an
+//     obstacle stops at the entry point and slides on along the tangent plane (catches fast
+//     motion through thin walls, where a discrete test would tunnel);
+//  2. any node still inside an obstacle is projected to the nearest surface point through which
+//     it leaves every part; nodes inside or within contact.tolerance lose the normal velocity
+//     component that points into the obstacle (frictionless contact);
+//  3. obstacle features: sharp obstacle vertices, and points sampled along sharp edges at half
+//     the robot's edge length, that poke through a robot face push that face's nodes back
+//     (weighted by barycentric coordinates), so that obstacle edges cannot cut between nodes.
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "core/SpringNetwork.h"
+#include "geometry/ObstacleSet.h"
+
+namespace softpath::solvers {
+
+struct ContactStats {
+  int nodes_in_contact = 0;   // inside or within tolerance after the step
+  int swept_entries = 0;      // nodes stopped by the continuous test
+  int projections = 0;        // nodes projected out
+  int feature_pushes = 0;     // obstacle feature points pushed out of the robot
+  double node_penetration = 0;     // deepest node inside an obstacle after resolution
+  double feature_penetration = 0;  // deepest obstacle feature inside the robot after resolution
+  double min_clearance = 0;        // smallest node distance to an obstacle (inf: none near)
+};
+
+class ContactResolver {
+ public:
+  ContactResolver(const geometry::ObstacleSet& obstacles, const core::SpringNetwork& robot, double tolerance);
+  ~ContactResolver();
+
+  double tolerance() const { return tolerance_; }
+  // X_prev: node positions at the start of the step (outside every obstacle); X, V: after the
+  // integrator, corrected in place.
+  ContactStats resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V);
+
+  // Independent measurements of a configuration (used for frames read back and for tests).
+  double nodePenetration(const Eigen::VectorXd& X) const;
+  double featurePenetration(const Eigen::VectorXd& X) const;
+  int numFeaturePoints() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  double tolerance_;
+};
+
+}  // namespace softpath::solvers

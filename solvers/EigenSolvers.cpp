@@ -1,0 +1,64 @@
+// Eigen's own solvers: SimplicialLDLT (direct, symbolic analysis reused) and conjugate gradient
+// with a Jacobi preconditioner, warm-started from the previous solution.
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+
+#include "solvers/LinearSolver.h"
+
+namespace softpath::solvers {
+
+namespace {
+
+class LdltSolver final : public LinearSolver {
+ public:
+  std::string name() const override { return "ldlt"; }
+  LinearSolverCaps caps() const override { return {true, true}; }
+  void analyzePattern(const Matrix& A) override { ldlt_.analyzePattern(A); }
+  bool factorize(const Matrix& A) override {
+    ldlt_.factorize(A);
+    return ldlt_.info() == Eigen::Success && (ldlt_.vectorD().array() > 0).all();
+  }
+  bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    x = ldlt_.solve(b);
+    return ldlt_.info() == Eigen::Success && x.allFinite();
+  }
+
+ private:
+  Eigen::SimplicialLDLT<Matrix, Eigen::Lower> ldlt_;
+};
+
+class ConjugateGradientSolver final : public LinearSolver {
+ public:
+  ConjugateGradientSolver() {
+    cg_.setTolerance(1e-10);
+    cg_.setMaxIterations(1000);
+  }
+  std::string name() const override { return "cg"; }
+  LinearSolverCaps caps() const override { return {false, false}; }
+  void analyzePattern(const Matrix&) override {}
+  bool factorize(const Matrix& A) override {
+    cg_.compute(A);
+    return cg_.info() == Eigen::Success;
+  }
+  bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) override {
+    // Warm start from the previous solution of the same size (consecutive steps are alike).
+    if (last_.size() != b.size()) last_ = Eigen::VectorXd::Zero(b.size());
+    x = cg_.solveWithGuess(b, last_);
+    last_ = x;
+    iterations_ = static_cast<int>(cg_.iterations());
+    return cg_.info() == Eigen::Success && x.allFinite();
+  }
+  int lastIterations() const override { return iterations_; }
+
+ private:
+  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg_;
+  Eigen::VectorXd last_;
+  int iterations_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<LinearSolver> makeLdltSolver() { return std::make_unique<LdltSolver>(); }
+std::unique_ptr<LinearSolver> makeConjugateGradientSolver() { return std::make_unique<ConjugateGradientSolver>(); }
+
+}  // namespace softpath::solvers

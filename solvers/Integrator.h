@@ -1,0 +1,54 @@
+#pragma once
+// Extension point: advances the robot state (X, V) by one step h of M a = F(X, V) + F_ext.
+// Registered by config name (simulation.integrator) in Integrator.cpp. The public step() checks
+// sizes and finiteness once; implementations do the work in doStep() (Drake's NVI).
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "solvers/RobotDynamics.h"
+
+namespace softpath::solvers {
+
+struct IntegratorCaps {
+  bool implicit = false;
+  bool uses_linear_solver = false;
+  // Largest stable h is about stability_factor * sqrt(m_min / k_max) for explicit schemes; 0 when
+  // unconditionally stable for linear springs.
+  double stability_factor = 0;
+};
+
+struct StepStats {
+  bool ok = true;            // false: the state is not finite or the linear solve failed
+  int solver_iterations = 0;
+  bool refactored = false;
+};
+
+struct IntegratorOptions {
+  std::string linear_solver = "cholmod";  // simulation.linear_solver
+  std::string refactor = "when_needed";   // simulation.refactor: every_step | when_needed
+};
+
+class Integrator {
+ public:
+  virtual ~Integrator() = default;
+  virtual std::string name() const = 0;
+  virtual IntegratorCaps caps() const = 0;
+
+  StepStats step(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                 Eigen::VectorXd& X, Eigen::VectorXd& V);
+
+  static std::unique_ptr<Integrator> create(const std::string& name, const IntegratorOptions& options = {});
+  static std::vector<std::string> names();
+
+ protected:
+  virtual StepStats doStep(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& external,
+                           double h, Eigen::VectorXd& X, Eigen::VectorXd& V) = 0;
+};
+
+// Factories, one per file.
+std::unique_ptr<Integrator> makeSymplecticEuler(const IntegratorOptions& options);
+std::unique_ptr<Integrator> makeImplicitEuler(const IntegratorOptions& options);
+
+}  // namespace softpath::solvers

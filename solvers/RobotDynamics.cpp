@@ -1,0 +1,93 @@
+#include "solvers/RobotDynamics.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/SpringKernels.h"
+
+namespace softpath::solvers {
+
+RobotDynamics::RobotDynamics(const core::SpringNetwork& net, const core::PressureModel& gas, double damping)
+    : net_(net), gas_(gas), damping_(damping) {
+  mass3_.resize(net.numDofs());
+  for (int i = 0; i < net.numNodes(); ++i) mass3_.segment<3>(3 * i).setConstant(net.masses()[i]);
+}
+
+void RobotDynamics::evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::Ref<const Eigen::VectorXd>& V,
+                             const Eigen::Ref<const Eigen::VectorXd>& external, ForceEvaluation& out) const {
+  const int n = numDofs();
+  out.force.resize(n);
+  out.volume_gradient.resize(n);
+  out.force.setZero();
+  net_.addElasticGradient(X, out.force);
+  out.force = -out.force;
+  out.volume = gas_.addForces(X, net_.faces(), out.force, out.volume_gradient);
+  out.force -= damping_ * mass3_.cwiseProduct(V);
+  if (external.size() == n) out.force += external;
+}
+
+SparseMatrix RobotDynamics::stiffnessPattern() const {
+  const int n = numDofs();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(9 * (net_.numNodes() + 2 * net_.springs().size()));
+  auto block = [&](int bi, int bj) {
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) t.emplace_back(3 * bi + r, 3 * bj + c, 0.0);
+  };
+  for (int i = 0; i < net_.numNodes(); ++i) block(i, i);
+  for (const core::Spring& s : net_.springs()) {
+    block(s.i, s.j);
+    block(s.j, s.i);
+  }
+  SparseMatrix K(n, n);
+  K.setFromTriplets(t.begin(), t.end());  // duplicates (several springs on one pair) merge
+  K.makeCompressed();
+  return K;
+}
+
+void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, SparseMatrix& K) const {
+  if (K.rows() != numDofs() || K.nonZeros() == 0) K = stiffnessPattern();
+  if (!slots_ready_ || slots_for_ != K.valuePtr()) {
+    // Offsets of each (row, col) in the compressed value array, found once per pattern.
+    auto slot = [&](int r, int c) {
+      const int* inner = K.innerIndexPtr();
+      const int begin = K.outerIndexPtr()[c], end = K.outerIndexPtr()[c + 1];
+      const int* it = std::lower_bound(inner + begin, inner + end, r);
+      if (it == inner + end || *it != r) throw std::logic_error("stiffness pattern misses an entry");
+      return static_cast<int>(it - inner);
+    };
+    spring_slots_.resize(net_.springs().size());
+    for (std::size_t k = 0; k < net_.springs().size(); ++k) {
+      const core::Spring& s = net_.springs()[k];
+      const int blocks[4][2] = {{s.i, s.i}, {s.j, s.j}, {s.i, s.j}, {s.j, s.i}};
+      for (int b = 0; b < 4; ++b)
+        for (int c = 0; c < 3; ++c)
+          for (int r = 0; r < 3; ++r) spring_slots_[k][9 * b + 3 * c + r] = slot(3 * blocks[b][0] + r, 3 * blocks[b][1] + c);
+    }
+    slots_ready_ = true;
+    slots_for_ = K.valuePtr();
+  }
+  double* values = K.valuePtr();
+  std::fill(values, values + K.nonZeros(), 0.0);
+  for (std::size_t k = 0; k < net_.springs().size(); ++k) {
+    const core::Spring& s = net_.springs()[k];
+    const Eigen::Matrix3d H = core::springHessian(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length,
+                                                  s.stiffness, /*projectSpd=*/true);
+    const auto& slots = spring_slots_[k];
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) {
+        const double h = H(r, c);
+        values[slots[3 * c + r]] += h;
+        values[slots[9 + 3 * c + r]] += h;
+        values[slots[18 + 3 * c + r]] -= h;
+        values[slots[27 + 3 * c + r]] -= h;
+      }
+  }
+}
+
+double RobotDynamics::potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+  const double V = core::prismVolume(X, net_.faces());
+  return net_.elasticEnergy(X) + (V > 0 ? gas_.potential(V) : 0.0);
+}
+
+}  // namespace softpath::solvers

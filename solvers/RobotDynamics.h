@@ -1,0 +1,60 @@
+#pragma once
+// The robot's equations of motion M a = F(X, V) (paper V): spring forces -dE/dX, gas pressure
+// forces P dV/dX, mass-proportional damping -C V with C = damping * M, and external forces
+// (path following, gravity) supplied by the caller. Also assembles the stiffness
+//   K = d^2E/dX^2 (SPD-projected per spring) + (nRT / V^2) g g^T,  g = dV/dX,
+// as a sparse matrix with a fixed pattern (values refilled in place each step) plus the
+// rank-one gas term, kept apart because it is dense.
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <array>
+#include <vector>
+
+#include "core/PressureModel.h"
+#include "core/SpringNetwork.h"
+
+namespace softpath::solvers {
+
+using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+struct ForceEvaluation {
+  Eigen::VectorXd force;            // 3N total force
+  Eigen::VectorXd volume_gradient;  // 3N, dV/dX
+  double volume = 0;
+};
+
+class RobotDynamics {
+ public:
+  RobotDynamics(const core::SpringNetwork& net, const core::PressureModel& gas, double damping);
+
+  const core::SpringNetwork& network() const { return net_; }
+  const core::PressureModel& gas() const { return gas_; }
+  double damping() const { return damping_; }
+  int numDofs() const { return net_.numDofs(); }
+  const Eigen::VectorXd& massDiagonal() const { return mass3_; }  // 3N: m_i repeated per axis
+
+  // F(X, V) + external; external may be empty (zero).
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::Ref<const Eigen::VectorXd>& V,
+                const Eigen::Ref<const Eigen::VectorXd>& external, ForceEvaluation& out) const;
+
+  // Spring stiffness into `K` (pattern set up on first use, then values overwritten).
+  void assembleSpringStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, SparseMatrix& K) const;
+  // Builds the fixed pattern: 3x3 diagonal blocks and one block pair per spring.
+  SparseMatrix stiffnessPattern() const;
+
+  // Total potential energy: springs plus gas.
+  double potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const;
+
+ private:
+  const core::SpringNetwork& net_;
+  const core::PressureModel& gas_;
+  double damping_;
+  Eigen::VectorXd mass3_;
+  // For spring s, the value-array offsets of its blocks (ii, jj, ij, ji), 9 each, column-major.
+  mutable std::vector<std::array<int, 36>> spring_slots_;
+  mutable std::vector<int> diagonal_slots_;  // unused slots cleared each assembly
+  mutable bool slots_ready_ = false;
+  mutable const double* slots_for_ = nullptr;
+};
+
+}  // namespace softpath::solvers

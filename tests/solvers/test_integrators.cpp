@@ -1,0 +1,217 @@
+// Stiffness assembly against finite differences, the linear-solver family against each other,
+// and the integrators' order, conservation and stability.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/PressureModel.h"
+#include "core/SpringNetwork.h"
+#include "geometry/Primitives.h"
+#include "solvers/Integrator.h"
+#include "solvers/LinearSolver.h"
+#include "solvers/RobotDynamics.h"
+
+using namespace softpath;
+
+namespace {
+
+struct Ball {
+  core::SpringNetwork net;
+  core::PressureModel gas;
+  solvers::RobotDynamics dyn;
+  Ball(double k, double damping, int subdivisions = 1, double bulk_ratio = 4.0)
+      : net(geometry::icosphere(1.0, subdivisions), {1.0, k, 0.0}),
+        gas(core::PressureModel::autoNRT(bulk_ratio, k, net.characteristicRadius(), net.restVolume()), net.restVolume()),
+        dyn(net, gas, damping) {}
+};
+
+Eigen::VectorXd deformed(const core::SpringNetwork& net, double stretch) {
+  Eigen::VectorXd X = net.restPositions();
+  for (int i = 0; i < net.numNodes(); ++i) {
+    Eigen::Vector3d p = X.segment<3>(3 * i);
+    X.segment<3>(3 * i) = Eigen::Vector3d(p.x() * stretch, p.y() / std::sqrt(stretch), p.z() + 0.05 * p.x() * p.y());
+  }
+  return X;
+}
+
+double totalEnergy(const solvers::RobotDynamics& d, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
+  return d.potentialEnergy(X) + 0.5 * V.dot(d.massDiagonal().cwiseProduct(V));
+}
+
+}  // namespace
+
+TEST(RobotDynamics, SpringStiffnessMatchesForceJacobianWhenStretched) {
+  Ball b(100.0, 0.0);
+  // Every spring stretched: the SPD projection is inactive, so K is the exact Hessian.
+  const Eigen::VectorXd X = 1.2 * b.net.restPositions();
+  solvers::SparseMatrix K;
+  b.dyn.assembleSpringStiffness(X, K);
+  auto springForce = [&](const Eigen::VectorXd& Y) {
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(Y.size());
+    b.net.addElasticGradient(Y, g);
+    return Eigen::VectorXd(-g);
+  };
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd d = Eigen::VectorXd::Random(X.size());
+    const double h = 1e-6;
+    const Eigen::VectorXd fd = -(springForce(X + h * d) - springForce(X - h * d)) / (2 * h);
+    EXPECT_LT((K * d - fd).norm(), 1e-5 * fd.norm());
+  }
+  // Symmetric, and rows sum to zero (translations cost nothing).
+  EXPECT_LT((Eigen::MatrixXd(K) - Eigen::MatrixXd(K).transpose()).norm(), 1e-9);
+  Eigen::VectorXd tx = Eigen::VectorXd::Zero(X.size());
+  for (int i = 0; i < b.net.numNodes(); ++i) tx[3 * i] = 1;
+  EXPECT_LT((K * tx).norm(), 1e-9);
+}
+
+TEST(RobotDynamics, GasRankOneTermMatchesPressureForceJacobianAlongTheGradient) {
+  // Along g = dV/dX the pressure force changes by -(nRT/V^2) g (g.d) plus the P H_V d term that
+  // vanishes at rest pressure; check the rank-one coefficient at the rest volume.
+  Ball b(100.0, 0.0);
+  const Eigen::VectorXd X = b.net.restPositions();
+  solvers::ForceEvaluation e0;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(X.size());
+  b.dyn.evaluate(X, zero, Eigen::VectorXd(), e0);
+  const Eigen::VectorXd g = e0.volume_gradient;
+  const double h = 1e-6;
+  solvers::ForceEvaluation ep, em;
+  b.dyn.evaluate(X + h * g, zero, Eigen::VectorXd(), ep);
+  b.dyn.evaluate(X - h * g, zero, Eigen::VectorXd(), em);
+  Eigen::VectorXd spring_p = Eigen::VectorXd::Zero(X.size()), spring_m = spring_p;
+  b.net.addElasticGradient(X + h * g, spring_p);
+  b.net.addElasticGradient(X - h * g, spring_m);
+  const Eigen::VectorXd gas_jac_g = ((ep.force + spring_p) - (em.force + spring_m)) / (2 * h);
+  const Eigen::VectorXd predicted = -b.gas.volumeStiffness(e0.volume) * g * g.dot(g);
+  EXPECT_LT((gas_jac_g - predicted).norm(), 1e-4 * predicted.norm());
+}
+
+TEST(LinearSolvers, AllAgreeOnTheImplicitSystem) {
+  Ball b(200.0, 2.0, 2);
+  solvers::SparseMatrix K;
+  b.dyn.assembleSpringStiffness(deformed(b.net, 1.15), K);
+  const double h = 0.01;
+  solvers::SparseMatrix A = h * h * K;
+  for (int d = 0; d < A.rows(); ++d) A.coeffRef(d, d) += b.dyn.massDiagonal()[d];
+  A.makeCompressed();
+  const Eigen::VectorXd rhs = Eigen::VectorXd::Random(A.rows());
+  for (const std::string& name : solvers::LinearSolver::names()) {
+    auto s = solvers::LinearSolver::create(name);
+    s->analyzePattern(A);
+    ASSERT_TRUE(s->factorize(A)) << name;
+    Eigen::VectorXd x;
+    ASSERT_TRUE(s->solve(rhs, x)) << name;
+    EXPECT_LT((A * x - rhs).norm(), 1e-8 * rhs.norm()) << name;
+    // Second factorisation with new values of the same pattern (symbolic analysis reused).
+    solvers::SparseMatrix A2 = A;
+    for (int d = 0; d < A2.rows(); ++d) A2.coeffRef(d, d) *= 2.0;
+    ASSERT_TRUE(s->factorize(A2)) << name;
+    ASSERT_TRUE(s->solve(rhs, x)) << name;
+    EXPECT_LT((A2 * x - rhs).norm(), 1e-8 * rhs.norm()) << name;
+  }
+  EXPECT_THROW(solvers::LinearSolver::create("nope"), std::exception);
+}
+
+TEST(LinearSolvers, CholmodReportsAnIndefiniteMatrix) {
+  Eigen::SparseMatrix<double> A(2, 2);
+  A.insert(0, 0) = 1;
+  A.insert(1, 1) = -1;
+  A.makeCompressed();
+  auto s = solvers::LinearSolver::create("cholmod");
+  s->analyzePattern(A);
+  EXPECT_FALSE(s->factorize(A));
+}
+
+TEST(Integrators, RestStateIsAnEquilibrium) {
+  Ball b(200.0, 2.0);
+  for (const std::string& name : solvers::Integrator::names()) {
+    auto integ = solvers::Integrator::create(name);
+    Eigen::VectorXd X = b.net.restPositions(), V = Eigen::VectorXd::Zero(X.size());
+    for (int k = 0; k < 10; ++k) ASSERT_TRUE(integ->step(b.dyn, Eigen::VectorXd(), 0.001, X, V).ok);
+    EXPECT_LT((X - b.net.restPositions()).norm(), 1e-10) << name;
+  }
+}
+
+TEST(Integrators, ConserveLinearMomentumWithoutExternalForces) {
+  Ball b(200.0, 0.0);
+  for (const std::string& name : solvers::Integrator::names()) {
+    auto integ = solvers::Integrator::create(name);
+    Eigen::VectorXd X = deformed(b.net, 1.2), V = Eigen::VectorXd::Zero(X.size());
+    for (int i = 0; i < b.net.numNodes(); ++i) V.segment<3>(3 * i) = Eigen::Vector3d(0.5, -0.2, 0.1);
+    auto momentum = [&]() {
+      Eigen::Vector3d p = Eigen::Vector3d::Zero();
+      for (int i = 0; i < b.net.numNodes(); ++i) p += b.net.masses()[i] * V.segment<3>(3 * i);
+      return p;
+    };
+    const Eigen::Vector3d p0 = momentum();
+    for (int k = 0; k < 50; ++k) ASSERT_TRUE(integ->step(b.dyn, Eigen::VectorXd(), 0.001, X, V).ok);
+    EXPECT_LT((momentum() - p0).norm(), 1e-9) << name;
+  }
+}
+
+TEST(Integrators, ConvergeAtFirstOrder) {
+  Ball b(100.0, 1.0, 1);
+  const Eigen::VectorXd X0 = deformed(b.net, 1.2);
+  const double T = 0.1;
+  auto integrate = [&](const std::string& name, double h) {
+    auto integ = solvers::Integrator::create(name);
+    Eigen::VectorXd X = X0, V = Eigen::VectorXd::Zero(X0.size());
+    const int n = static_cast<int>(std::lround(T / h));
+    for (int k = 0; k < n; ++k) integ->step(b.dyn, Eigen::VectorXd(), h, X, V);
+    return X;
+  };
+  // Richardson: with x(h) = x* + c h^p, |x(h) - x(h/2)| / |x(h/2) - x(h/4)| = 2^p.
+  for (const std::string& name : solvers::Integrator::names()) {
+    const Eigen::VectorXd x1 = integrate(name, T / 100), x2 = integrate(name, T / 200), x3 = integrate(name, T / 400),
+                          x4 = integrate(name, T / 800);
+    const double order1 = std::log2((x1 - x2).norm() / (x2 - x3).norm());
+    const double order2 = std::log2((x2 - x3).norm() / (x3 - x4).norm());
+    EXPECT_NEAR(order1, 1.0, 0.2) << name;
+    EXPECT_NEAR(order2, 1.0, 0.1) << name;
+  }
+}
+
+TEST(Integrators, ImplicitEulerIsStableWhereExplicitDiverges) {
+  // k = 1000 per edge on 42 nodes: explicit is stable only below about 1e-3; take 1/60.
+  Ball b(1000.0, 0.0, 1, 10.0);
+  const double h = 1.0 / 60.0;
+  const Eigen::VectorXd X0 = deformed(b.net, 1.1), V0 = Eigen::VectorXd::Zero(X0.size());
+  const double E0 = totalEnergy(b.dyn, X0, V0);
+  auto implicit = solvers::Integrator::create("implicit_euler");
+  Eigen::VectorXd X = X0, V = V0;
+  for (int k = 0; k < 200; ++k) ASSERT_TRUE(implicit->step(b.dyn, Eigen::VectorXd(), h, X, V).ok);
+  EXPECT_LT(totalEnergy(b.dyn, X, V), E0);  // backward Euler dissipates
+  const double volume = core::prismVolume(X, b.net.faces());
+  EXPECT_NEAR(volume / b.net.restVolume(), 1.0, 0.05);
+
+  auto explicit_ = solvers::Integrator::create("explicit");
+  X = X0, V = V0;
+  bool blew_up = false;
+  for (int k = 0; k < 200 && !blew_up; ++k) {
+    const auto s = explicit_->step(b.dyn, Eigen::VectorXd(), h, X, V);
+    blew_up = !s.ok || totalEnergy(b.dyn, X, V) > 1e3 * E0;
+  }
+  EXPECT_TRUE(blew_up);
+}
+
+TEST(Integrators, UnknownNameIsAnInputError) {
+  EXPECT_THROW(solvers::Integrator::create("rk4"), std::exception);
+}
+
+TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
+  Ball b(200.0, 2.0, 2);
+  auto every = solvers::Integrator::create("implicit_euler", {"cholmod", "every_step"});
+  auto reuse = solvers::Integrator::create("implicit_euler", {"cholmod", "when_needed"});
+  Eigen::VectorXd X1 = deformed(b.net, 1.15), V1 = Eigen::VectorXd::Zero(X1.size());
+  Eigen::VectorXd X2 = X1, V2 = V1;
+  int factorisations = 0;
+  for (int k = 0; k < 100; ++k) {
+    ASSERT_TRUE(every->step(b.dyn, Eigen::VectorXd(), 0.0025, X1, V1).ok);
+    const auto s = reuse->step(b.dyn, Eigen::VectorXd(), 0.0025, X2, V2);
+    ASSERT_TRUE(s.ok);
+    factorisations += s.refactored;
+  }
+  EXPECT_LT((X1 - X2).norm(), 1e-7 * X1.norm());
+  EXPECT_LT(factorisations, 50);
+  EXPECT_GE(factorisations, 1);
+  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {"cholmod", "sometimes"}), std::exception);
+}
