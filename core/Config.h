@@ -104,6 +104,7 @@ struct RoadmapConfig {
   int neighbors = 10;
   double clearance_weight = 0.0;
   int max_milestones = 4000;  // growth cap while start and goal are not connected
+  bool shortcut = true;       // straighten path estimates through visible milestones
 };
 
 struct SimulationConfig {

@@ -64,7 +64,7 @@ const KeySpec& schema() {
                     section("pressure", {leaf("nRT"), leaf("bulk_ratio")}),
                     section("limits", {leaf("max_strain"), leaf("max_pressure_change")})}),
            section("roadmap", {leaf("planner"), leaf("milestones"), leaf("neighbors"),
-                               leaf("clearance_weight"), leaf("max_milestones")}),
+                               leaf("clearance_weight"), leaf("max_milestones"), leaf("shortcut")}),
            section("simulation",
                    {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("dt"), leaf("max_steps"),
                     leaf("goal_tolerance"), leaf("path_gain"), leaf("path_damping"),
@@ -366,6 +366,14 @@ class Section {
   void integer(const std::string& key, int& out, long long lo, long long hi = INT_MAX) const {
     if (has(key)) out = toInteger(ctx_, at(key), path(key), lo, hi, where(key));
   }
+  void boolean(const std::string& key, bool& out) const {
+    if (!has(key)) return;
+    const YAML::Node n = where(key);
+    const std::string v = toString(ctx_, at(key), path(key), n);
+    if (v == "true") out = true;
+    else if (v == "false") out = false;
+    else failAt(ctx_, path(key), n, "expected true or false, got '" + v + "'");
+  }
   void vec3(const std::string& key, Eigen::Vector3d& out) const {
     if (has(key)) out = toVec3(ctx_, at(key), path(key), where(key));
   }
@@ -591,6 +599,7 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   rm.integer("neighbors", cfg.roadmap.neighbors, 1);
   rm.number("clearance_weight", cfg.roadmap.clearance_weight, Bound::NonNegative);
   rm.integer("max_milestones", cfg.roadmap.max_milestones, 1);
+  rm.boolean("shortcut", cfg.roadmap.shortcut);
 
   const Section sim = top.sub("simulation");
   auto& sc = cfg.simulation;
@@ -961,6 +970,7 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   rm["neighbors"] = c.roadmap.neighbors;
   rm["clearance_weight"] = c.roadmap.clearance_weight;
   rm["max_milestones"] = c.roadmap.max_milestones;
+  rm["shortcut"] = c.roadmap.shortcut;
   auto& sim = j["simulation"];
   const auto& s = c.simulation;
   sim["integrator"] = s.integrator;

@@ -51,6 +51,7 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
   p.stall_time = s.stall_time;
   p.stall_distance = 0.02 * resolved.radius;
   p.max_wall_s = s.max_wall_s;
+  p.shortcut = config.roadmap.shortcut;
   p.limits = config.robot.limits;
   p.workspace = Eigen::AlignedBox3d(config.workspace.min, config.workspace.max);
   return p;

@@ -386,7 +386,8 @@ struct ObstacleSet::Impl {
 
   void requireFinalized() const {
     if (!finalized)
-      throw std::logic_error("ObstacleSet: finalize() must be called after add() and before queries");
+      throw std::logic_error(
+          "ObstacleSet: finalize() must be called after add() and before queries");
   }
 
   // ---- grid ----
@@ -402,10 +403,6 @@ struct ObstacleSet::Impl {
   int index(int i, int j, int k) const { return (k * ny + j) * nx + i; }
   Vec3 refPoint(int i, int j, int k) const {
     return lo + (Vec3(i, j, k) + Vec3::Constant(0.5) + ref_offset) * h;
-  }
-  Vec3 refPoint(int cell) const {
-    const int i = cell % nx, j = (cell / nx) % ny, k = cell / (nx * ny);
-    return refPoint(i, j, k);
   }
 
   int winding(const Vec3& p) const {
@@ -529,8 +526,8 @@ struct ObstacleSet::Impl {
       r.inside = true;
       if (crease >= 0) {
         const Crease& c = creases[crease];
-        r.triangle = tris[c.tri_a].unit.dot(dirs[s]) >= tris[c.tri_b].unit.dot(dirs[s]) ? c.tri_a
-                                                                                          : c.tri_b;
+        r.triangle =
+            tris[c.tri_a].unit.dot(dirs[s]) >= tris[c.tri_b].unit.dot(dirs[s]) ? c.tri_a : c.tri_b;
       } else {
         r.triangle = tri;
       }
@@ -562,8 +559,9 @@ struct ObstacleSet::Impl {
     }
     // Nearest first; the first is nearly always accepted, so select rather than sort.
     while (!cands.empty()) {
-      const auto it = std::min_element(cands.begin(), cands.end(),
-                                        [](const ExitCandidate& u, const ExitCandidate& v) { return u.d2 < v.d2; });
+      const auto it = std::min_element(
+          cands.begin(), cands.end(),
+          [](const ExitCandidate& u, const ExitCandidate& v) { return u.d2 < v.d2; });
       const ExitCandidate c = *it;
       if (auto r = tryExit(p, c.x, std::sqrt(c.d2), c.tri, c.crease)) return r;
       *it = cands.back();
@@ -625,8 +623,7 @@ ObstacleSet& ObstacleSet::operator=(ObstacleSet&&) noexcept = default;
 void ObstacleSet::add(const core::TriangleMesh& mesh) {
   if (!mesh.V.allFinite())
     throw core::InputError("ObstacleSet::add: obstacle mesh has a non-finite vertex coordinate");
-  if (mesh.numFaces() > 0 &&
-      (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= mesh.numVertices()))
+  if (mesh.numFaces() > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= mesh.numVertices()))
     throw core::InputError("ObstacleSet::add: obstacle mesh has a face index out of range (" +
                            std::to_string(mesh.numVertices()) + " vertices)");
   impl_->mesh.append(mesh);
@@ -715,8 +712,10 @@ void ObstacleSet::Impl::buildGrid(double cell_size) {
   auto range = [&](const Vec3& a, const Vec3& b, std::array<int, 3>& r0, std::array<int, 3>& r1) {
     const std::array<int, 3> n = {nx, ny, nz};
     for (int d = 0; d < 3; ++d) {
-      r0[d] = std::clamp(static_cast<int>(std::floor((a[d] - inflate - lo[d]) * inv_h)), 0, n[d] - 1);
-      r1[d] = std::clamp(static_cast<int>(std::floor((b[d] + inflate - lo[d]) * inv_h)), 0, n[d] - 1);
+      r0[d] =
+          std::clamp(static_cast<int>(std::floor((a[d] - inflate - lo[d]) * inv_h)), 0, n[d] - 1);
+      r1[d] =
+          std::clamp(static_cast<int>(std::floor((b[d] + inflate - lo[d]) * inv_h)), 0, n[d] - 1);
     }
   };
   auto visitCells = [&](const Tri& t, auto&& f) {
@@ -737,8 +736,9 @@ void ObstacleSet::Impl::buildGrid(double cell_size) {
       ++entries;
     });
   if (entries > kMaxListEntries)
-    throw core::InputError("ObstacleSet::finalize: the cell lists would hold " + std::to_string(entries) +
-                           " entries (margin " + std::to_string(margin) + " against cell " + std::to_string(h) +
+    throw core::InputError("ObstacleSet::finalize: the cell lists would hold " +
+                           std::to_string(entries) + " entries (margin " + std::to_string(margin) +
+                           " against cell " + std::to_string(h) +
                            "); use a larger cell_size or a smaller margin");
   for (int c = 0; c < ncells; ++c) tri_start[c + 1] += tri_start[c];
   tri_items.assign(tri_start[ncells], 0);
@@ -811,8 +811,10 @@ void ObstacleSet::Impl::buildCreases(const std::vector<int>& weld) {
     std::array<int, 3> r0, r1;
     const std::array<int, 3> n = {nx, ny, nz};
     for (int d = 0; d < 3; ++d) {
-      r0[d] = std::clamp(static_cast<int>(std::floor((A.lo[d] - ztol - lo[d]) * inv_h)), 0, n[d] - 1);
-      r1[d] = std::clamp(static_cast<int>(std::floor((A.hi[d] + ztol - lo[d]) * inv_h)), 0, n[d] - 1);
+      r0[d] =
+          std::clamp(static_cast<int>(std::floor((A.lo[d] - ztol - lo[d]) * inv_h)), 0, n[d] - 1);
+      r1[d] =
+          std::clamp(static_cast<int>(std::floor((A.hi[d] + ztol - lo[d]) * inv_h)), 0, n[d] - 1);
     }
     for (int k = r0[2]; k <= r1[2]; ++k)
       for (int j = r0[1]; j <= r1[1]; ++j)
@@ -822,7 +824,8 @@ void ObstacleSet::Impl::buildCreases(const std::vector<int>& weld) {
             const int tj = tri_items[s];
             if (tj <= ti) continue;
             const Tri& B = tris[tj];
-            if ((A.lo.array() > B.hi.array() + ztol).any() || (B.lo.array() > A.hi.array() + ztol).any())
+            if ((A.lo.array() > B.hi.array() + ztol).any() ||
+                (B.lo.array() > A.hi.array() + ztol).any())
               continue;
             partners.push_back(tj);
           }
@@ -849,7 +852,8 @@ void ObstacleSet::Impl::buildCreases(const std::vector<int>& weld) {
   // Bucket creases like triangles: every cell whose inflated box their bounding box reaches.
   const double inflate = margin + 1e-9 * h;
   auto visitCells = [&](const Crease& cr, auto&& f) {
-    const Vec3 a = cr.p0.cwiseMin(cr.p1).array() - inflate, bb = cr.p0.cwiseMax(cr.p1).array() + inflate;
+    const Vec3 a = cr.p0.cwiseMin(cr.p1).array() - inflate,
+               bb = cr.p0.cwiseMax(cr.p1).array() + inflate;
     const std::array<int, 3> n = {nx, ny, nz};
     std::array<int, 3> r0, r1;
     for (int d = 0; d < 3; ++d) {
@@ -870,7 +874,8 @@ void ObstacleSet::Impl::buildCreases(const std::vector<int>& weld) {
 
 // Edges whose two faces turn by more than kSharpAngleDeg, boundary edges, and edges with other
 // than two faces or two faces of the same direction; and their end vertices.
-void ObstacleSet::Impl::buildSharpFeatures(const std::vector<int>& weld, const std::vector<int>& rep) {
+void ObstacleSet::Impl::buildSharpFeatures(const std::vector<int>& weld,
+                                           const std::vector<int>& rep) {
   sharp_edges.clear();
   sharp_vertices.clear();
   const auto& F = mesh.F;
@@ -885,7 +890,8 @@ void ObstacleSet::Impl::buildSharpFeatures(const std::vector<int>& weld, const s
     for (int e = 0; e < 3; ++e) {
       const int i = weld[F(f, e)], j = weld[F(f, (e + 1) % 3)];
       if (i == j) continue;
-      const auto a = static_cast<std::uint64_t>(std::min(i, j)), b = static_cast<std::uint64_t>(std::max(i, j));
+      const auto a = static_cast<std::uint64_t>(std::min(i, j)),
+                 b = static_cast<std::uint64_t>(std::max(i, j));
       uses.push_back({(a << 32) | b, f, i < j});
     }
   std::sort(uses.begin(), uses.end());
@@ -901,7 +907,8 @@ void ObstacleSet::Impl::buildSharpFeatures(const std::vector<int>& weld, const s
       sharp = n0.squaredNorm() > 0 && n1.squaredNorm() > 0 && n0.dot(n1) < cos_limit;
     }
     if (sharp) {
-      const int w0 = static_cast<int>(uses[s].key >> 32), w1 = static_cast<int>(uses[s].key & 0xffffffffu);
+      const int w0 = static_cast<int>(uses[s].key >> 32),
+                w1 = static_cast<int>(uses[s].key & 0xffffffffu);
       SharpEdge se;
       se.v0 = std::min(rep[w0], rep[w1]);
       se.v1 = std::max(rep[w0], rep[w1]);
@@ -914,7 +921,8 @@ void ObstacleSet::Impl::buildSharpFeatures(const std::vector<int>& weld, const s
     s = e;
   }
   std::sort(sharp_vertices.begin(), sharp_vertices.end());
-  sharp_vertices.erase(std::unique(sharp_vertices.begin(), sharp_vertices.end()), sharp_vertices.end());
+  sharp_vertices.erase(std::unique(sharp_vertices.begin(), sharp_vertices.end()),
+                       sharp_vertices.end());
 }
 
 void ObstacleSet::Impl::buildBvh() {
@@ -926,7 +934,8 @@ void ObstacleSet::Impl::buildBvh() {
   for (int f = 0; f < mesh.numFaces(); ++f)
     faces[f] = fcl::Triangle(mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
   auto model = std::make_unique<fcl::BVHModel<fcl::AABBd>>();
-  if (model->beginModel(static_cast<int>(faces.size()), static_cast<int>(verts.size())) != fcl::BVH_OK ||
+  if (model->beginModel(static_cast<int>(faces.size()), static_cast<int>(verts.size())) !=
+          fcl::BVH_OK ||
       model->addSubModel(verts, faces) != fcl::BVH_OK || model->endModel() != fcl::BVH_OK)
     throw std::runtime_error("ObstacleSet: FCL could not build the obstacle BVH");
   bvh = std::move(model);
@@ -962,9 +971,8 @@ bool ObstacleSet::segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3
   const Impl& m = *impl_;
   m.requireFinalized();
   if (m.tris.empty()) return false;
-  const bool touches = m.forEachTriangleAlong(a, b, 2 * m.touch_tol, [&](int t) {
-    return segmentTouches(m.tris[t], a, b, m.touch_tol);
-  });
+  const bool touches = m.forEachTriangleAlong(
+      a, b, 2 * m.touch_tol, [&](int t) { return segmentTouches(m.tris[t], a, b, m.touch_tol); });
   // Touching nothing, the whole segment is in one region: that of its first endpoint.
   return touches || m.inside(a);
 }

@@ -31,6 +31,7 @@ struct PathQueryParams {
   double stall_distance = 0.02;  // progress that counts, as a length
   double max_wall_s = 3600;
   int max_replans = 100;
+  bool shortcut = true;  // straighten each path estimate through visible milestones
   core::LimitsConfig limits;
   Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
 };
@@ -71,6 +72,8 @@ class PathQuery {
   PathQuery(Roadmap& roadmap, RoadmapQuery query, const solvers::RobotDynamics& dynamics,
             solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
             std::function<bool(int, int)> validate_link = {});
+  // validate_link(a, b): the straight segment between milestones a and b is free (exact test);
+  // used for lazy links and for shortcuts.
 
   PathQueryOutcome run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer = nullptr,
                        const std::atomic<bool>* interrupt = nullptr);

@@ -68,6 +68,15 @@ bool Roadmap::connected(int a, int b) const {
   return findRoot(parent, a) == findRoot(parent, b);
 }
 
+bool Roadmap::everRemoved(int a, int b) const {
+  if (a < 0 || b < 0 || a >= numMilestones() || b >= numMilestones()) return false;
+  for (int id : adjacency_[a]) {
+    const Link& l = links_[id];
+    if ((l.pruned || l.invalid) && ((l.a == a && l.b == b) || (l.a == b && l.b == a))) return true;
+  }
+  return false;
+}
+
 bool Roadmap::prune(int a, int b) {
   if (a < 0 || b < 0 || a >= numMilestones() || b >= numMilestones()) return false;
   bool any = false;

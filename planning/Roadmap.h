@@ -37,6 +37,8 @@ class Roadmap {
   const std::vector<Link>& links() const { return links_; }
   // Link id joining a and b that is usable (neither pruned nor invalid), or -1.
   int findLink(int a, int b) const;
+  // True when a link between a and b was pruned (or found invalid) during the run.
+  bool everRemoved(int a, int b) const;
   // True if a path of usable links joins a and b (unchecked links count, as in lazy planning).
   bool connected(int a, int b) const;
 

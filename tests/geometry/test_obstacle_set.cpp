@@ -3,8 +3,6 @@
 // of two boxes), first entry and segment tests against per-triangle Moller-Trumbore, sharp
 // features of a box, the empty set. The meshes are built here so that the test depends on
 // nothing but ObstacleSet.
-#include "geometry/ObstacleSet.h"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -20,6 +18,7 @@
 #include <vector>
 
 #include "core/Error.h"
+#include "geometry/ObstacleSet.h"
 
 namespace softpath::geometry {
 namespace {
@@ -29,7 +28,8 @@ using Vec3 = Eigen::Vector3d;
 
 // ---- meshes ---------------------------------------------------------------------------------
 
-TriangleMesh fromLists(const std::vector<Vec3>& verts, const std::vector<std::array<int, 3>>& faces) {
+TriangleMesh fromLists(const std::vector<Vec3>& verts,
+                       const std::vector<std::array<int, 3>>& faces) {
   TriangleMesh m;
   m.V.resize(static_cast<int>(verts.size()), 3);
   m.F.resize(static_cast<int>(faces.size()), 3);
@@ -54,7 +54,8 @@ TriangleMesh makeBox(const Vec3& lo, const Vec3& hi) {
   std::vector<std::array<int, 3>> f;
   const Vec3 centre = 0.5 * (lo + hi);
   for (const auto& q : quads) {
-    for (const std::array<int, 3> t : {std::array<int, 3>{q[0], q[1], q[2]}, std::array<int, 3>{q[0], q[2], q[3]}}) {
+    for (const std::array<int, 3> t :
+         {std::array<int, 3>{q[0], q[1], q[2]}, std::array<int, 3>{q[0], q[2], q[3]}}) {
       const Vec3 n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
       const Vec3 g = (v[t[0]] + v[t[1]] + v[t[2]]) / 3 - centre;
       f.push_back(n.dot(g) > 0 ? t : std::array<int, 3>{t[0], t[2], t[1]});
@@ -71,7 +72,7 @@ TriangleMesh reversed(TriangleMesh m) {
 // Icosahedron subdivided s times onto the sphere; faces turned outward.
 TriangleMesh makeIcosphere(double radius, int subdivisions, const Vec3& centre) {
   const double t = (1 + std::sqrt(5.0)) / 2;
-  std::vector<Vec3> v = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+  std::vector<Vec3> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
                          {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (Vec3& p : v) p.normalize();
   std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
@@ -89,7 +90,8 @@ TriangleMesh makeIcosphere(double radius, int subdivisions, const Vec3& centre) 
     };
     std::vector<std::array<int, 3>> next;
     for (const auto& tri : f) {
-      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+                c = midpoint(tri[2], tri[0]);
       next.push_back({tri[0], a, c});
       next.push_back({tri[1], b, a});
       next.push_back({tri[2], c, b});
@@ -115,8 +117,8 @@ double signedVolume(const TriangleMesh& m) {
 // A cup as a lathe of the profile (r, z): floor, outer wall, top ring, rim lip, cavity wall,
 // cavity floor; 12 * segments faces (504 for 42), like the paper's cup scene.
 TriangleMesh makeCup(int segments) {
-  const std::vector<std::pair<double, double>> profile = {{0, 0},     {1.45, 0},    {1.45, 2.6}, {0.9, 2.6},
-                                                          {0.9, 2.45}, {1.3, 2.45}, {1.3, 0.15}, {0, 0.15}};
+  const std::vector<std::pair<double, double>> profile = {
+      {0, 0}, {1.45, 0}, {1.45, 2.6}, {0.9, 2.6}, {0.9, 2.45}, {1.3, 2.45}, {1.3, 0.15}, {0, 0.15}};
   std::vector<Vec3> v;
   std::vector<std::vector<int>> ring(profile.size());
   for (std::size_t i = 0; i < profile.size(); ++i) {
@@ -146,9 +148,11 @@ TriangleMesh makeCup(int segments) {
 double gwn(const TriangleMesh& m, const Vec3& p) {
   double sum = 0;
   for (int f = 0; f < m.numFaces(); ++f) {
-    const Vec3 x = m.vertex(m.F(f, 0)) - p, y = m.vertex(m.F(f, 1)) - p, z = m.vertex(m.F(f, 2)) - p;
+    const Vec3 x = m.vertex(m.F(f, 0)) - p, y = m.vertex(m.F(f, 1)) - p,
+               z = m.vertex(m.F(f, 2)) - p;
     const double lx = x.norm(), ly = y.norm(), lz = z.norm();
-    sum += 2 * std::atan2(x.dot(y.cross(z)), lx * ly * lz + x.dot(y) * lz + y.dot(z) * lx + z.dot(x) * ly);
+    sum += 2 * std::atan2(x.dot(y.cross(z)),
+                          lx * ly * lz + x.dot(y) * lz + y.dot(z) * lx + z.dot(x) * ly);
   }
   return sum / (4 * std::numbers::pi);
 }
@@ -182,7 +186,8 @@ struct Nearest {
 Nearest nearestRef(const TriangleMesh& m, const Vec3& p) {
   Nearest best{std::numeric_limits<double>::infinity(), Vec3::Zero(), -1};
   for (int f = 0; f < m.numFaces(); ++f) {
-    const Vec3 x = closestOnTriangleRef(p, m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2)));
+    const Vec3 x =
+        closestOnTriangleRef(p, m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2)));
     const double d = (x - p).norm();
     if (d < best.distance) best = {d, x, f};
   }
@@ -211,7 +216,8 @@ bool inBox(const Vec3& p, const Vec3& lo, const Vec3& hi) {
 // Exact distance from a point inside the union of two boxes to its boundary: the distance to
 // the complement, which is the union over pairs of faces (i of A, j of B) of the intersection of
 // the two outer half-spaces; each such wedge or slab has a closed-form distance.
-double unionExitDistance(const Vec3& p, const Vec3& alo, const Vec3& ahi, const Vec3& blo, const Vec3& bhi) {
+double unionExitDistance(const Vec3& p, const Vec3& alo, const Vec3& ahi, const Vec3& blo,
+                         const Vec3& bhi) {
   struct Half {
     int axis;
     bool upper;  // x[axis] >= bound when true, x[axis] <= bound otherwise
@@ -271,8 +277,11 @@ std::vector<Scene> windingScenes() {
   return {
       {"box", {makeBox(Vec3(0, 0, 0), Vec3(1, 1, 1))}},
       {"icosphere", {makeIcosphere(1.0, 2, Vec3(0.1, -0.2, 0.3))}},
-      {"overlapping_boxes", {makeBox(Vec3(0, 0, 0), Vec3(2, 1, 1)), makeBox(Vec3(0.6, 0.3, 0.2), Vec3(1.4, 1.7, 1.3))}},
-      {"hollow_box", {makeBox(Vec3(-1, -1, -1), Vec3(1, 1, 1)), reversed(makeBox(Vec3(-0.6, -0.5, -0.4), Vec3(0.5, 0.6, 0.7)))}},
+      {"overlapping_boxes",
+       {makeBox(Vec3(0, 0, 0), Vec3(2, 1, 1)), makeBox(Vec3(0.6, 0.3, 0.2), Vec3(1.4, 1.7, 1.3))}},
+      {"hollow_box",
+       {makeBox(Vec3(-1, -1, -1), Vec3(1, 1, 1)),
+        reversed(makeBox(Vec3(-0.6, -0.5, -0.4), Vec3(0.5, 0.6, 0.7)))}},
       {"cup", {makeCup(42)}},
   };
 }
@@ -302,7 +311,8 @@ TEST(ObstacleSet, WindingNumberMatchesSolidAngles) {
   std::mt19937 gen(20240611);
   for (const Scene& s : windingScenes()) {
     const TriangleMesh all = mergedOf(s.parts);
-    for (const auto& [cell, margin] : {std::pair{0.23, 0.1}, std::pair{0.61, 0.3}, std::pair{0.071, 0.0}}) {
+    for (const auto& [cell, margin] :
+         {std::pair{0.23, 0.1}, std::pair{0.61, 0.3}, std::pair{0.071, 0.0}}) {
       const ObstacleSet set = makeSet(s.parts, cell, margin);
       ASSERT_TRUE(set.closed()) << s.name;
       const Vec3 lo = all.boundsMin().array() - 0.5, hi = all.boundsMax().array() + 0.5;
@@ -410,8 +420,8 @@ TEST(ObstacleSet, ClosednessAndOpenSets) {
 }
 
 // Checks one proximity answer against the brute-force nearest point and winding number.
-void checkProximity(const ObstacleSet& set, const TriangleMesh& all, const Vec3& p, double max_distance,
-                    int& inside_count, int& near_count, int& far_count) {
+void checkProximity(const ObstacleSet& set, const TriangleMesh& all, const Vec3& p,
+                    double max_distance, int& inside_count, int& near_count, int& far_count) {
   const Nearest ref = nearestRef(all, p);
   if (ref.distance < 1e-7) return;
   const int w = static_cast<int>(std::lround(gwn(all, p)));
@@ -453,11 +463,13 @@ TEST(ObstacleSet, ProximityMatchesBruteForce) {
       const ObstacleSet set = makeSet(s.parts, cell, margin);
       const Vec3 lo = all.boundsMin().array() - 0.6, hi = all.boundsMax().array() + 0.6;
       int inside = 0, near = 0, far = 0;
-      for (int n = 0; n < 1500; ++n) checkProximity(set, all, randomIn(gen, lo, hi), margin, inside, near, far);
+      for (int n = 0; n < 1500; ++n)
+        checkProximity(set, all, randomIn(gen, lo, hi), margin, inside, near, far);
       // Points close to the surface, where the cell lists matter most.
       for (int n = 0; n < 1500; ++n) {
         const int f = std::uniform_int_distribution<int>(0, all.numFaces() - 1)(gen);
-        const Vec3 c = (all.vertex(all.F(f, 0)) + all.vertex(all.F(f, 1)) + all.vertex(all.F(f, 2))) / 3;
+        const Vec3 c =
+            (all.vertex(all.F(f, 0)) + all.vertex(all.F(f, 1)) + all.vertex(all.F(f, 2))) / 3;
         const double off = std::uniform_real_distribution<double>(-1.2, 1.2)(gen) * margin;
         checkProximity(set, all, c + off * randomUnit(gen), margin, inside, near, far);
       }
@@ -480,12 +492,12 @@ TEST(ObstacleSet, ProximityExitsUnionOfBoxes) {
     Vec3 alo, ahi, blo, bhi;
   };
   const std::vector<Pair> pairs = {
-      {Vec3(0, 0, 0), Vec3(2, 1, 1), Vec3(0.6, 0.3, 0.2), Vec3(1.4, 1.7, 1.3)},      // crossing
-      {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(1, 0, 0), Vec3(2, 1, 1)},                  // sharing a face
-      {Vec3(0, 0, 0), Vec3(2, 2, 1), Vec3(0.5, 0.5, 1), Vec3(1.5, 1.5, 2)},          // stacked
+      {Vec3(0, 0, 0), Vec3(2, 1, 1), Vec3(0.6, 0.3, 0.2), Vec3(1.4, 1.7, 1.3)},  // crossing
+      {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(1, 0, 0), Vec3(2, 1, 1)},              // sharing a face
+      {Vec3(0, 0, 0), Vec3(2, 2, 1), Vec3(0.5, 0.5, 1), Vec3(1.5, 1.5, 2)},      // stacked
       {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(0.25, 0.25, 0.25), Vec3(0.75, 0.75, 1.5)},  // poking out
-      {Vec3(0, 0, 0), Vec3(2, 1, 1), Vec3(1, 0.2, 0), Vec3(3, 0.8, 1)},              // same top and bottom
-      {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(0.5, 0, 0), Vec3(1.5, 1, 1)},              // four shared planes
+      {Vec3(0, 0, 0), Vec3(2, 1, 1), Vec3(1, 0.2, 0), Vec3(3, 0.8, 1)},  // same top and bottom
+      {Vec3(0, 0, 0), Vec3(1, 1, 1), Vec3(0.5, 0, 0), Vec3(1.5, 1, 1)},  // four shared planes
   };
   std::mt19937 gen(4242);
   for (const Pair& b : pairs) {
@@ -503,7 +515,8 @@ TEST(ObstacleSet, ProximityExitsUnionOfBoxes) {
         const auto r = set.proximity(p, margin);
         ASSERT_TRUE(r.has_value());
         ASSERT_TRUE(r->inside);
-        EXPECT_NEAR(r->distance, expected, 1e-9) << "pair " << (&b - pairs.data()) << " p " << p.transpose();
+        EXPECT_NEAR(r->distance, expected, 1e-9)
+            << "pair " << (&b - pairs.data()) << " p " << p.transpose();
         EXPECT_NEAR(r->normal.norm(), 1.0, 1e-12);
         const Vec3 out = r->point + 1e-6 * r->normal;
         EXPECT_FALSE(inBox(out, b.alo, b.ahi) || inBox(out, b.blo, b.bhi)) << p.transpose();
@@ -512,7 +525,8 @@ TEST(ObstacleSet, ProximityExitsUnionOfBoxes) {
         in_both += ia && ib;
       }
       EXPECT_GT(tested, 500);
-      const bool overlapping = ((b.alo.array() < b.bhi.array()) && (b.blo.array() < b.ahi.array())).all();
+      const bool overlapping =
+          ((b.alo.array() < b.bhi.array()) && (b.blo.array() < b.ahi.array())).all();
       if (overlapping) {
         EXPECT_GT(in_both, 50);
       }
@@ -526,7 +540,8 @@ double firstEntryRef(const TriangleMesh& m, const Vec3& a, const Vec3& b, int& t
   for (int f = 0; f < m.numFaces(); ++f) {
     const Vec3 n = faceNormal(m, f);
     if ((b - a).dot(n) >= 0) continue;
-    const double t = mollerTrumbore(a, b, m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2)));
+    const double t =
+        mollerTrumbore(a, b, m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2)));
     if (t >= 0 && t < best) {
       best = t;
       tri = f;
@@ -552,7 +567,8 @@ TEST(ObstacleSet, FirstEntryMatchesBruteForce) {
       int tri;
       const double t = firstEntryRef(all, a, b, tri);
       const auto hit = set.firstEntry(a, b);
-      ASSERT_EQ(hit.has_value(), t >= 0) << s.name << " " << a.transpose() << " -> " << b.transpose();
+      ASSERT_EQ(hit.has_value(), t >= 0)
+          << s.name << " " << a.transpose() << " -> " << b.transpose();
       if (!hit) {
         ++misses;
         continue;
@@ -582,13 +598,15 @@ TEST(ObstacleSet, FirstEntryMatchesBruteForce) {
 
 bool segmentCollidesRef(const TriangleMesh& m, const Vec3& a, const Vec3& b) {
   for (int f = 0; f < m.numFaces(); ++f)
-    if (mollerTrumbore(a, b, m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2))) >= 0) return true;
+    if (mollerTrumbore(a, b, m.vertex(m.F(f, 0)), m.vertex(m.F(f, 1)), m.vertex(m.F(f, 2))) >= 0)
+      return true;
   return gwn(m, a) > 0.5;
 }
 
 TEST(ObstacleSet, SegmentCollidesMatchesBruteForce) {
   std::mt19937 gen(31337);
-  for (const Scene& s : {windingScenes()[4], windingScenes()[2], windingScenes()[3], windingScenes()[1]}) {
+  for (const Scene& s :
+       {windingScenes()[4], windingScenes()[2], windingScenes()[3], windingScenes()[1]}) {
     const TriangleMesh all = mergedOf(s.parts);
     const ObstacleSet set = makeSet(s.parts, 0.3, 0.3);
     const Vec3 lo = all.boundsMin().array() - 1.0, hi = all.boundsMax().array() + 1.0;
@@ -657,15 +675,18 @@ TEST(ObstacleSet, SharpFeaturesOfABox) {
     EXPECT_EQ((d.array() != 0).count(), 1) << "a face diagonal was reported";
   }
   // Around one corner: that corner and its three edges.
-  box.sharpFeaturesIn(Eigen::AlignedBox3d(Vec3::Constant(0.9), Vec3::Constant(1.1)), vertices, edges);
+  box.sharpFeaturesIn(Eigen::AlignedBox3d(Vec3::Constant(0.9), Vec3::Constant(1.1)), vertices,
+                      edges);
   EXPECT_EQ(vertices.size(), 1u);
   EXPECT_EQ(edges.size(), 3u);
   // The middle of a face crosses a flat diagonal only.
-  box.sharpFeaturesIn(Eigen::AlignedBox3d(Vec3(0.4, 0.4, 0.9), Vec3(0.6, 0.6, 1.1)), vertices, edges);
+  box.sharpFeaturesIn(Eigen::AlignedBox3d(Vec3(0.4, 0.4, 0.9), Vec3(0.6, 0.6, 1.1)), vertices,
+                      edges);
   EXPECT_TRUE(vertices.empty());
   EXPECT_TRUE(edges.empty());
   // Across the middle of an edge, without its vertices.
-  box.sharpFeaturesIn(Eigen::AlignedBox3d(Vec3(0.4, 0.9, 0.9), Vec3(0.6, 1.1, 1.1)), vertices, edges);
+  box.sharpFeaturesIn(Eigen::AlignedBox3d(Vec3(0.4, 0.9, 0.9), Vec3(0.6, 1.1, 1.1)), vertices,
+                      edges);
   EXPECT_TRUE(vertices.empty());
   EXPECT_EQ(edges.size(), 1u);
 
@@ -676,8 +697,10 @@ TEST(ObstacleSet, SharpFeaturesOfABox) {
   EXPECT_TRUE(edges.empty());
   TriangleMesh open = makeBox(Vec3(0, 0, 0), Vec3(1, 1, 1));
   open.F.conservativeResize(10, 3);  // drops both triangles of the last side
-  makeSet({open}, 0.3, 0.1).sharpFeaturesIn(Eigen::AlignedBox3d(Vec3::Constant(-1), Vec3::Constant(2)), vertices, edges);
-  EXPECT_EQ(edges.size(), 12u);  // the 12 box edges (4 of them now boundary edges); the open diagonal is gone
+  makeSet({open}, 0.3, 0.1)
+      .sharpFeaturesIn(Eigen::AlignedBox3d(Vec3::Constant(-1), Vec3::Constant(2)), vertices, edges);
+  EXPECT_EQ(edges.size(),
+            12u);  // the 12 box edges (4 of them now boundary edges); the open diagonal is gone
 }
 
 TEST(ObstacleSet, EmptySetIsFree) {
@@ -768,11 +791,13 @@ TEST(ObstacleSet, TimingReport) {
   // far: inside the grid but in cells with no triangle (farther than margin + a cell diagonal);
   // outside: beyond the grid.
   std::vector<Vec3> far, outside, near, inside_near, inside_deep;
-  while (far.size() < 2000 || outside.size() < 2000 || near.size() < 2000 || inside_near.size() < 500) {
+  while (far.size() < 2000 || outside.size() < 2000 || near.size() < 2000 ||
+         inside_near.size() < 500) {
     const Vec3 p = randomIn(gen, Vec3(-2.5, -2.5, -1), Vec3(2.5, 2.5, 3.6));
     const double d = nearestRef(cup, p).distance;
     const bool in = gwn(cup, p) > 0.5;
-    const bool in_grid = inBox(p, Vec3(-1.45 - 2 * cell, -1.45 - 2 * cell, -2 * cell), Vec3(1.45 + 2 * cell, 1.45 + 2 * cell, 2.6 + 2 * cell));
+    const bool in_grid = inBox(p, Vec3(-1.45 - 2 * cell, -1.45 - 2 * cell, -2 * cell),
+                               Vec3(1.45 + 2 * cell, 1.45 + 2 * cell, 2.6 + 2 * cell));
     if (in && inside_near.size() < 500) inside_near.push_back(p);
     if (!in && in_grid && d > margin + std::sqrt(3.0) * cell && far.size() < 2000) far.push_back(p);
     if (!in && !in_grid && outside.size() < 2000) outside.push_back(p);
@@ -781,7 +806,9 @@ TEST(ObstacleSet, TimingReport) {
   // Deep points need a thick solid: the ball's interior.
   const TriangleMesh ballmesh = makeIcosphere(1, 3, Vec3::Zero());
   const ObstacleSet ball = makeSet({ballmesh}, 0.2, 0.2);
-  for (int n = 0; n < 500; ++n) inside_deep.push_back(0.6 * randomIn(gen, Vec3::Constant(-1), Vec3::Constant(1)) / std::sqrt(3.0));
+  for (int n = 0; n < 500; ++n)
+    inside_deep.push_back(0.6 * randomIn(gen, Vec3::Constant(-1), Vec3::Constant(1)) /
+                          std::sqrt(3.0));
 
   auto perQuery = [](const std::vector<Vec3>& pts, auto&& f) {
     const int reps = 20;
@@ -789,7 +816,8 @@ TEST(ObstacleSet, TimingReport) {
     const auto t0 = std::chrono::steady_clock::now();
     for (int r = 0; r < reps; ++r)
       for (const Vec3& p : pts) sink += f(p);
-    const double us = std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+    const double us =
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
     EXPECT_TRUE(std::isfinite(sink));
     return us / (reps * static_cast<double>(pts.size()));
   };
@@ -804,11 +832,13 @@ TEST(ObstacleSet, TimingReport) {
   const double t_near = perQuery(near, prox(set));
   const double t_in = perQuery(inside_near, prox(set));
   const double t_deep = perQuery(inside_deep, prox(ball));
-  const double t_wind = perQuery(near, [&](const Vec3& p) { return static_cast<double>(set.windingNumber(p)); });
+  const double t_wind =
+      perQuery(near, [&](const Vec3& p) { return static_cast<double>(set.windingNumber(p)); });
   std::vector<Vec3> seg_a, seg_b;
   for (int n = 0; n < 2000; ++n) {
     seg_a.push_back(randomIn(gen, Vec3(-2.5, -2.5, -1), Vec3(2.5, 2.5, 3.6)));
-    seg_b.push_back(seg_a.back() + std::uniform_real_distribution<double>(0.5, 2.5)(gen) * randomUnit(gen));
+    seg_b.push_back(seg_a.back() +
+                    std::uniform_real_distribution<double>(0.5, 2.5)(gen) * randomUnit(gen));
   }
   int idx = 0;
   const double t_seg = perQuery(seg_a, [&](const Vec3& a) {
@@ -816,18 +846,21 @@ TEST(ObstacleSet, TimingReport) {
   });
   idx = 0;
   const double t_entry = perQuery(near, [&](const Vec3& a) {
-    const auto h = set.firstEntry(a, a + 0.3 * (seg_b[idx % 2000] - seg_a[idx % 2000]).normalized());
+    const auto h =
+        set.firstEntry(a, a + 0.3 * (seg_b[idx % 2000] - seg_a[idx % 2000]).normalized());
     ++idx;
     return h ? h->t : 0.0;
   });
-  std::printf("[ timing ] cup %d triangles, cell %.2f, margin %.2f, build %.2f ms\n", set.numTriangles(), cell,
-              margin, build_ms);
-  std::printf("[ timing ] proximity: beyond the grid %.3f us, empty cell %.3f us, near outside %.3f us, "
-              "inside near %.3f us, inside deep (ball, %d tris) %.3f us\n",
-              t_out, t_far, t_near, t_in, ball.numTriangles(), t_deep);
-  std::printf("[ timing ] windingNumber near %.3f us, segmentCollides (0.5-2.5 long) %.3f us, "
-              "firstEntry (0.3 long) %.3f us\n",
-              t_wind, t_seg, t_entry);
+  std::printf("[ timing ] cup %d triangles, cell %.2f, margin %.2f, build %.2f ms\n",
+              set.numTriangles(), cell, margin, build_ms);
+  std::printf(
+      "[ timing ] proximity: beyond the grid %.3f us, empty cell %.3f us, near outside %.3f us, "
+      "inside near %.3f us, inside deep (ball, %d tris) %.3f us\n",
+      t_out, t_far, t_near, t_in, ball.numTriangles(), t_deep);
+  std::printf(
+      "[ timing ] windingNumber near %.3f us, segmentCollides (0.5-2.5 long) %.3f us, "
+      "firstEntry (0.3 long) %.3f us\n",
+      t_wind, t_seg, t_entry);
   RecordProperty("proximity_far_us", std::to_string(t_far));
   RecordProperty("proximity_near_us", std::to_string(t_near));
 }
