@@ -221,7 +221,9 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                  {"simulation_s", r.simulation_s},
                  {"steps", r.steps},
                  {"mean_step_s", r.steps > 0 ? r.simulation_s / r.steps : 0.0},
-                 {"total_s", total_s}};
+                 {"total_s", total_s},
+                 {"factorizations", r.factorizations},
+                 {"solver_iterations", r.solver_iterations}};
   nlohmann::json ms = nlohmann::json::array();
   double length = 0;
   for (std::size_t k = 0; k < r.followed.size(); ++k) {

@@ -91,9 +91,26 @@ int cmdScenes() {
   return 0;
 }
 
+// OpenBLAS and OpenMP size their thread pools when the libraries load, before main: with two
+// threads on small systems their spinning workers cost more than they give (PERF-NOTES.md).
+// Restart once with one thread each unless the user chose otherwise.
+void pinLibraryThreads(char** argv) {
+  if (std::getenv("SOFTPATH_THREADS_SET")) return;
+  setenv("SOFTPATH_THREADS_SET", "1", 1);
+  setenv("OPENBLAS_NUM_THREADS", "1", 0);
+  setenv("OMP_NUM_THREADS", "1", 0);
+  setenv("OMP_THREAD_LIMIT", "1", 0);  // CHOLMOD asks for its own thread count in places
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) return;
+  self[n] = '\0';
+  execv(self, argv);  // returns only on failure: then run as we are
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  pinLibraryThreads(argv);
   CLI::App app{"softpath: constraint-based motion planning of deformable robots"};
   app.require_subcommand(1);
   std::string config_path, out;

@@ -92,13 +92,15 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     X_prev = X;
     V_prev = V;
     const solvers::StepStats ss = integrator_.step(dynamics_, external, params_.dt, X, V);
+    out.factorizations += ss.refactored;
+    out.solver_iterations += ss.solver_iterations;
     if (!ss.ok) {
       X = X_prev;
       V = V_prev;
       return finish("diverged");
     }
     const solvers::ContactStats cs = contact_.resolve(X_prev, X, V);
-    const core::LimitCheck check = core::checkLimits(net, gas, X, params_.limits);
+    core::LimitCheck check = core::checkLimits(net, gas, X, params_.limits);
     const Eigen::Vector3d c_new = net.centroid(X);
     const bool blown_up = !X.allFinite() || !V.allFinite() ||
                           params_.workspace.exteriorDistance(c_new) > workspace_slack ||
@@ -112,26 +114,34 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     out.steps = step;
     out.simulated_time = t;
 
-    // A failed hard constraint or a stall prunes the link being followed and replans.
+    // A failed hard constraint or a stall prunes the link being followed and replans. On the way
+    // back to the last valid milestone the robot is still deformed by the failure: a step that
+    // breaks a limit there is undone without pruning more links, and a stall means it is stuck.
+    const bool returning = poly_ids[follower.lastReached()] < 0;
     std::string failure;
-    if (!check.ok()) failure = core::toString(check.violation);
+    if (!check.ok() && !returning) failure = core::toString(check.violation);
+    if (returning && !check.ok()) {  // undo and wait: the stall timer ends a hopeless retreat
+      X = X_prev;
+      V.setZero();
+      check = core::checkLimits(net, gas, X, params_.limits);
+    }
     const double p = follower.progress();
     if (p > best_progress + params_.stall_distance) {
       best_progress = p;
       progress_time = t;
     } else if (failure.empty() && t - progress_time > params_.stall_time) {
+      if (returning) {
+        out.prune_reasons.push_back("stuck on the way back to milestone " + std::to_string(poly_ids[1]));
+        return finish("no_path");
+      }
       failure = "stalled";
     }
     if (!failure.empty()) {
       if (!check.ok()) X = X_prev;  // the failing step is undone
       V.setZero();
       const int seg = follower.lastReached();
-      int a_id = poly_ids[seg], b_id = poly_ids[std::min<int>(seg + 1, poly_ids.size() - 1)];
-      if (a_id < 0 && poly_ids.size() > 2) {  // failed on the way back: give up the link after it
-        a_id = poly_ids[1];
-        b_id = poly_ids[2];
-      }
-      const int last_valid = a_id >= 0 ? a_id : poly_ids[1];
+      const int a_id = poly_ids[seg], b_id = poly_ids[std::min<int>(seg + 1, poly_ids.size() - 1)];
+      const int last_valid = a_id;
       if (a_id >= 0 && b_id >= 0 && roadmap_.prune(a_id, b_id)) {
         out.prune_reasons.push_back(std::to_string(a_id) + "-" + std::to_string(b_id) + ": " + failure);
         if (observer) observer->onPrune(a_id, b_id, failure);
@@ -162,7 +172,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       StepRecord r;
       r.step = step;
       r.t = t;
-      r.centroid = c_new;
+      r.centroid = net.centroid(X);
       r.volume = check.volume;
       r.energy = dynamics_.potentialEnergy(X);
       r.max_strain = check.max_strain;
@@ -170,7 +180,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       r.target_milestone = poly_ids[follower.target()];
       observer->onStep(r, X);
     }
-    if ((c_new - goal).norm() <= params_.goal_tolerance) {
+    if ((net.centroid(X) - goal).norm() <= params_.goal_tolerance) {
       if (out.followed.back() != query_.goal) out.followed.push_back(query_.goal);
       return finish("goal");
     }

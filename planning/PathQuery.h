@@ -54,6 +54,8 @@ struct PathQueryOutcome {
   std::vector<std::string> prune_reasons;  // one per pruned link: "a-b: reason"
   double path_estimation_s = 0;            // Dijkstra (and lazy link checks) time
   double simulation_s = 0;                 // wall time of the stepping loop
+  int factorizations = 0;                  // numeric factorisations of the implicit system
+  long solver_iterations = 0;              // iterations of iterative solves (CG, reuse)
   double max_volume_error = 0, max_strain = 0, max_penetration = 0, max_pressure_change = 0;
   double final_goal_distance = 0;
   Eigen::VectorXd X, V;  // the last good state

@@ -36,7 +36,7 @@ struct ContactResolver::Impl {
   // Robot topology: faces incident to each node (CSR).
   std::vector<int> node_face_begin, node_faces;
   // Per-step scratch.
-  std::vector<int> near_nodes, feature_stamp, candidate_features;
+  std::vector<int> near_nodes, feature_stamp, candidate_features, pushed_features;
   std::vector<std::vector<int>> feature_nodes;
   int stamp = 0;
   mutable std::vector<int> face_stamp;
@@ -170,18 +170,33 @@ struct ContactResolver::Impl {
             }
           }
     }
+    // The face a feature pokes through belongs to one of the nodes nearest to it: keeping the
+    // few nearest makes the face search a dozen faces instead of dozens.
+    for (int fp : candidate_features) {
+      auto& nodes = feature_nodes[fp];
+      if (nodes.size() <= kNearestNodes) continue;
+      const Eigen::Vector3d& q = features[fp];
+      std::partial_sort(nodes.begin(), nodes.begin() + kNearestNodes, nodes.end(), [&](int a, int b) {
+        return (X.segment<3>(3 * a) - q).squaredNorm() < (X.segment<3>(3 * b) - q).squaredNorm();
+      });
+      nodes.resize(kNearestNodes);
+    }
   }
+  static constexpr std::size_t kNearestNodes = 4;
 
   // Depth of the deepest feature point inside the robot, among those near `near_nodes`.
   double deepestFeature(const Eigen::VectorXd& X) {
     if (near_nodes.empty() || features.empty()) return 0;
     gatherFeatures(X);
+    return deepestOf(X, candidate_features);
+  }
+  double deepestOf(const Eigen::VectorXd& X, const std::vector<int>& which) const {
     double worst = 0;
-    for (int fp : candidate_features) {
+    for (int fp : which) {
       const FaceHit hit = closestFace(X, features[fp], feature_nodes[fp]);
-      // Features near the surface are decided locally; the rest by the winding number.
-      if (hit.signed_distance < 0 || (hit.face < 0 && insideRobot(X, features[fp])))
-        worst = std::max(worst, hit.distance);
+      // A local "behind the face" is confirmed by the winding number, the exact inside test.
+      if (hit.face >= 0 && hit.signed_distance >= 0) continue;
+      if (insideRobot(X, features[fp])) worst = std::max(worst, hit.distance);
     }
     return worst;
   }
@@ -191,12 +206,13 @@ struct ContactResolver::Impl {
     if (features.empty() || near_nodes.empty()) return 0;
     gatherFeatures(X);
     const auto& F = robot.faces();
-    int pushed = 0;
+    pushed_features.clear();
     for (int fp : candidate_features) {
       const Eigen::Vector3d& q = features[fp];
       const FaceHit hit = closestFace(X, q, feature_nodes[fp]);
       if (hit.face < 0) continue;
       if (hit.signed_distance >= 0) continue;
+      pushed_features.push_back(fp);
       const double depth = hit.distance + push;
       const double w2 = hit.bary.squaredNorm();
       for (int k = 0; k < 3; ++k) {
@@ -204,9 +220,8 @@ struct ContactResolver::Impl {
         X.segment<3>(3 * node) -= (hit.bary[k] * depth / w2) * hit.normal;
         removeInwardVelocity(V.segment<3>(3 * node), -hit.normal);
       }
-      ++pushed;
     }
-    return pushed;
+    return static_cast<int>(pushed_features.size());
   }
 };
 
@@ -267,7 +282,9 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
     }
   }
   // Features that could not be pushed out (e.g. a spike deeper than a face) are measured.
-  if (stats.feature_pushes > 0) stats.feature_penetration = m.deepestFeature(X);
+  // The pushed features are measured again: one that could not be pushed out (a spike deeper
+  // than a face) shows up as penetration.
+  if (stats.feature_pushes > 0) stats.feature_penetration = m.deepestOf(X, m.pushed_features);
   return stats;
 }
 
