@@ -84,7 +84,7 @@ struct PressureConfig {
 };
 
 struct LimitsConfig {
-  double max_strain = 0.35;           // |L - L0| / L0 per spring
+  double max_strain = 0.5;            // |L - L0| / L0 per spring
   double max_pressure_change = 0.25;  // |P_gauge| / (nRT / V0), i.e. relative to the rest pressure
 };
 

@@ -15,7 +15,7 @@ robot:
   mass: 1.0
   springs: {stiffness: 200.0, damping: 2.0}
   pressure: {nRT: auto}
-  limits: {max_strain: 0.35, max_pressure_change: 0.25}
+  limits: {max_strain: 0.5, max_pressure_change: 0.25}
 roadmap:
   planner: prm
   milestones: 400

@@ -3,6 +3,8 @@
 // as ratios (the machine is shared).
 #include <benchmark/benchmark.h>
 
+#include <filesystem>
+
 #include "experiments/ConfigLoader.h"
 #include "experiments/Experiment.h"
 #include "solvers/ContactResolver.h"
@@ -97,8 +99,35 @@ void BM_ForceEvaluation(benchmark::State& state) {
   for (auto _ : state) b.dyn->evaluate(b.X, b.V, b.external, f);
 }
 
+// The whole run (roadmap, path query, output without frames) as `softpath run` does it; the
+// counters are the runner's own per-step mean and step count.
+void BM_BallInCupRun(benchmark::State& state, std::vector<std::string> sets) {
+  sets.push_back("output.frames_every=0");
+  experiments::PreparedExperiment e = experiments::prepareExperiment(
+      experiments::loadConfig(std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml", sets));
+  experiments::RunOptions opt;
+  opt.out_dir = (std::filesystem::temp_directory_path() / "softpath_bench_run").string();
+  double mean_step = 0, steps = 0;
+  for (auto _ : state) {
+    const auto summary = experiments::runExperiment(e, opt);
+    mean_step = summary.result["timing"]["mean_step_s"];
+    steps = summary.result["timing"]["steps"];
+    if (!summary.result["success"].get<bool>()) state.SkipWithError("Ball in Cup did not reach the goal");
+  }
+  state.counters["mean_step_ms"] = 1e3 * mean_step;
+  state.counters["steps"] = steps;
+  std::filesystem::remove_all(opt.out_dir);
+}
+
 }  // namespace
 
+BENCHMARK_CAPTURE(BM_BallInCupRun, default, std::vector<std::string>{})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BallInCupRun, every_step, std::vector<std::string>{"simulation.refactor=every_step"})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BallInCupRun, cg, std::vector<std::string>{"simulation.linear_solver=cg"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BallInCupRun, explicit_dt_0_001,
+                  std::vector<std::string>{"simulation.integrator=explicit", "simulation.dt=0.001"})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_IntegratorStep, explicit, "explicit", "cholmod", "every_step");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_every_step, "implicit_euler", "cholmod", "every_step");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_when_needed, "implicit_euler", "cholmod", "when_needed");

@@ -1,0 +1,227 @@
+// Scenario tests: the real `softpath` binary on whole experiments, its output read back and
+// checked independently of the simulator's own numbers.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Mesh {
+  std::vector<std::array<double, 3>> v;
+  std::vector<std::array<int, 3>> f;
+};
+
+Mesh readObj(const fs::path& p) {
+  Mesh m;
+  std::ifstream in(p);
+  std::string tag;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream s(line);
+    if (!(s >> tag)) continue;
+    if (tag == "v") {
+      std::array<double, 3> x{};
+      s >> x[0] >> x[1] >> x[2];
+      m.v.push_back(x);
+    } else if (tag == "f") {
+      std::array<int, 3> t{};
+      s >> t[0] >> t[1] >> t[2];
+      m.f.push_back({t[0] - 1, t[1] - 1, t[2] - 1});
+    }
+  }
+  return m;
+}
+
+// Generalised winding number by solid angles: an inside test that shares no code with the
+// obstacle grid the simulator uses.
+double winding(const Mesh& m, const std::array<double, 3>& p) {
+  double total = 0;
+  for (const auto& t : m.f) {
+    double a[3][3];
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 3; ++c) a[k][c] = m.v[t[k]][c] - p[c];
+    auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+    const double la = std::sqrt(dot(a[0], a[0])), lb = std::sqrt(dot(a[1], a[1])), lc = std::sqrt(dot(a[2], a[2]));
+    const double cross[3] = {a[1][1] * a[2][2] - a[1][2] * a[2][1], a[1][2] * a[2][0] - a[1][0] * a[2][2],
+                             a[1][0] * a[2][1] - a[1][1] * a[2][0]};
+    const double num = dot(a[0], cross);
+    const double den = la * lb * lc + dot(a[0], a[1]) * lc + dot(a[1], a[2]) * la + dot(a[2], a[0]) * lb;
+    total += 2 * std::atan2(num, den);
+  }
+  return total / (4 * std::numbers::pi);
+}
+
+std::array<double, 3> centroid(const Mesh& m) {
+  std::array<double, 3> c{0, 0, 0};
+  for (const auto& x : m.v)
+    for (int k = 0; k < 3; ++k) c[k] += x[k] / m.v.size();
+  return c;
+}
+
+double distance(const std::array<double, 3>& a, const std::vector<double>& b) {
+  return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
+}
+
+int runSoftpath(const std::string& args) {
+  const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("softpath_scenario_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+const std::string kBallInCup = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml";
+
+// Checks a finished Ball in Cup output directory from its files alone.
+void checkBallInCup(const fs::path& out) {
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_TRUE(r["success"].get<bool>());
+  EXPECT_EQ(r["stopped"], "goal");
+  EXPECT_EQ(r["robot_triangles"], 320);
+  EXPECT_EQ(r["obstacle_triangles"], 504);
+  const double tolerance = r["resolved"]["contact_tolerance"];
+  EXPECT_LE(r["physics"]["max_penetration"].get<double>(), tolerance);
+  EXPECT_LE(r["physics"]["max_pressure_change"].get<double>(), r["config"]["robot"]["limits"]["max_pressure_change"].get<double>());
+  EXPECT_LE(r["physics"]["max_strain"].get<double>(), r["config"]["robot"]["limits"]["max_strain"].get<double>());
+  // The ball deforms at the rim: in free flight its strain is zero to round-off.
+  EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
+
+  const Mesh cup = readObj(out / "scene.obj");
+  std::vector<fs::path> frames;
+  for (const auto& e : fs::directory_iterator(out / "frames")) frames.push_back(e.path());
+  std::sort(frames.begin(), frames.end());
+  ASSERT_GE(frames.size(), 3u);
+  const int steps = r["timing"]["steps"];
+  EXPECT_EQ(frames.front().filename(), "frame_000000.obj");
+  char last[32];
+  std::snprintf(last, sizeof last, "frame_%06d.obj", steps);
+  EXPECT_EQ(frames.back().filename(), last);
+  const Mesh rest = readObj(out / "rest.obj");
+  for (const auto& f : frames) {
+    const Mesh m = readObj(f);
+    ASSERT_EQ(m.v.size(), rest.v.size());
+    for (std::size_t i = 0; i < m.v.size(); ++i)
+      ASSERT_LT(winding(cup, m.v[i]), 0.5) << f.filename() << " node " << i << " is inside the cup";
+  }
+  // First frame at the start, last one at the goal (vertex centroids: the lumped masses of an
+  // icosphere are nearly uniform, so allow a little more than the goal tolerance).
+  const auto start = r["config"]["robot"]["start"].get<std::vector<double>>();
+  const auto goal = r["config"]["robot"]["goal"].get<std::vector<double>>();
+  EXPECT_LT(distance(centroid(readObj(frames.front())), start), 1e-6);
+  EXPECT_LT(distance(centroid(readObj(frames.back())), goal), 1.5 * r["resolved"]["goal_tolerance"].get<double>());
+}
+
+}  // namespace
+
+TEST(Scenario, BallInCupReachesTheGoalWithImplicitEulerOnCholmod) {
+  const fs::path out = scratch("bic_implicit");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string()), 0);
+  checkBallInCup(out);
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_EQ(r["config"]["simulation"]["integrator"], "implicit_euler");
+  EXPECT_EQ(r["config"]["simulation"]["linear_solver"], "cholmod");
+  // The log has one row per step (and the initial state).
+  std::ifstream log(out / "log.csv");
+  int rows = -1;
+  for (std::string line; std::getline(log, line);) ++rows;
+  EXPECT_EQ(rows, r["timing"]["steps"].get<int>() + 1);
+  fs::remove_all(out);
+}
+
+TEST(Scenario, BallInCupReachesTheGoalWithTheExplicitIntegrator) {
+  const fs::path out = scratch("bic_explicit");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
+                        " --set simulation.integrator=explicit --set simulation.dt=0.001 --set output.frames_every=25"),
+            0);
+  checkBallInCup(out);
+  fs::remove_all(out);
+}
+
+TEST(Scenario, SameSeedGivesTheSameResult) {
+  const fs::path a = scratch("det_a"), b = scratch("det_b");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + a.string() + " --set output.frames_every=0"), 0);
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + b.string() + " --set output.frames_every=0"), 0);
+  nlohmann::json ra = readJson(a / "result.json"), rb = readJson(b / "result.json");
+  ra.erase("timing"), rb.erase("timing");
+  EXPECT_EQ(ra, rb);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Scenario, ScaledSceneBehavesTheSame) {
+  // The whole scene and the robot three times larger and 27 times heavier, same config
+  // otherwise: the auto defaults scale, so the run is the same in units of R.
+  const fs::path a = scratch("scale1"), b = scratch("scale3");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + a.string() + " --set output.frames_every=0"), 0);
+  const std::string scaled =
+      " --set workspace.min=[-12,-12,-3] --set workspace.max=[12,12,24]"
+      " --set obstacles[0].cup.outer_radius=4.35 --set obstacles[0].cup.rim_radius=2.7"
+      " --set obstacles[0].cup.cavity_radius=3.9 --set obstacles[0].cup.height=7.8 --set obstacles[0].cup.wall=0.45"
+      " --set robot.shape.icosphere.radius=3 --set robot.start=[0,0,16.5] --set robot.goal=[0,0,3.6] --set robot.mass=27";
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + b.string() + " --set output.frames_every=0" + scaled), 0);
+  const nlohmann::json ra = readJson(a / "result.json"), rb = readJson(b / "result.json");
+  EXPECT_NEAR(rb["timing"]["steps"].get<double>(), ra["timing"]["steps"].get<double>(), 2);
+  EXPECT_NEAR(rb["physics"]["max_strain"].get<double>(), ra["physics"]["max_strain"].get<double>(), 0.01);
+  EXPECT_NEAR(rb["physics"]["max_volume_error"].get<double>(), ra["physics"]["max_volume_error"].get<double>(), 0.005);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Scenario, SealedGoalEndsAsNoPathWithExitCodeOne) {
+  const fs::path out = scratch("sealed");
+  ASSERT_EQ(runSoftpath("run " + std::string(SOFTPATH_SOURCE_DIR) + "/tests/experiments/data/sealed_goal.yaml --out " +
+                        out.string()),
+            1);
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_FALSE(r["success"].get<bool>());
+  EXPECT_EQ(r["stopped"], "no_path");
+  EXPECT_EQ(r["timing"]["steps"], 0);
+  EXPECT_TRUE(fs::exists(out / "roadmap.json"));
+  fs::remove_all(out);
+}
+
+TEST(Scenario, BadInputExitsWithTwoAndNamesTheKey) {
+  const fs::path out = scratch("bad");
+  auto run = [&](const std::string& args) {
+    const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > " + (out.string() + ".log") + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(out.string() + ".log");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str());
+  };
+  auto [code, text] = run("run " + kBallInCup + " --out " + out.string() + " --set simulation.dt=-1");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(text.find("simulation.dt"), std::string::npos) << text;
+  std::tie(code, text) = run("run " + kBallInCup + " --out " + out.string() + " --set robot.goal=[0,0,0.05]");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(text.find("robot.goal"), std::string::npos) << text;
+  std::tie(code, text) = run("run /nonexistent/config.yaml");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(text.find("/nonexistent/config.yaml"), std::string::npos) << text;
+  std::tie(code, text) = run("validate " + kBallInCup);
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(text.find("504 triangles"), std::string::npos) << text;
+  EXPECT_NE(text.find("320 triangles"), std::string::npos) << text;
+  fs::remove_all(out);
+  fs::remove(out.string() + ".log");
+}
