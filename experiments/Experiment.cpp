@@ -222,6 +222,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                  {"steps", r.steps},
                  {"mean_step_s", r.steps > 0 ? r.simulation_s / r.steps : 0.0},
                  {"total_s", total_s},
+                 {"integrator_s", r.integrator_s},
+                 {"contact_s", r.contact_s},
                  {"factorizations", r.factorizations},
                  {"solver_iterations", r.solver_iterations}};
   nlohmann::json ms = nlohmann::json::array();

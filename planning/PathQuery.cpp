@@ -91,7 +91,10 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
 
     X_prev = X;
     V_prev = V;
+    const auto t_integrate = Clock::now();
     const solvers::StepStats ss = integrator_.step(dynamics_, external, params_.dt, X, V);
+    const auto t_contact = Clock::now();
+    out.integrator_s += std::chrono::duration<double>(t_contact - t_integrate).count();
     out.factorizations += ss.refactored;
     out.solver_iterations += ss.solver_iterations;
     if (!ss.ok) {
@@ -100,6 +103,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       return finish("diverged");
     }
     const solvers::ContactStats cs = contact_.resolve(X_prev, X, V);
+    out.contact_s += secondsSince(t_contact);
     core::LimitCheck check = core::checkLimits(net, gas, X, params_.limits);
     const Eigen::Vector3d c_new = net.centroid(X);
     const bool blown_up = !X.allFinite() || !V.allFinite() ||

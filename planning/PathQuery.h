@@ -54,6 +54,7 @@ struct PathQueryOutcome {
   std::vector<std::string> prune_reasons;  // one per pruned link: "a-b: reason"
   double path_estimation_s = 0;            // Dijkstra (and lazy link checks) time
   double simulation_s = 0;                 // wall time of the stepping loop
+  double integrator_s = 0, contact_s = 0;  // parts of simulation_s
   int factorizations = 0;                  // numeric factorisations of the implicit system
   long solver_iterations = 0;              // iterations of iterative solves (CG, reuse)
   double max_volume_error = 0, max_strain = 0, max_penetration = 0, max_pressure_change = 0;

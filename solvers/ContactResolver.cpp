@@ -36,7 +36,7 @@ struct ContactResolver::Impl {
   // Robot topology: faces incident to each node (CSR).
   std::vector<int> node_face_begin, node_faces;
   // Per-step scratch.
-  std::vector<int> near_nodes, feature_stamp, candidate_features, pushed_features;
+  std::vector<int> near_nodes, feature_stamp, candidate_features, pushed_features, moved_nodes, node_stamp;
   std::vector<std::vector<int>> feature_nodes;
   int stamp = 0;
   mutable std::vector<int> face_stamp;
@@ -52,6 +52,7 @@ struct ContactResolver::Impl {
     buildTopology();
     feature_stamp.assign(features.size(), -1);
     face_stamp.assign(r.faces().rows(), -1);
+    node_stamp.assign(r.numNodes(), -1);
     feature_nodes.resize(features.size());
   }
 
@@ -207,6 +208,7 @@ struct ContactResolver::Impl {
     gatherFeatures(X);
     const auto& F = robot.faces();
     pushed_features.clear();
+    moved_nodes.clear();
     for (int fp : candidate_features) {
       const Eigen::Vector3d& q = features[fp];
       const FaceHit hit = closestFace(X, q, feature_nodes[fp]);
@@ -218,6 +220,7 @@ struct ContactResolver::Impl {
       for (int k = 0; k < 3; ++k) {
         const int node = F(hit.face, k);
         X.segment<3>(3 * node) -= (hit.bary[k] * depth / w2) * hit.normal;
+        if (node_stamp[node] != stamp) node_stamp[node] = stamp, moved_nodes.push_back(node);
         removeInwardVelocity(V.segment<3>(3 * node), -hit.normal);
       }
     }
@@ -257,7 +260,8 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
     // 2. Discrete test of where the node ended up.
     const auto prox = m.obstacles.proximity(x, m.margin);
     if (!prox) continue;
-    m.near_nodes.push_back(i);
+    // Obstacle features can reach through the faces of nodes within an edge length.
+    if (prox->inside || prox->distance <= m.cell) m.near_nodes.push_back(i);
     if (prox->inside) {
       x = prox->point + m.push * prox->normal;
       ++stats.projections;
@@ -268,9 +272,10 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
     }
     stats.min_clearance = std::min(stats.min_clearance, prox->inside ? 0.0 : prox->distance);
   }
-  // 3. Obstacle features through robot faces; the pushed nodes are checked once more.
+  // 3. Obstacle features through robot faces; the nodes they moved are checked once more.
+  m.moved_nodes.clear();
   stats.feature_pushes = m.resolveFeatures(X, V);
-  for (int i : m.near_nodes) {
+  for (int i : m.moved_nodes) {
     auto x = X.segment<3>(3 * i);
     const auto prox = m.obstacles.proximity(x, m.margin);
     if (!prox) continue;
@@ -302,7 +307,7 @@ double ContactResolver::featurePenetration(const Eigen::VectorXd& X) const {
   // Every node that is near an obstacle gathers the features around it.
   m.near_nodes.clear();
   for (int i = 0; i < m.robot.numNodes(); ++i)
-    if (m.obstacles.proximity(X.segment<3>(3 * i), m.margin)) m.near_nodes.push_back(i);
+    if (const auto prox = m.obstacles.proximity(X.segment<3>(3 * i), m.cell)) m.near_nodes.push_back(i);
   return m.deepestFeature(X);
 }
 

@@ -84,7 +84,7 @@ class ImplicitEuler final : public Integrator {
 
  private:
   static constexpr int kMaxReuseIterations = 8;
-  static constexpr double kReuseTolerance = 1e-10;
+  static constexpr double kReuseTolerance = 1e-8;
 
   // Preconditioned CG on (A + c g g^T) dv = rhs with the last factorisation as preconditioner.
   // Returns false (and leaves the state alone) when it does not converge quickly.
