@@ -13,6 +13,7 @@
 #include "solvers/ContactResolver.h"
 #include "solvers/Integrator.h"
 #include "solvers/RobotDynamics.h"
+#include "solvers/VolumeMethod.h"
 
 namespace softpath::experiments {
 
@@ -62,7 +63,7 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   e.config = cfg;
   e.scene = buildScene(cfg);
   for (const auto& r : e.scene.reports)
-    for (const auto& w : r.warnings) e.warnings.push_back(r.path + ": " + w);
+    for (const auto& w : r.warnings) e.warnings.push_back(w.rfind(r.path, 0) == 0 ? w : r.path + ": " + w);
 
   const core::RobotConfig& rc = cfg.robot;
   e.resolved.edge_stiffness = rc.springs.stiffness * rc.mass;
@@ -186,6 +187,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
     return !e.obstacles.segmentCollides(roadmap.milestone(a).position, roadmap.milestone(b).position);
   };
   planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, e.pathQueryParams(), validate);
+  auto volume_method = solvers::VolumeMethod::create(cfg.volume);
+  path_query.setVolumeMethod(volume_method.get());
   RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal);
   const Eigen::VectorXd X0 = robot.restPositions();
   planning::StepRecord first;
@@ -224,6 +227,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                  {"total_s", total_s},
                  {"integrator_s", r.integrator_s},
                  {"contact_s", r.contact_s},
+                 {"volume_s", r.volume_s},
+                 {"volume_iterations", r.volume_iterations},
                  {"factorizations", r.factorizations},
                  {"solver_iterations", r.solver_iterations}};
   nlohmann::json ms = nlohmann::json::array();

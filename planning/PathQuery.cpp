@@ -73,6 +73,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
   double best_progress = -std::numeric_limits<double>::infinity(), progress_time = 0, t = 0;
 
   Eigen::VectorXd external(X.size()), X_prev, V_prev;
+  core::LimitCheck previous = core::checkLimits(net, gas, X, params_.limits);
   for (int step = 1; step <= params_.max_steps; ++step) {
     if (interrupt && interrupt->load()) return finish("interrupted");
     if (secondsSince(t_start) > params_.max_wall_s) return finish("max_wall");
@@ -104,6 +105,13 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     }
     const solvers::ContactStats cs = contact_.resolve(X_prev, X, V);
     out.contact_s += secondsSince(t_contact);
+    solvers::VolumeStepResult volume_step;
+    if (volume_) {
+      const auto t_volume = Clock::now();
+      volume_step = volume_->apply(dynamics_, contact_.contacts(), params_.dt, X_prev, X, V);
+      out.volume_s += secondsSince(t_volume);
+      out.volume_iterations += volume_step.iterations;
+    }
     core::LimitCheck check = core::checkLimits(net, gas, X, params_.limits);
     const Eigen::Vector3d c_new = net.centroid(X);
     const bool blown_up = !X.allFinite() || !V.allFinite() ||
@@ -119,16 +127,24 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     out.simulated_time = t;
 
     // A failed hard constraint or a stall prunes the link being followed and replans. On the way
-    // back to the last valid milestone the robot is still deformed by the failure: a step that
-    // breaks a limit there is undone without pruning more links, and a stall means it is stuck.
+    // back to the last valid milestone the robot is still deformed by the failure: limits there
+    // prune no more links, and a stall means it is stuck.
     const bool returning = poly_ids[follower.lastReached()] < 0;
     std::string failure;
     if (!check.ok() && !returning) failure = core::toString(check.violation);
-    if (returning && !check.ok()) {  // undo and wait: the stall timer ends a hopeless retreat
+    if (!volume_step.ok && !returning && failure.empty()) failure = "volume: " + volume_step.message;
+    // On the way back a step may leave a limit broken only if it eases it: the robot backs out
+    // of the squeeze; one that makes it worse is undone, and the stall timer ends a hopeless
+    // retreat.
+    const bool worse = check.max_strain > previous.max_strain + 1e-12 ||
+                       check.pressure_change > previous.pressure_change + 1e-12 ||
+                       check.violation == core::LimitViolation::Inverted;
+    if (returning && !check.ok() && worse) {
       X = X_prev;
       V.setZero();
-      check = core::checkLimits(net, gas, X, params_.limits);
+      check = previous;
     }
+    previous = check;
     const double p = follower.progress();
     if (p > best_progress + params_.stall_distance) {
       best_progress = p;
@@ -141,7 +157,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       failure = "stalled";
     }
     if (!failure.empty()) {
-      if (!check.ok()) X = X_prev;  // the failing step is undone
+      if (!check.ok() || !volume_step.ok) X = X_prev;  // the failing step is undone
       V.setZero();
       const int seg = follower.lastReached();
       const int a_id = poly_ids[seg], b_id = poly_ids[std::min<int>(seg + 1, poly_ids.size() - 1)];

@@ -19,6 +19,7 @@
 #include "solvers/ContactResolver.h"
 #include "solvers/Integrator.h"
 #include "solvers/RobotDynamics.h"
+#include "solvers/VolumeMethod.h"
 
 namespace softpath::planning {
 
@@ -54,7 +55,8 @@ struct PathQueryOutcome {
   std::vector<std::string> prune_reasons;  // one per pruned link: "a-b: reason"
   double path_estimation_s = 0;            // Dijkstra (and lazy link checks) time
   double simulation_s = 0;                 // wall time of the stepping loop
-  double integrator_s = 0, contact_s = 0;  // parts of simulation_s
+  double integrator_s = 0, contact_s = 0, volume_s = 0;  // parts of simulation_s
+  long volume_iterations = 0;              // optimiser iterations of a global volume method
   int factorizations = 0;                  // numeric factorisations of the implicit system
   long solver_iterations = 0;              // iterations of iterative solves (CG, reuse)
   double max_volume_error = 0, max_strain = 0, max_penetration = 0, max_pressure_change = 0;
@@ -78,6 +80,9 @@ class PathQuery {
   // validate_link(a, b): the straight segment between milestones a and b is free (exact test);
   // used for lazy links and for shortcuts.
 
+  // The volume method applied after each step's contact resolution (none: local pressure only).
+  void setVolumeMethod(solvers::VolumeMethod* method) { volume_ = method; }
+
   PathQueryOutcome run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer = nullptr,
                        const std::atomic<bool>* interrupt = nullptr);
 
@@ -89,6 +94,7 @@ class PathQuery {
   solvers::ContactResolver& contact_;
   PathQueryParams params_;
   std::function<bool(int, int)> validate_link_;
+  solvers::VolumeMethod* volume_ = nullptr;
 };
 
 }  // namespace softpath::planning

@@ -39,6 +39,7 @@ struct ContactResolver::Impl {
   std::vector<int> near_nodes, feature_stamp, candidate_features, pushed_features, moved_nodes, node_stamp;
   std::vector<std::vector<int>> feature_nodes;
   int stamp = 0;
+  std::vector<NodeContact> contacts;
   mutable std::vector<int> face_stamp;
   mutable std::vector<std::pair<int, Eigen::Vector3d>> ties;
   mutable int face_round = 0;
@@ -234,6 +235,8 @@ ContactResolver::ContactResolver(const geometry::ObstacleSet& obstacles, const c
 
 ContactResolver::~ContactResolver() = default;
 
+const std::vector<NodeContact>& ContactResolver::contacts() const { return impl_->contacts; }
+
 int ContactResolver::numFeaturePoints() const { return static_cast<int>(impl_->features.size()); }
 
 ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V) {
@@ -241,6 +244,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   ContactStats stats;
   stats.min_clearance = kInf;
   m.near_nodes.clear();
+  m.contacts.clear();
   if (m.obstacles.empty()) return stats;
   const int n = m.robot.numNodes();
   for (int i = 0; i < n; ++i) {
@@ -269,6 +273,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
     if (prox->inside || prox->distance <= tolerance_) {
       m.removeInwardVelocity(v, prox->normal);
       ++stats.nodes_in_contact;
+      m.contacts.push_back({i, prox->point, prox->normal});
     }
     stats.min_clearance = std::min(stats.min_clearance, prox->inside ? 0.0 : prox->distance);
   }

@@ -18,6 +18,13 @@
 
 namespace softpath::solvers {
 
+// A node on or near an obstacle after resolution: it must stay on the outer side of the plane
+// through `point` with normal `normal` (the linearised non-penetration constraint).
+struct NodeContact {
+  int node = -1;
+  Eigen::Vector3d point, normal;
+};
+
 struct ContactStats {
   int nodes_in_contact = 0;   // inside or within tolerance after the step
   int swept_entries = 0;      // nodes stopped by the continuous test
@@ -34,6 +41,8 @@ class ContactResolver {
   ~ContactResolver();
 
   double tolerance() const { return tolerance_; }
+  // The nodes inside or within tolerance of an obstacle in the last resolve().
+  const std::vector<NodeContact>& contacts() const;
   // X_prev: node positions at the start of the step (outside every obstacle); X, V: after the
   // integrator, corrected in place.
   ContactStats resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V);
