@@ -45,7 +45,8 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
   auto plan = [&](int from) {
     const auto t0 = Clock::now();
     std::vector<int> ids = roadmap_.shortestPath(from, query_.goal, validate_link_);
-    if (params_.shortcut && validate_link_) ids = shortcutPath(roadmap_, ids, validate_link_);
+    if (params_.shortcut && validate_link_)
+      ids = shortcutPath(roadmap_, ids, {validate_link_, link_clearance_, params_.lookahead});
     path_time += secondsSince(t0);
     if (observer && !ids.empty()) observer->onPath(ids);
     return ids;

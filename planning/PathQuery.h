@@ -82,6 +82,9 @@ class PathQuery {
 
   // The volume method applied after each step's contact resolution (none: local pressure only).
   void setVolumeMethod(solvers::VolumeMethod* method) { volume_ = method; }
+  // Smallest obstacle distance along the segment between two milestones, for shortcuts that keep
+  // their distance (none: shortcuts only need to be free).
+  void setLinkClearance(std::function<double(int, int)> clearance) { link_clearance_ = std::move(clearance); }
 
   PathQueryOutcome run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer = nullptr,
                        const std::atomic<bool>* interrupt = nullptr);
@@ -95,6 +98,7 @@ class PathQuery {
   PathQueryParams params_;
   std::function<bool(int, int)> validate_link_;
   solvers::VolumeMethod* volume_ = nullptr;
+  std::function<double(int, int)> link_clearance_;
 };
 
 }  // namespace softpath::planning
