@@ -5,6 +5,10 @@ find_package(ompl REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Debian's SUNDIALS config also declares its PETSc/hypre targets but only needs OpenMP to load.
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixsparse sunlinsolklu)
+# NLopt 2.7: NLopt::nlopt (the C library; nlopt.hpp is a header-only wrapper over it).
+find_package(NLopt 2.7 REQUIRED)
 
 # SuiteSparse 5.x ships no CMake config: find CHOLMOD and its companions by hand.
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)

@@ -108,11 +108,15 @@ struct RoadmapConfig {
 };
 
 struct SimulationConfig {
-  std::string integrator = "implicit_euler";  // explicit | implicit_euler
-  std::string linear_solver = "cholmod";      // cholmod | ldlt | cg
+  std::string integrator = "implicit_euler";  // explicit | implicit_euler | cvode
+  std::string linear_solver = "cholmod";      // cholmod | ldlt | cg | klu (cvode only)
   // every_step: factorise the implicit system every step; when_needed: reuse the last factor as
   // a preconditioner and refactor only when it stops converging quickly (same answer, cheaper).
   std::string refactor = "when_needed";
+  // cvode's error control: relative tolerance, and absolute tolerance on positions (length;
+  // velocities get atol / dt); auto = rtol R.
+  double rtol = 1e-4;
+  double atol = kAuto;
   double dt = 0.0025;
   int max_steps = 20000;
   double goal_tolerance = kAuto;   // length; auto = 0.1 R
@@ -124,8 +128,14 @@ struct SimulationConfig {
 };
 
 struct VolumeConfig {
-  std::string method = "local_pressure";
-  double tolerance = 0.02;
+  std::string method = "local_pressure";  // local_pressure | global_nlopt
+  double tolerance = 0.02;                // eps of |V - V0| <= eps V0 (global_nlopt)
+  // global_nlopt only: the NLopt algorithm (auglag_lbfgs measured fastest on Ball in Cup,
+  // docs/volume.md), its relative position tolerance and its cap on objective evaluations per
+  // projection (a Ball in Cup projection takes 70 to 80, at most about 200).
+  std::string algorithm = "auglag_lbfgs";  // slsqp | auglag_lbfgs | ccsaq
+  double xtol_rel = 1e-6;
+  int max_iterations = 1000;
 };
 
 struct ContactConfig {

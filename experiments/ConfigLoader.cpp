@@ -66,10 +66,12 @@ const KeySpec& schema() {
            section("roadmap", {leaf("planner"), leaf("milestones"), leaf("neighbors"),
                                leaf("clearance_weight"), leaf("max_milestones"), leaf("shortcut")}),
            section("simulation",
-                   {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("dt"), leaf("max_steps"),
+                   {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("rtol"), leaf("atol"),
+                    leaf("dt"), leaf("max_steps"),
                     leaf("goal_tolerance"), leaf("path_gain"), leaf("path_damping"),
                     leaf("lookahead"), leaf("stall_time"), leaf("max_wall_s")}),
-           section("volume", {leaf("method"), leaf("tolerance")}),
+           section("volume", {leaf("method"), leaf("tolerance"), leaf("algorithm"), leaf("xtol_rel"),
+                               leaf("max_iterations")}),
            section("contact", {leaf("tolerance")}), section("output", {leaf("frames_every")})});
   return root;
 }
@@ -603,9 +605,18 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
 
   const Section sim = top.sub("simulation");
   auto& sc = cfg.simulation;
-  sim.choice("integrator", sc.integrator, {"explicit", "implicit_euler"}, {"cvode"});
-  sim.choice("linear_solver", sc.linear_solver, {"cholmod", "ldlt", "cg"}, {"klu"});
+  sim.choice("integrator", sc.integrator, {"explicit", "implicit_euler", "cvode"});
+  sim.choice("linear_solver", sc.linear_solver, {"cholmod", "ldlt", "cg", "klu"});
+  // KLU factorises CVODE's full 6N Newton matrix; the other integrators solve 3N SPD systems.
+  if (sc.linear_solver == "klu" && sc.integrator != "cvode")
+    failAt(ctx, sim.path("linear_solver"), sim.where("linear_solver"),
+           "'klu' works only with simulation.integrator: cvode (it factorises CVODE's full Newton matrix); " +
+               (sc.integrator == "explicit" ? std::string("explicit uses no linear solver")
+                                            : sc.integrator + " takes cholmod, ldlt or cg"),
+           {sim.path("integrator")});
   sim.choice("refactor", sc.refactor, {"every_step", "when_needed"}, {});
+  sim.number("rtol", sc.rtol, Bound::OpenUnit);
+  sim.numberOrAuto("atol", sc.atol, Bound::Positive);
   sim.number("dt", sc.dt, Bound::Positive);
   sim.integer("max_steps", sc.max_steps, 1);
   sim.numberOrAuto("goal_tolerance", sc.goal_tolerance, Bound::Positive);
@@ -616,8 +627,11 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   sim.number("max_wall_s", sc.max_wall_s, Bound::Positive);
 
   const Section vol = top.sub("volume");
-  vol.choice("method", cfg.volume.method, {"local_pressure"}, {"global_nlopt"});
+  vol.choice("method", cfg.volume.method, {"local_pressure", "global_nlopt"});
   vol.number("tolerance", cfg.volume.tolerance, Bound::OpenUnit);
+  vol.choice("algorithm", cfg.volume.algorithm, {"slsqp", "auglag_lbfgs", "ccsaq"});
+  vol.number("xtol_rel", cfg.volume.xtol_rel, Bound::OpenUnit);
+  vol.integer("max_iterations", cfg.volume.max_iterations, 1);
 
   top.sub("contact").numberOrAuto("tolerance", cfg.contact.tolerance, Bound::NonNegative);
   top.sub("output").integer("frames_every", cfg.output.frames_every, 0);
@@ -976,6 +990,8 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   sim["integrator"] = s.integrator;
   sim["linear_solver"] = s.linear_solver;
   sim["refactor"] = s.refactor;
+  sim["rtol"] = s.rtol;
+  sim["atol"] = orAuto(s.atol);
   sim["dt"] = s.dt;
   sim["max_steps"] = s.max_steps;
   sim["goal_tolerance"] = orAuto(s.goal_tolerance);
@@ -986,6 +1002,9 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   sim["max_wall_s"] = s.max_wall_s;
   j["volume"]["method"] = c.volume.method;
   j["volume"]["tolerance"] = c.volume.tolerance;
+  j["volume"]["algorithm"] = c.volume.algorithm;
+  j["volume"]["xtol_rel"] = c.volume.xtol_rel;
+  j["volume"]["max_iterations"] = c.volume.max_iterations;
   j["contact"]["tolerance"] = orAuto(c.contact.tolerance);
   j["output"]["frames_every"] = c.output.frames_every;
   return j;

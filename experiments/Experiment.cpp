@@ -1,5 +1,6 @@
 #include "experiments/Experiment.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include "core/Volume.h"
 #include "experiments/ConfigLoader.h"
 #include "experiments/OutputWriter.h"
+#include "geometry/ExactVolume.h"
 #include "planning/RoadmapBuilder.h"
 #include "solvers/ContactResolver.h"
 #include "solvers/Integrator.h"
@@ -37,7 +39,8 @@ nlohmann::json ResolvedParameters::toJson() const {
           {"contact_tolerance", contact_tolerance},
           {"lookahead", lookahead},
           {"path_damping", path_damping},
-          {"explicit_dt_limit", explicit_dt_limit}};
+          {"explicit_dt_limit", explicit_dt_limit},
+          {"atol", atol}};
 }
 
 planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
@@ -85,6 +88,7 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   e.resolved.contact_tolerance = orAuto(cfg.contact.tolerance, 0.01 * R);
   e.resolved.lookahead = orAuto(s.lookahead, R);
   e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
+  e.resolved.atol = orAuto(s.atol, s.rtol * R);
 
   // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
   // (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
@@ -135,6 +139,7 @@ class RunRecorder final : public planning::PathQueryObserver {
     if (frames_every_ > 0 && r.step % frames_every_ == 0) {
       out_.writeFrame(r.step, robot_.surface(X));
       last_frame = r.step;
+      frames.push_back(X);
     }
     if (progress_ && Clock::now() - last_print_ > std::chrono::milliseconds(200)) {
       last_print_ = Clock::now();
@@ -148,6 +153,7 @@ class RunRecorder final : public planning::PathQueryObserver {
   }
 
   std::vector<std::vector<int>> paths;
+  std::vector<Eigen::VectorXd> frames;  // positions of the frames written during the run
   int prunes = 0, last_step = 0, last_frame = -1;
   Eigen::VectorXd last_X;
 
@@ -181,12 +187,22 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
 
   // 2-3. Path estimate and path query (the constraint-based simulation).
   solvers::RobotDynamics dynamics(robot, *e.gas, cfg.robot.springs.damping);
-  auto integrator = solvers::Integrator::create(cfg.simulation.integrator, {cfg.simulation.linear_solver, cfg.simulation.refactor});
+  auto integrator = solvers::Integrator::create(
+      cfg.simulation.integrator, {cfg.simulation.linear_solver, cfg.simulation.refactor, cfg.simulation.rtol, e.resolved.atol});
   solvers::ContactResolver contact(e.obstacles, robot, e.resolved.contact_tolerance);
   auto validate = [&](int a, int b) {
     return !e.obstacles.segmentCollides(roadmap.milestone(a).position, roadmap.milestone(b).position);
   };
   planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, e.pathQueryParams(), validate);
+  // Clearance along a link, sampled at a quarter of the robot's radius (exact distances).
+  const double clearance_step = 0.25 * e.resolved.radius;
+  path_query.setLinkClearance([&](int a, int b) {
+    const Eigen::Vector3d pa = roadmap.milestone(a).position, pb = roadmap.milestone(b).position;
+    const int samples = 1 + static_cast<int>(std::ceil((pb - pa).norm() / clearance_step));
+    double c = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= samples; ++k) c = std::min(c, e.obstacles.clearance(pa + (pb - pa) * (double(k) / samples)));
+    return c;
+  });
   auto volume_method = solvers::VolumeMethod::create(cfg.volume);
   path_query.setVolumeMethod(volume_method.get());
   RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal);
@@ -204,8 +220,18 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
       path_query.run(X0, Eigen::VectorXd::Zero(X0.size()), &recorder, options.interrupt);
   recorder.finishProgress();
   // The last step is always a frame.
-  if (cfg.output.frames_every > 0 && r.steps > 0 && recorder.last_frame != r.steps)
+  if (cfg.output.frames_every > 0 && r.steps > 0 && recorder.last_frame != r.steps) {
     out.writeFrame(r.steps, robot.surface(r.X));
+    recorder.frames.push_back(r.X);
+  }
+  // The prism volume the run used, checked with CGAL's exact volume on the written frames (the
+  // final state alone without frames), after the run so that it costs no step time.
+  if (recorder.frames.empty()) recorder.frames.push_back(r.X);
+  const double exact_V0 = geometry::exactVolume(robot.surface(X0));
+  double max_volume_error_exact = 0;
+  for (const Eigen::VectorXd& X : recorder.frames)
+    max_volume_error_exact =
+        std::max(max_volume_error_exact, std::abs(geometry::exactVolume(robot.surface(X)) - exact_V0) / exact_V0);
   out.flush();
   out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
 
@@ -244,6 +270,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                {"pruned_links", roadmap.numPruned()},
                {"prune_reasons", r.prune_reasons}};
   j["physics"] = {{"max_volume_error", r.max_volume_error},
+                  {"max_volume_error_exact", max_volume_error_exact},
                   {"max_strain", r.max_strain},
                   {"max_penetration", r.max_penetration},
                   {"final_goal_distance", r.final_goal_distance},

@@ -23,6 +23,7 @@ struct ResolvedParameters {
   double nRT = 0;
   double goal_tolerance = 0, contact_tolerance = 0, lookahead = 0, path_damping = 0;
   double explicit_dt_limit = 0;  // largest stable dt of the explicit integrator (estimate)
+  double atol = 0;               // cvode's absolute position tolerance (simulation.atol)
   nlohmann::json toJson() const;
 };
 

@@ -13,6 +13,7 @@
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
 #include "experiments/Experiment.h"
+#include "experiments/Sweep.h"
 #include "geometry/ExactVolume.h"
 
 namespace {
@@ -42,6 +43,27 @@ int cmdRun(const std::string& config_path, const std::string& out, int seed, con
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   const experiments::RunSummary s = experiments::runExperiment(e, opt);
+  std::printf("%s\n", s.line.c_str());
+  return s.exit_code;
+}
+
+int cmdSweep(const std::string& sweep_path, const std::string& out, const std::string& shard, int jobs, bool quiet) {
+  experiments::SweepOptions opt;
+  // Options first, then the whole sweep file: bad input of either kind runs nothing.
+  if (!shard.empty()) opt.shard = experiments::parseShard(shard);
+  if (jobs < 1) throw core::InputError("--jobs " + std::to_string(jobs) + ": must be at least 1");
+  opt.jobs = jobs;
+  const experiments::SweepPlan plan = experiments::loadSweep(sweep_path);
+  opt.out_dir = out;
+  opt.progress = !quiet && isatty(STDOUT_FILENO);
+  opt.interrupt = &g_interrupted;
+  // Without SA_RESTART, so that Ctrl-C wakes the sweep from waiting for its runs.
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const experiments::SweepSummary s = experiments::runSweep(plan, opt);
   std::printf("%s\n", s.line.c_str());
   return s.exit_code;
 }
@@ -86,7 +108,10 @@ int cmdScenes() {
     std::getline(in, first);
     if (first.rfind("#", 0) == 0) first = first.substr(first.find_first_not_of("# "));
     else first.clear();
-    std::printf("%-28s %s\n", f.string().c_str(), first.c_str());
+    // Sweep files (docs/sweeps.md) live beside the configs: they name a `base`, configs never do.
+    bool sweep = false;
+    for (std::string line; !sweep && std::getline(in, line);) sweep = line.rfind("base:", 0) == 0;
+    std::printf("%-28s %s%s\n", f.string().c_str(), sweep ? "[sweep] " : "", first.c_str());
   }
   return 0;
 }
@@ -128,6 +153,15 @@ int main(int argc, char** argv) {
   auto* validate = app.add_subcommand("validate", "load and check a config and its meshes; run nothing");
   validate->add_option("config", config_path, "experiment config (YAML)")->required();
 
+  std::string shard;
+  int jobs = 1;
+  auto* sweep = app.add_subcommand("sweep", "run the cross product of parameter lists over base configs (docs/sweeps.md)");
+  sweep->add_option("sweep", config_path, "sweep file (YAML)")->required();
+  sweep->add_option("--out", out, "output directory (default out/<sweep name>)");
+  sweep->add_option("--shard", shard, "run only shard K of N: the runs i with i % N == K-1 (e.g. 2/4)");
+  sweep->add_option("--jobs", jobs, "runs at once (default 1)");
+  sweep->add_flag("--quiet", quiet, "no progress line");
+
   app.add_subcommand("scenes", "list the built-in experiment configs");
 
   try {
@@ -139,6 +173,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return cmdRun(config_path, out, seed, sets, quiet);
     if (validate->parsed()) return cmdValidate(config_path);
+    if (sweep->parsed()) return cmdSweep(config_path, out, shard, jobs, quiet);
     return cmdScenes();
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

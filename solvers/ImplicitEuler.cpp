@@ -31,25 +31,10 @@ class ImplicitEuler final : public Integrator {
   StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
                    Eigen::VectorXd& X, Eigen::VectorXd& V) override {
     StepStats stats;
-    const int n = dyn.numDofs();
     dyn.evaluate(X, V, external, eval_);
     dyn.assembleSpringStiffness(X, K_);
-    if (A_.rows() != n) {
-      A_ = K_;
-      diagonal_.resize(n);
-      for (int d = 0; d < n; ++d) {
-        const int* inner = A_.innerIndexPtr();
-        const int begin = A_.outerIndexPtr()[d], end = A_.outerIndexPtr()[d + 1];
-        diagonal_[d] = static_cast<int>(std::lower_bound(inner + begin, inner + end, d) - inner);
-      }
-      solver_->analyzePattern(A_);
-    }
-    const Eigen::VectorXd& m = dyn.massDiagonal();
+    if (A_.assemble(dyn, K_, h)) solver_->analyzePattern(A_.matrix());
     const double h2 = h * h;
-    Eigen::Map<Eigen::VectorXd>(A_.valuePtr(), A_.nonZeros()) =
-        h2 * Eigen::Map<const Eigen::VectorXd>(K_.valuePtr(), K_.nonZeros());
-    const double diag_scale = 1.0 + h * dyn.damping();
-    for (int d = 0; d < n; ++d) A_.valuePtr()[diagonal_[d]] += diag_scale * m[d];
 
     const Eigen::VectorXd& g = eval_.volume_gradient;
     const double kappa = eval_.volume > 0 ? dyn.gas().volumeStiffness(eval_.volume) : 0.0;
@@ -62,7 +47,7 @@ class ImplicitEuler final : public Integrator {
     }
     stats.refactored = true;
     factored_ = false;
-    if (!solver_->factorize(A_) || !solver_->solve(rhs_, dv_)) {
+    if (!solver_->factorize(A_.matrix()) || !solver_->solve(rhs_, dv_)) {
       stats.ok = false;
       return stats;
     }
@@ -89,7 +74,7 @@ class ImplicitEuler final : public Integrator {
   // Preconditioned CG on (A + c g g^T) dv = rhs with the last factorisation as preconditioner.
   // Returns false (and leaves the state alone) when it does not converge quickly.
   bool reuseFactor(const Eigen::VectorXd& g, double c, StepStats& stats) {
-    auto apply = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return A_ * x + (c * g.dot(x)) * g; };
+    auto apply = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return A_.matrix() * x + (c * g.dot(x)) * g; };
     const double target = kReuseTolerance * rhs_.norm();
     if (!solver_->solve(rhs_, dv_)) return false;
     r_ = rhs_ - apply(dv_);
@@ -120,8 +105,8 @@ class ImplicitEuler final : public Integrator {
   bool reuse_ = false, factored_ = false;
   Eigen::VectorXd r_, p_;
   ForceEvaluation eval_;
-  SparseMatrix K_, A_;
-  std::vector<int> diagonal_;
+  SparseMatrix K_;
+  ImplicitStepMatrix A_;
   Eigen::VectorXd rhs_, dv_, z_;
 };
 

@@ -14,6 +14,7 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> r = {
       {"explicit", makeSymplecticEuler},
       {"implicit_euler", makeImplicitEuler},
+      {"cvode", makeCvode},
   };
   return r;
 }

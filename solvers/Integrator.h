@@ -28,6 +28,8 @@ struct StepStats {
 struct IntegratorOptions {
   std::string linear_solver = "cholmod";  // simulation.linear_solver
   std::string refactor = "when_needed";   // simulation.refactor: every_step | when_needed
+  double rtol = 1e-4;                     // simulation.rtol (cvode)
+  double atol = 1e-4;                     // simulation.atol (cvode): positions [L]; velocities atol / h
 };
 
 class Integrator {
@@ -50,5 +52,6 @@ class Integrator {
 // Factories, one per file.
 std::unique_ptr<Integrator> makeSymplecticEuler(const IntegratorOptions& options);
 std::unique_ptr<Integrator> makeImplicitEuler(const IntegratorOptions& options);
+std::unique_ptr<Integrator> makeCvode(const IntegratorOptions& options);
 
 }  // namespace softpath::solvers

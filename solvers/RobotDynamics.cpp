@@ -90,4 +90,24 @@ double RobotDynamics::potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X
   return net_.elasticEnergy(X) + (V > 0 ? gas_.potential(V) : 0.0);
 }
 
+bool ImplicitStepMatrix::assemble(const RobotDynamics& dyn, const SparseMatrix& K, double h) {
+  const int n = static_cast<int>(K.rows());
+  const bool fresh = A_.rows() != n || A_.nonZeros() != K.nonZeros();
+  if (fresh) {
+    A_ = K;
+    diagonal_.resize(n);
+    const int* inner = A_.innerIndexPtr();
+    for (int d = 0; d < n; ++d) {
+      const int begin = A_.outerIndexPtr()[d], end = A_.outerIndexPtr()[d + 1];
+      diagonal_[d] = static_cast<int>(std::lower_bound(inner + begin, inner + end, d) - inner);
+    }
+  }
+  Eigen::Map<Eigen::VectorXd>(A_.valuePtr(), A_.nonZeros()) =
+      h * h * Eigen::Map<const Eigen::VectorXd>(K.valuePtr(), K.nonZeros());
+  const Eigen::VectorXd& m = dyn.massDiagonal();
+  const double diag_scale = 1.0 + h * dyn.damping();
+  for (int d = 0; d < n; ++d) A_.valuePtr()[diagonal_[d]] += diag_scale * m[d];
+  return fresh;
+}
+
 }  // namespace softpath::solvers

@@ -57,4 +57,17 @@ class RobotDynamics {
   mutable const double* slots_for_ = nullptr;
 };
 
+// The matrix M + h C + h^2 K of an implicit step (C = damping * M), on K's pattern, its values
+// refilled in place; shared by the integrators that solve with it.
+class ImplicitStepMatrix {
+ public:
+  // Returns true when the pattern is new, so the caller redoes its symbolic analysis.
+  bool assemble(const RobotDynamics& dynamics, const SparseMatrix& K, double h);
+  const SparseMatrix& matrix() const { return A_; }
+
+ private:
+  SparseMatrix A_;
+  std::vector<int> diagonal_;  // value-array offsets of the diagonal entries
+};
+
 }  // namespace softpath::solvers

@@ -22,6 +22,7 @@ using Factory = std::function<std::unique_ptr<VolumeMethod>(const core::VolumeCo
 const std::vector<std::pair<std::string, Factory>>& registry() {
   static const std::vector<std::pair<std::string, Factory>> r = {
       {"local_pressure", makeLocalPressure},
+      {"global_nlopt", makeGlobalNlopt},
   };
   return r;
 }

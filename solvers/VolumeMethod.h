@@ -37,5 +37,7 @@ class VolumeMethod {
 };
 
 std::unique_ptr<VolumeMethod> makeLocalPressure(const core::VolumeConfig& config);
+// volume.algorithm, xtol_rel and max_iterations configure NLopt (throws InputError on bad values).
+std::unique_ptr<VolumeMethod> makeGlobalNlopt(const core::VolumeConfig& config);
 
 }  // namespace softpath::solvers

@@ -250,6 +250,25 @@ TEST(ConfigLoader, DefaultsFilledWhenKeysAbsent) {
   EXPECT_EQ(got, want);
 }
 
+TEST(ConfigLoader, CvodeWithItsSolversAndTolerances) {
+  const ExperimentConfig d = parse(kMinimal + "simulation: {integrator: cvode}\n");
+  EXPECT_EQ(d.simulation.integrator, "cvode");
+  EXPECT_EQ(d.simulation.linear_solver, "cholmod");
+  EXPECT_EQ(d.simulation.rtol, 1e-4);
+  EXPECT_TRUE(isAuto(d.simulation.atol));
+  const ExperimentConfig c =
+      parse(kMinimal + "simulation: {integrator: cvode, linear_solver: klu, rtol: 1e-6, atol: 2e-7}\n");
+  EXPECT_EQ(c.simulation.linear_solver, "klu");
+  EXPECT_EQ(c.simulation.rtol, 1e-6);
+  EXPECT_EQ(c.simulation.atol, 2e-7);
+  const nlohmann::json j = configToJson(c);
+  EXPECT_EQ(j["simulation"]["rtol"], 1e-6);
+  EXPECT_EQ(j["simulation"]["atol"], 2e-7);
+  EXPECT_EQ(configToJson(d)["simulation"]["atol"], "auto");
+  // ldlt and cg solve CVODE's reduced systems as they do implicit Euler's.
+  EXPECT_EQ(parse(kMinimal + "simulation: {integrator: cvode, linear_solver: cg}\n").simulation.linear_solver, "cg");
+}
+
 TEST(ConfigLoader, EmptySectionsAndNumberSpellings) {
   const ExperimentConfig c =
       parse(kMinimal +
@@ -463,19 +482,35 @@ INSTANTIATE_TEST_SUITE_P(
                   {},
                   {"t.yaml:8: simulation.integrator", "unknown value 'rk4'", "explicit",
                    "implicit_euler", "cvode"}},
-        Rejection{"CvodeNotBuilt",
-                  kMinimal + "simulation: {integrator: cvode}\n",
+        Rejection{"KluNeedsCvode",
+                  kMinimal + "simulation: {integrator: implicit_euler, linear_solver: klu}\n",
                   {},
-                  {"t.yaml:8: simulation.integrator", "not available in this build",
-                   "explicit, implicit_euler"}},
+                  {"t.yaml:8: simulation.linear_solver", "'klu' works only with simulation.integrator: cvode",
+                   "implicit_euler takes cholmod, ldlt or cg"}},
+        Rejection{"KluNeedsCvodeFromSet",
+                  kMinimal,
+                  {"simulation.linear_solver=klu"},
+                  {"t.yaml: --set simulation.linear_solver=klu: simulation.linear_solver", "cvode"}},
+        Rejection{"RtolNotBelowOne",
+                  kMinimal + "simulation: {integrator: cvode, rtol: 1}\n",
+                  {},
+                  {"t.yaml:8: simulation.rtol", "strictly between 0 and 1"}},
+        Rejection{"AtolNotPositive",
+                  kMinimal + "simulation: {atol: 0}\n",
+                  {},
+                  {"t.yaml:8: simulation.atol", "positive number or 'auto'"}},
         Rejection{"UnknownLinearSolver",
                   kMinimal + "simulation: {linear_solver: lu}\n",
                   {},
                   {"t.yaml:8: simulation.linear_solver", "cholmod, ldlt, cg"}},
-        Rejection{"GlobalNloptNotBuilt",
-                  kMinimal + "volume: {method: global_nlopt}\n",
+        Rejection{"UnknownVolumeAlgorithm",
+                  kMinimal + "volume: {method: global_nlopt, algorithm: cobyla}\n",
                   {},
-                  {"t.yaml:8: volume.method", "'global_nlopt' is not available in this build"}},
+                  {"t.yaml:8: volume.algorithm", "unknown value 'cobyla'", "slsqp, auglag_lbfgs, ccsaq"}},
+        Rejection{"VolumeIterationsPositive",
+                  kMinimal + "volume: {max_iterations: 0}\n",
+                  {},
+                  {"t.yaml:8: volume.max_iterations", "positive integer"}},
         Rejection{"UnknownPlanner",
                   kMinimal + "roadmap:\n  planner: prm*\n",
                   {},
@@ -918,4 +953,18 @@ TEST(ConfigLoader, EveryKnownKeyIsDocumented) {
   for (const auto& k : knownKeys())
     EXPECT_TRUE(contains(text.str(), "`" + k + "`"))
         << "docs/config-reference.md does not document `" << k << "`";
+}
+
+TEST(ConfigLoader, GlobalVolumeMethodAndItsOptimiser) {
+  const ExperimentConfig c = parse(kMinimal +
+                                   "volume: {method: global_nlopt, tolerance: 0.01, algorithm: slsqp,"
+                                   " xtol_rel: 1e-5, max_iterations: 50}\n");
+  EXPECT_EQ(c.volume.method, "global_nlopt");
+  EXPECT_EQ(c.volume.tolerance, 0.01);
+  EXPECT_EQ(c.volume.algorithm, "slsqp");
+  EXPECT_EQ(c.volume.xtol_rel, 1e-5);
+  EXPECT_EQ(c.volume.max_iterations, 50);
+  const nlohmann::json j = configToJson(c);
+  EXPECT_EQ(j["volume"]["algorithm"], "slsqp");
+  EXPECT_EQ(j["volume"]["max_iterations"], 50);
 }

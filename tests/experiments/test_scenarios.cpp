@@ -156,6 +156,47 @@ TEST(Scenario, BallInCupReachesTheGoalWithTheExplicitIntegrator) {
   fs::remove_all(out);
 }
 
+TEST(Scenario, BallInCupReachesTheGoalWithCvodeOnCholmod) {
+  const fs::path out = scratch("bic_cvode_cholmod");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
+                        " --set simulation.integrator=cvode --set simulation.linear_solver=cholmod"
+                        " --set output.frames_every=50"),
+            0);
+  checkBallInCup(out);
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_EQ(r["config"]["simulation"]["integrator"], "cvode");
+  EXPECT_EQ(r["config"]["simulation"]["atol"], "auto");
+  EXPECT_NEAR(r["resolved"]["atol"].get<double>(), 1e-4 * r["resolved"]["radius"].get<double>(), 1e-12);
+  fs::remove_all(out);
+}
+
+TEST(Scenario, BallInCupReachesTheGoalWithCvodeOnKlu) {
+  const fs::path out = scratch("bic_cvode_klu");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
+                        " --set simulation.integrator=cvode --set simulation.linear_solver=klu"
+                        " --set output.frames_every=50"),
+            0);
+  checkBallInCup(out);
+  fs::remove_all(out);
+}
+
+TEST(Scenario, BallInCupReachesTheGoalWithGlobalVolumePreservation) {
+  const fs::path out = scratch("bic_global");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
+                        " --set volume.method=global_nlopt --set volume.tolerance=0.01"),
+            0);
+  checkBallInCup(out);
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_EQ(r["config"]["volume"]["method"], "global_nlopt");
+  EXPECT_GT(r["timing"]["volume_iterations"].get<long>(), 0);  // the projection did run
+  EXPECT_LE(r["physics"]["max_volume_error"].get<double>(), 0.01);
+  // CGAL's exact volume of the written frames agrees: the band holds on the real surface.
+  const double exact = r["physics"]["max_volume_error_exact"];
+  EXPECT_GT(exact, 0.001);
+  EXPECT_LE(exact, r["physics"]["max_volume_error"].get<double>() + 1e-9);
+  fs::remove_all(out);
+}
+
 TEST(Scenario, SameSeedGivesTheSameResult) {
   const fs::path a = scratch("det_a"), b = scratch("det_b");
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + a.string() + " --set output.frames_every=0"), 0);

@@ -159,8 +159,10 @@ TEST(Integrators, ConvergeAtFirstOrder) {
     for (int k = 0; k < n; ++k) integ->step(b.dyn, Eigen::VectorXd(), h, X, V);
     return X;
   };
-  // Richardson: with x(h) = x* + c h^p, |x(h) - x(h/2)| / |x(h/2) - x(h/4)| = 2^p.
+  // Richardson: with x(h) = x* + c h^p, |x(h) - x(h/2)| / |x(h/2) - x(h/4)| = 2^p. cvode's error
+  // is set by its tolerances, not by h (test_cvode.cpp checks it against an exact solution).
   for (const std::string& name : solvers::Integrator::names()) {
+    if (name == "cvode") continue;
     const Eigen::VectorXd x1 = integrate(name, T / 100), x2 = integrate(name, T / 200), x3 = integrate(name, T / 400),
                           x4 = integrate(name, T / 800);
     const double order1 = std::log2((x1 - x2).norm() / (x2 - x3).norm());
