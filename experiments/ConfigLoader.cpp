@@ -19,6 +19,47 @@
 #include "core/Error.h"
 
 namespace softpath::experiments {
+
+// ---------------------------------------------------------------------------------- did you mean
+// Optimal string alignment distance (edits and adjacent swaps), case-insensitive so that `nrt`
+// finds `nRT`.
+namespace {
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  auto lower = [](std::string s) {
+    for (auto& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    return s;
+  };
+  const std::string x = lower(a), y = lower(b);
+  std::vector<std::vector<std::size_t>> d(x.size() + 1, std::vector<std::size_t>(y.size() + 1));
+  for (std::size_t i = 0; i <= x.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= y.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= x.size(); ++i)
+    for (std::size_t j = 1; j <= y.size(); ++j) {
+      const std::size_t cost = x[i - 1] == y[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && x[i - 1] == y[j - 2] && x[i - 2] == y[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[x.size()][y.size()];
+}
+
+}  // namespace
+
+std::optional<std::string> didYouMean(const std::string& word, const std::vector<std::string>& cands) {
+  // Long dotted keys tolerate more typos than short words.
+  const std::size_t limit = std::max<std::size_t>(word.size() <= 3 ? 1 : word.size() <= 7 ? 2 : 3, word.size() / 6);
+  std::optional<std::string> best;
+  std::size_t best_d = limit + 1;
+  for (const auto& c : cands) {
+    const std::size_t dist = editDistance(word, c);
+    if (dist < best_d) {
+      best_d = dist;
+      best = c;
+    }
+  }
+  return best;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -96,43 +137,6 @@ std::string join(const std::vector<std::string>& items, const std::string& sep =
 
 std::string joinPath(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;
-}
-
-// ---------------------------------------------------------------------------------- did you mean
-// Optimal string alignment distance (edits and adjacent swaps), case-insensitive so that `nrt`
-// finds `nRT`.
-std::size_t editDistance(const std::string& a, const std::string& b) {
-  auto lower = [](std::string s) {
-    for (auto& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    return s;
-  };
-  const std::string x = lower(a), y = lower(b);
-  std::vector<std::vector<std::size_t>> d(x.size() + 1, std::vector<std::size_t>(y.size() + 1));
-  for (std::size_t i = 0; i <= x.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= y.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= x.size(); ++i)
-    for (std::size_t j = 1; j <= y.size(); ++j) {
-      const std::size_t cost = x[i - 1] == y[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && x[i - 1] == y[j - 2] && x[i - 2] == y[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[x.size()][y.size()];
-}
-
-// The closest candidate, if it is close enough to be a plausible typo.
-std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& cands) {
-  const std::size_t limit = word.size() <= 3 ? 1 : word.size() <= 7 ? 2 : 3;
-  std::optional<std::string> best;
-  std::size_t best_d = limit + 1;
-  for (const auto& c : cands) {
-    const std::size_t dist = editDistance(word, c);
-    if (dist < best_d) {
-      best_d = dist;
-      best = c;
-    }
-  }
-  return best;
 }
 
 // ----------------------------------------------------------------------------------- messages
@@ -398,7 +402,7 @@ class Section {
              "'" + s + "' is not available in this build (available: " + join(valid) + ")");
     std::vector<std::string> all = valid;
     all.insert(all.end(), planned.begin(), planned.end());
-    const auto guess = closest(s, all);
+    const auto guess = didYouMean(s, all);
     failAt(ctx_, path(key), n,
            "unknown value '" + s + "'" + (guess ? " (did you mean '" + *guess + "'?)" : "") +
                "; valid: " + join(valid) +
@@ -666,7 +670,7 @@ void checkKeys(const Ctx& ctx, const YAML::Node& node, const KeySpec& spec,
     if (!seen.insert(k.Scalar()).second) failRaw(ctx, full, k, "duplicate key '" + full + "'");
     const KeySpec* child = findChild(spec, k.Scalar());
     if (!child) {
-      const auto guess = closest(k.Scalar(), childNames(spec));
+      const auto guess = didYouMean(k.Scalar(), childNames(spec));
       failRaw(ctx, full, k,
               "unknown key '" + full + "'" +
                   (guess ? " (did you mean '" + joinPath(path, *guess) + "'?)"
@@ -753,7 +757,7 @@ std::optional<WalkError> walkSchema(const std::vector<Token>& toks) {
         return WalkError{
             "'" + walked + "' is a single value, it has no key '" + t.key + "'" + whole, i, {}};
       const KeySpec* child = findChild(*spec, t.key);
-      if (!child) return WalkError{"unknown key", i, closest(t.key, childNames(*spec))};
+      if (!child) return WalkError{"unknown key", i, didYouMean(t.key, childNames(*spec))};
       spec = child;
       in_item = false;
     }

@@ -3,6 +3,7 @@
 // every key validated, and back to JSON/YAML with every default spelled out, so that a run can be
 // repeated from the config stored in its result.json.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,5 +35,9 @@ std::string configToYaml(const core::ExperimentConfig& cfg);
 // Every dotted key path, sections included, in reference order. Keys of list items are written
 // with `[]`: `obstacles[].sphere.radius`.
 std::vector<std::string> knownKeys();
+
+// The candidate closest to `word` by edit distance (case-insensitive, adjacent swaps count one),
+// if it is close enough to be a plausible typo: the "did you mean" of every input message.
+std::optional<std::string> didYouMean(const std::string& word, const std::vector<std::string>& candidates);
 
 }  // namespace softpath::experiments

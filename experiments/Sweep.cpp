@@ -37,35 +37,6 @@ using core::InputError;
 using Json = nlohmann::ordered_json;
 
 // ------------------------------------------------------------------------------ did you mean
-// Optimal string alignment distance, as the config loader uses for its own keys.
-std::size_t editDistance(const std::string& x, const std::string& y) {
-  std::vector<std::vector<std::size_t>> d(x.size() + 1, std::vector<std::size_t>(y.size() + 1));
-  for (std::size_t i = 0; i <= x.size(); ++i) d[i][0] = i;
-  for (std::size_t j = 0; j <= y.size(); ++j) d[0][j] = j;
-  for (std::size_t i = 1; i <= x.size(); ++i)
-    for (std::size_t j = 1; j <= y.size(); ++j) {
-      const std::size_t cost = x[i - 1] == y[j - 1] ? 0 : 1;
-      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
-      if (i > 1 && j > 1 && x[i - 1] == y[j - 2] && x[i - 2] == y[j - 1])
-        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
-    }
-  return d[x.size()][y.size()];
-}
-
-std::optional<std::string> closest(const std::string& word, const std::vector<std::string>& candidates) {
-  const std::size_t limit = std::max<std::size_t>(word.size() <= 3 ? 1 : 2, word.size() / 6);
-  std::optional<std::string> best;
-  std::size_t best_d = limit + 1;
-  for (const auto& c : candidates) {
-    const std::size_t dist = editDistance(word, c);
-    if (dist < best_d) {
-      best_d = dist;
-      best = c;
-    }
-  }
-  return best;
-}
-
 std::string lastComponent(const std::string& key) {
   const std::size_t dot = key.rfind('.');
   std::string last = dot == std::string::npos ? key : key.substr(dot + 1);
@@ -117,7 +88,7 @@ void checkConfigKey(const Source& src, const YAML::Node& key_node, const std::st
   const std::string key = key_node.Scalar();
   if (std::find(known.begin(), known.end(), schemaForm(key)) != known.end()) return;
   std::string hint;
-  if (auto guess = closest(schemaForm(key), known)) {
+  if (auto guess = didYouMean(schemaForm(key), known)) {
     hint = " (did you mean '" + *guess + "'?)";
   } else {
     for (const auto& k : known)
@@ -626,7 +597,7 @@ SweepPlan loadSweep(const std::string& sweep_path) {
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(kTopKeys.begin(), kTopKeys.end(), key) == kTopKeys.end()) {
-      const auto guess = closest(key, kTopKeys);
+      const auto guess = didYouMean(key, kTopKeys);
       src.fail(it->first, "unknown key '" + key + "'" + (guess ? " (did you mean '" + *guess + "'?)" : "") +
                               " (a sweep file has: name, base, seeds, parameters, groups, set, exclude)");
     }
@@ -755,7 +726,7 @@ SweepPlan loadSweep(const std::string& sweep_path) {
       for (auto it = rule.begin(); it != rule.end(); ++it) {
         const std::string key = it->first.Scalar();
         if (std::find(plan.columns.begin(), plan.columns.end(), key) == plan.columns.end()) {
-          const auto guess = closest(key, plan.columns);
+          const auto guess = didYouMean(key, plan.columns);
           src.fail(it->first,
                    section + "." + key + ": not a swept key" + (guess ? " (did you mean '" + *guess + "'?)" : ""));
         }

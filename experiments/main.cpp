@@ -79,9 +79,9 @@ int cmdValidate(const std::string& config_path) {
   }
   for (const auto& r : e.scene.reports)
     std::printf("  mesh %s: %d -> %d faces, merged %d vertices, removed %d degenerate and %d duplicate faces, "
-                "reoriented %d of %d components, %s\n",
+                "flipped %d faces, reoriented %d of %d components, %s\n",
                 r.path.c_str(), r.input_faces, r.input_faces - r.removed_degenerate - r.removed_duplicate, r.merged_vertices,
-                r.removed_degenerate, r.removed_duplicate, r.reoriented_components, r.components,
+                r.removed_degenerate, r.removed_duplicate, r.flipped_faces, r.reoriented_components, r.components,
                 r.closed ? "closed" : "open");
   std::printf("  obstacles: %d triangles in all, %s\n", e.obstacles.numTriangles(),
               e.obstacles.closed() ? "closed" : "not closed (inside tests fall back to surface distance)");

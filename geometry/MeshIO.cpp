@@ -435,7 +435,11 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
       if (sameCyclicOrder(now, before[f]) == flip[c]) ++reversed;
     }
     if (2 * reversed > ccFaces[c].size()) ++rep.reoriented_components;
+    rep.flipped_faces += static_cast<int>(reversed);
   }
+  if (rep.flipped_faces > 0)
+    rep.warnings.push_back(path + ": " + std::to_string(rep.flipped_faces) + " of " + std::to_string(triangles.size()) +
+                           " faces were flipped so that every closed part faces outward");
   rep.closed = openComponents == 0;
   if (openComponents > 0)
     rep.warnings.push_back(path + ": " + std::to_string(openComponents) + " of " + std::to_string(ncc) +

@@ -21,6 +21,7 @@ struct MeshLoadReport {
   int removed_degenerate = 0;    // zero-area or repeated-index faces dropped
   int removed_duplicate = 0;     // faces repeated with the same vertex set dropped
   int reoriented_components = 0; // components whose orientation was flipped to face outward
+  int flipped_faces = 0;         // faces reversed to make their component consistent and outward
   int components = 0;            // connected components after cleanup
   bool closed = false;           // every component is closed (each edge shared by an even number
                                  // of faces with balanced orientation)

@@ -136,6 +136,9 @@ TEST_F(MeshIO, InsideOutBoxIsReoriented) {
   MeshLoadReport rep;
   const TriangleMesh m = loadMesh(p, MeshRole::Robot, &rep);
   EXPECT_EQ(rep.reoriented_components, 1);
+  EXPECT_EQ(rep.flipped_faces, 12);
+  ASSERT_EQ(rep.warnings.size(), 1u);  // repaired, and the user is told
+  EXPECT_NE(rep.warnings[0].find("12 of 12 faces were flipped"), std::string::npos) << rep.warnings[0];
   EXPECT_DOUBLE_EQ(exactVolume(m), 1.0);
 }
 
@@ -146,6 +149,9 @@ TEST_F(MeshIO, SingleFlippedFaceIsFixedWithoutCountingTheComponent) {
   MeshLoadReport rep;
   const TriangleMesh m = loadMesh(p, MeshRole::Robot, &rep);
   EXPECT_EQ(rep.reoriented_components, 0);  // the component as a whole kept its orientation
+  EXPECT_EQ(rep.flipped_faces, 1);
+  ASSERT_EQ(rep.warnings.size(), 1u);
+  EXPECT_NE(rep.warnings[0].find("1 of 12 faces were flipped"), std::string::npos) << rep.warnings[0];
   EXPECT_DOUBLE_EQ(exactVolume(m), 1.0);
 }
 
