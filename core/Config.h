@@ -113,6 +113,8 @@ struct SimulationConfig {
   // every_step: factorise the implicit system every step; when_needed: reuse the last factor as
   // a preconditioner and refactor only when it stops converging quickly (same answer, cheaper).
   std::string refactor = "when_needed";
+  std::string cholmod = "auto";  // auto | supernodal | simplicial: CHOLMOD's factorisation method
+  double cg_tolerance = 1e-10;   // relative residual at which the cg solver stops
   // cvode's error control: relative tolerance, and absolute tolerance on positions (length;
   // velocities get atol / dt); auto = rtol R.
   double rtol = 1e-4;

@@ -107,7 +107,8 @@ const KeySpec& schema() {
            section("roadmap", {leaf("planner"), leaf("milestones"), leaf("neighbors"),
                                leaf("clearance_weight"), leaf("max_milestones"), leaf("shortcut")}),
            section("simulation",
-                   {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("rtol"), leaf("atol"),
+                   {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("cholmod"), leaf("cg_tolerance"),
+                    leaf("rtol"), leaf("atol"),
                     leaf("dt"), leaf("max_steps"),
                     leaf("goal_tolerance"), leaf("path_gain"), leaf("path_damping"),
                     leaf("lookahead"), leaf("stall_time"), leaf("max_wall_s")}),
@@ -619,6 +620,8 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
                                             : sc.integrator + " takes cholmod, ldlt or cg"),
            {sim.path("integrator")});
   sim.choice("refactor", sc.refactor, {"every_step", "when_needed"}, {});
+  sim.choice("cholmod", sc.cholmod, {"auto", "supernodal", "simplicial"}, {});
+  sim.number("cg_tolerance", sc.cg_tolerance, Bound::OpenUnit);
   sim.number("rtol", sc.rtol, Bound::OpenUnit);
   sim.numberOrAuto("atol", sc.atol, Bound::Positive);
   sim.number("dt", sc.dt, Bound::Positive);
@@ -994,6 +997,8 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   sim["integrator"] = s.integrator;
   sim["linear_solver"] = s.linear_solver;
   sim["refactor"] = s.refactor;
+  sim["cholmod"] = s.cholmod;
+  sim["cg_tolerance"] = s.cg_tolerance;
   sim["rtol"] = s.rtol;
   sim["atol"] = orAuto(s.atol);
   sim["dt"] = s.dt;

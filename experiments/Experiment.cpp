@@ -188,7 +188,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   // 2-3. Path estimate and path query (the constraint-based simulation).
   solvers::RobotDynamics dynamics(robot, *e.gas, cfg.robot.springs.damping);
   auto integrator = solvers::Integrator::create(
-      cfg.simulation.integrator, {cfg.simulation.linear_solver, cfg.simulation.refactor, cfg.simulation.rtol, e.resolved.atol});
+      cfg.simulation.integrator, {cfg.simulation.linear_solver, cfg.simulation.refactor, cfg.simulation.rtol, e.resolved.atol,
+                                  {cfg.simulation.cholmod, cfg.simulation.cg_tolerance}});
   solvers::ContactResolver contact(e.obstacles, robot, e.resolved.contact_tolerance);
   auto validate = [&](int a, int b) {
     return !e.obstacles.segmentCollides(roadmap.milestone(a).position, roadmap.milestone(b).position);

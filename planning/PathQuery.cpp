@@ -115,9 +115,12 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     }
     core::LimitCheck check = core::checkLimits(net, gas, X, params_.limits);
     const Eigen::Vector3d c_new = net.centroid(X);
+    // Away from every obstacle nothing deforms the robot but the integration itself (the path
+    // force is uniform): a limit broken there is numerical instability, not a squeeze.
+    const bool free_flight = !std::isfinite(cs.min_clearance);
     const bool blown_up = !X.allFinite() || !V.allFinite() ||
                           params_.workspace.exteriorDistance(c_new) > workspace_slack ||
-                          check.max_strain > 10 * params_.limits.max_strain;
+                          check.max_strain > 10 * params_.limits.max_strain || (free_flight && !check.ok());
     if (blown_up) {
       X = X_prev;
       V = V_prev;

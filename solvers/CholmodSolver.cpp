@@ -28,13 +28,16 @@ void pinBlasThreads() {
 
 class CholmodSolver final : public LinearSolver {
  public:
-  CholmodSolver() {
+  explicit CholmodSolver(const std::string& mode) {
     pinBlasThreads();
     cholmod_start(&common_);
     common_.print = 0;
     common_.error_handler = nullptr;  // failures are reported through return values
     // LL^T also in simplicial mode: its LDL^T would accept an indefinite matrix without a word.
     common_.final_ll = 1;
+    // auto lets CHOLMOD choose by the flops per non-zero of the factor (supernodal for all but
+    // the smallest robots here); the others force one method, for ablations.
+    common_.supernodal = mode == "supernodal" ? CHOLMOD_SUPERNODAL : mode == "simplicial" ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
   }
   ~CholmodSolver() override {
     if (factor_) cholmod_free_factor(&factor_, &common_);
@@ -107,6 +110,8 @@ class CholmodSolver final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeCholmodSolver() { return std::make_unique<CholmodSolver>(); }
+std::unique_ptr<LinearSolver> makeCholmodSolver(const LinearSolverOptions& options) {
+  return std::make_unique<CholmodSolver>(options.cholmod);
+}
 
 }  // namespace softpath::solvers

@@ -92,11 +92,12 @@ void silentErrors(int, const char*, const char*, char*, void*) {}
 class CvodeIntegrator final : public Integrator {
  public:
   explicit CvodeIntegrator(const IntegratorOptions& o)
-      : linear_solver_(o.linear_solver), klu_(o.linear_solver == "klu"), rtol_(o.rtol), atol_(o.atol) {
+      : linear_solver_(o.linear_solver), solver_options_(o.solver), klu_(o.linear_solver == "klu"), rtol_(o.rtol),
+        atol_(o.atol) {
     if (!(rtol_ > 0 && rtol_ < 1))
       throw core::InputError("simulation.rtol: must be a number strictly between 0 and 1, got " + std::to_string(rtol_));
     if (!(atol_ > 0)) throw core::InputError("simulation.atol: must be a positive number, got " + std::to_string(atol_));
-    if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_);  // unknown names fail here
+    if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_, solver_options_);  // unknown names fail here
   }
   // SUNDIALS holds pointers to this object (user data, the linear solver's content).
   CvodeIntegrator(const CvodeIntegrator&) = delete;
@@ -160,7 +161,7 @@ class CvodeIntegrator final : public Integrator {
     abstol_.reset();
     y_.reset();
     context_.reset();
-    if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_);  // a fresh symbolic analysis
+    if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_, solver_options_);  // a fresh symbolic analysis
     system_ = std::make_unique<FirstOrderSystem>(dyn);
     tolerance_h_ = std::numeric_limits<double>::quiet_NaN();
     const int n = dyn.numDofs(), size = 2 * n;
@@ -296,6 +297,7 @@ class CvodeIntegrator final : public Integrator {
   }
 
   std::string linear_solver_;
+  LinearSolverOptions solver_options_;
   bool klu_;
   double rtol_, atol_;
   double tolerance_h_ = std::numeric_limits<double>::quiet_NaN();  // h the abstol vector was set for

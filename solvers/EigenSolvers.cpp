@@ -29,8 +29,8 @@ class LdltSolver final : public LinearSolver {
 
 class ConjugateGradientSolver final : public LinearSolver {
  public:
-  ConjugateGradientSolver() {
-    cg_.setTolerance(1e-10);
+  explicit ConjugateGradientSolver(double tolerance) {
+    cg_.setTolerance(tolerance);
     cg_.setMaxIterations(1000);
   }
   std::string name() const override { return "cg"; }
@@ -58,7 +58,9 @@ class ConjugateGradientSolver final : public LinearSolver {
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeLdltSolver() { return std::make_unique<LdltSolver>(); }
-std::unique_ptr<LinearSolver> makeConjugateGradientSolver() { return std::make_unique<ConjugateGradientSolver>(); }
+std::unique_ptr<LinearSolver> makeLdltSolver(const LinearSolverOptions&) { return std::make_unique<LdltSolver>(); }
+std::unique_ptr<LinearSolver> makeConjugateGradientSolver(const LinearSolverOptions& options) {
+  return std::make_unique<ConjugateGradientSolver>(options.cg_tolerance);
+}
 
 }  // namespace softpath::solvers

@@ -71,8 +71,8 @@ Eigen::VectorXd FirstOrderSystem::applyJacobian(const Eigen::VectorXd& d) const 
   return out;
 }
 
-ReducedNewtonSolver::ReducedNewtonSolver(const std::string& linear_solver)
-    : solver_(LinearSolver::create(linear_solver)) {}
+ReducedNewtonSolver::ReducedNewtonSolver(const std::string& linear_solver, const LinearSolverOptions& options)
+    : solver_(LinearSolver::create(linear_solver, options)) {}
 
 bool ReducedNewtonSolver::factorize(const FirstOrderSystem& system, double gamma) {
   const SparseMatrix& K = system.springStiffness();

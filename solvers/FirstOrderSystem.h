@@ -65,7 +65,7 @@ class FirstOrderSystem {
 class ReducedNewtonSolver {
  public:
   // Any LinearSolver name (cholmod, ldlt, cg); throws core::InputError for an unknown one.
-  explicit ReducedNewtonSolver(const std::string& linear_solver);
+  explicit ReducedNewtonSolver(const std::string& linear_solver, const LinearSolverOptions& options = {});
 
   // Factorises for the last linearize() of `system` and gamma; false if that fails (the matrix
   // is not numerically positive definite, or not finite).

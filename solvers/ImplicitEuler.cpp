@@ -23,7 +23,7 @@ namespace {
 class ImplicitEuler final : public Integrator {
  public:
   explicit ImplicitEuler(const IntegratorOptions& o)
-      : solver_(LinearSolver::create(o.linear_solver)), reuse_(o.refactor == "when_needed" && solver_->caps().direct) {}
+      : solver_(LinearSolver::create(o.linear_solver, o.solver)), reuse_(o.refactor == "when_needed" && solver_->caps().direct) {}
   std::string name() const override { return "implicit_euler"; }
   IntegratorCaps caps() const override { return {true, true, 0}; }
 

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "solvers/LinearSolver.h"
 #include "solvers/RobotDynamics.h"
 
 namespace softpath::solvers {
@@ -30,6 +31,7 @@ struct IntegratorOptions {
   std::string refactor = "when_needed";   // simulation.refactor: every_step | when_needed
   double rtol = 1e-4;                     // simulation.rtol (cvode)
   double atol = 1e-4;                     // simulation.atol (cvode): positions [L]; velocities atol / h
+  LinearSolverOptions solver = {};        // simulation.cholmod, simulation.cg_tolerance
 };
 
 class Integrator {

@@ -17,9 +17,13 @@ const std::vector<std::pair<std::string, LinearSolverFactory>>& registry() {
 }
 }  // namespace
 
-std::unique_ptr<LinearSolver> LinearSolver::create(const std::string& name) {
+std::unique_ptr<LinearSolver> LinearSolver::create(const std::string& name, const LinearSolverOptions& options) {
+  if (options.cholmod != "auto" && options.cholmod != "supernodal" && options.cholmod != "simplicial")
+    throw core::InputError("simulation.cholmod: unknown mode '" + options.cholmod + "' (known: auto, supernodal, simplicial)");
+  if (!(options.cg_tolerance > 0 && options.cg_tolerance < 1))
+    throw core::InputError("simulation.cg_tolerance: must be in (0, 1), got " + std::to_string(options.cg_tolerance));
   for (const auto& [key, make] : registry())
-    if (key == name) return make();
+    if (key == name) return make(options);
   std::string known;
   for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
   throw core::InputError("simulation.linear_solver: unknown solver '" + name + "' (known: " + known + ")");

@@ -11,6 +11,11 @@
 
 namespace softpath::solvers {
 
+struct LinearSolverOptions {
+  std::string cholmod = "auto";  // simulation.cholmod: auto | supernodal | simplicial
+  double cg_tolerance = 1e-10;   // simulation.cg_tolerance: relative residual of cg
+};
+
 struct LinearSolverCaps {
   bool reuses_symbolic = false;  // analyzePattern() once, factorize() per new matrix values
   bool direct = true;            // false for iterative solvers
@@ -30,15 +35,16 @@ class LinearSolver {
   virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
   virtual int lastIterations() const { return 0; }
 
-  static std::unique_ptr<LinearSolver> create(const std::string& name);  // throws InputError
+  static std::unique_ptr<LinearSolver> create(const std::string& name, const LinearSolverOptions& options = {});
+  // throws InputError for an unknown name or option
   static std::vector<std::string> names();
 };
 
-using LinearSolverFactory = std::function<std::unique_ptr<LinearSolver>()>;
+using LinearSolverFactory = std::function<std::unique_ptr<LinearSolver>(const LinearSolverOptions&)>;
 
 // Factories, one per file (CholmodSolver.cpp, EigenSolvers.cpp).
-std::unique_ptr<LinearSolver> makeCholmodSolver();
-std::unique_ptr<LinearSolver> makeLdltSolver();
-std::unique_ptr<LinearSolver> makeConjugateGradientSolver();
+std::unique_ptr<LinearSolver> makeCholmodSolver(const LinearSolverOptions& options);
+std::unique_ptr<LinearSolver> makeLdltSolver(const LinearSolverOptions& options);
+std::unique_ptr<LinearSolver> makeConjugateGradientSolver(const LinearSolverOptions& options);
 
 }  // namespace softpath::solvers

@@ -40,7 +40,7 @@ Ball& ball(int subdivisions) {
 
 void BM_Step(benchmark::State& state, const char* integrator, const char* solver, const char* refactor, double dt) {
   Ball& b = ball(static_cast<int>(state.range(0)));
-  auto integ = solvers::Integrator::create(integrator, {solver, refactor});
+  auto integ = solvers::Integrator::create(integrator, {.linear_solver = solver, .refactor = refactor});
   Eigen::VectorXd X = b.X0, V = Eigen::VectorXd::Zero(X.size());
   int refactored = 0, steps = 0;
   for (auto _ : state) {

@@ -54,7 +54,7 @@ SqueezedBall& ball() {
 
 void BM_IntegratorStep(benchmark::State& state, const char* integrator, const char* solver, const char* refactor) {
   SqueezedBall& b = ball();
-  auto integ = solvers::Integrator::create(integrator, {solver, refactor});
+  auto integ = solvers::Integrator::create(integrator, {.linear_solver = solver, .refactor = refactor});
   Eigen::VectorXd X = b.X, V = b.V;
   int factorisations = 0, steps = 0;
   for (auto _ : state) {

@@ -266,3 +266,26 @@ TEST(Scenario, BadInputExitsWithTwoAndNamesTheKey) {
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
+
+TEST(Scenario, ExplicitDivergesAtTenTimesTheStiffnessWhileImplicitReachesTheGoal) {
+  // k = 2000 per unit mass at dt = 0.0025: k dt^2 / m = 2 per edge, four times the explicit
+  // scheme's limit. The instability is reported as such, with the output up to the last good step.
+  const std::string stiff = " --set robot.springs.stiffness=2000 --set output.frames_every=5";
+  const fs::path out = scratch("stiff_explicit");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() + " --set simulation.integrator=explicit" + stiff), 1);
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_EQ(r["stopped"], "diverged");
+  const int steps = r["timing"]["steps"];
+  char last[32];
+  std::snprintf(last, sizeof last, "frame_%06d.obj", steps);
+  EXPECT_TRUE(fs::exists(out / "frames" / last));
+  const Mesh frame = readObj(out / "frames" / last);
+  for (const auto& v : frame.v)
+    for (double x : v) ASSERT_TRUE(std::isfinite(x));
+  fs::remove_all(out);
+
+  const fs::path implicit = scratch("stiff_implicit");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + implicit.string() + stiff), 0);
+  EXPECT_EQ(readJson(implicit / "result.json")["stopped"], "goal");
+  fs::remove_all(implicit);
+}

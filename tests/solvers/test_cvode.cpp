@@ -138,7 +138,7 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
 
   const double period = 2 * std::numbers::pi / w, T = 2 * period;
   auto error = [&](const std::string& solver, double rtol, double h) {
-    auto integ = solvers::Integrator::create("cvode", {solver, "when_needed", rtol, rtol});
+    auto integ = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
     Eigen::VectorXd X = (1 + a) * X0, V = Eigen::VectorXd::Zero(X0.size());
     double worst = 0;
     const int steps = static_cast<int>(std::lround(T / h));
@@ -176,7 +176,7 @@ TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
   const Eigen::VectorXd F = gravity(b.net);
   const int steps = 100;
   auto run = [&](const std::string& solver, double rtol) {
-    auto integ = solvers::Integrator::create("cvode", {solver, "when_needed", rtol, rtol});
+    auto integ = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
     Eigen::VectorXd X = deformed(b.net, 1.02), V = Eigen::VectorXd::Zero(X.size());
     for (int k = 0; k < steps; ++k) EXPECT_TRUE(integ->step(dyn, F, 0.0025, X, V).ok) << solver;
     return X;
@@ -199,13 +199,13 @@ TEST(Cvode, EveryStepStartsAfreshFromTheGivenState) {
   Ball b(200.0, 2.0, 1, 300.0);
   const Eigen::VectorXd F = gravity(b.net);
   for (const std::string solver : {"cholmod", "klu"}) {
-    auto used = solvers::Integrator::create("cvode", {solver, "when_needed", 1e-5, 1e-5});
+    auto used = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
     Eigen::VectorXd X = deformed(b.net, 1.1), V = Eigen::VectorXd::Zero(X.size());
     for (int k = 0; k < 10; ++k) ASSERT_TRUE(used->step(b.dyn, F, 0.0025, X, V).ok);
     V *= -0.5;  // a velocity correction as after a contact
     Eigen::VectorXd X2 = X, V2 = V;
     ASSERT_TRUE(used->step(b.dyn, F, 0.0025, X, V).ok);
-    auto fresh = solvers::Integrator::create("cvode", {solver, "when_needed", 1e-5, 1e-5});
+    auto fresh = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
     ASSERT_TRUE(fresh->step(b.dyn, F, 0.0025, X2, V2).ok);
     EXPECT_LT((X - X2).norm(), 1e-10 * X.norm()) << solver;
     EXPECT_LT((V - V2).norm(), 1e-8 * V.norm()) << solver;
@@ -227,11 +227,11 @@ TEST(Cvode, IsImplicitAndStableAtLargeSteps) {
 }
 
 TEST(Cvode, RejectsBadOptions) {
-  EXPECT_THROW(solvers::Integrator::create("cvode", {"lu"}), core::InputError);
-  EXPECT_THROW(solvers::Integrator::create("cvode", {"cholmod", "when_needed", 0.0, 1e-4}), core::InputError);
-  EXPECT_THROW(solvers::Integrator::create("cvode", {"cholmod", "when_needed", 1e-4, -1.0}), core::InputError);
-  EXPECT_NO_THROW(solvers::Integrator::create("cvode", {"klu"}));
-  EXPECT_NO_THROW(solvers::Integrator::create("cvode", {"ldlt"}));
+  EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "lu"}), core::InputError);
+  EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 0.0, .atol = 1e-4}), core::InputError);
+  EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 1e-4, .atol = -1.0}), core::InputError);
+  EXPECT_NO_THROW(solvers::Integrator::create("cvode", {.linear_solver = "klu"}));
+  EXPECT_NO_THROW(solvers::Integrator::create("cvode", {.linear_solver = "ldlt"}));
   // KLU is CVODE's: implicit Euler solves 3N SPD systems.
-  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {"klu"}), core::InputError);
+  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {.linear_solver = "klu"}), core::InputError);
 }

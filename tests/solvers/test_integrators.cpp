@@ -201,8 +201,8 @@ TEST(Integrators, UnknownNameIsAnInputError) {
 
 TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
   Ball b(200.0, 2.0, 2);
-  auto every = solvers::Integrator::create("implicit_euler", {"cholmod", "every_step"});
-  auto reuse = solvers::Integrator::create("implicit_euler", {"cholmod", "when_needed"});
+  auto every = solvers::Integrator::create("implicit_euler", {.linear_solver = "cholmod", .refactor = "every_step"});
+  auto reuse = solvers::Integrator::create("implicit_euler", {.linear_solver = "cholmod", .refactor = "when_needed"});
   Eigen::VectorXd X1 = deformed(b.net, 1.15), V1 = Eigen::VectorXd::Zero(X1.size());
   Eigen::VectorXd X2 = X1, V2 = V1;
   int factorisations = 0;
@@ -215,5 +215,52 @@ TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
   EXPECT_LT((X1 - X2).norm(), 1e-7 * X1.norm());
   EXPECT_LT(factorisations, 50);
   EXPECT_GE(factorisations, 1);
-  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {"cholmod", "sometimes"}), std::exception);
+  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {.linear_solver = "cholmod", .refactor = "sometimes"}), std::exception);
+}
+
+TEST(Integrators, ImplicitEulerEnergyNeverGrowsOnADampedFreeOscillation) {
+  Ball b(1000.0, 2.0, 2);
+  auto integ = solvers::Integrator::create("implicit_euler");
+  for (double h : {1.0 / 1000, 1.0 / 240, 1.0 / 60}) {
+    Eigen::VectorXd X = deformed(b.net, 1.15), V = Eigen::VectorXd::Zero(X.size());
+    double E = totalEnergy(b.dyn, X, V);
+    const double round_off = 1e-12 * E;  // once it has decayed to nothing
+    for (int k = 0; k < 200; ++k) {
+      ASSERT_TRUE(integ->step(b.dyn, Eigen::VectorXd(), h, X, V).ok);
+      const double next = totalEnergy(b.dyn, X, V);
+      ASSERT_LE(next, E * (1 + 1e-9) + round_off) << "h=" << h << " step " << k;
+      E = next;
+    }
+  }
+}
+
+TEST(LinearSolvers, CholmodMethodsAndCgToleranceAreHonoured) {
+  Ball b(200.0, 2.0, 2);
+  solvers::SparseMatrix K;
+  b.dyn.assembleSpringStiffness(deformed(b.net, 1.15), K);
+  solvers::SparseMatrix A = 1e-4 * K;
+  for (int d = 0; d < A.rows(); ++d) A.coeffRef(d, d) += b.dyn.massDiagonal()[d];
+  A.makeCompressed();
+  const Eigen::VectorXd rhs = Eigen::VectorXd::Random(A.rows());
+  for (const std::string mode : {"auto", "supernodal", "simplicial"}) {
+    auto s = solvers::LinearSolver::create("cholmod", {.cholmod = mode});
+    s->analyzePattern(A);
+    ASSERT_TRUE(s->factorize(A)) << mode;
+    Eigen::VectorXd x;
+    ASSERT_TRUE(s->solve(rhs, x)) << mode;
+    EXPECT_LT((A * x - rhs).norm(), 1e-10 * rhs.norm()) << mode;
+  }
+  EXPECT_THROW(solvers::LinearSolver::create("cholmod", {.cholmod = "multifrontal"}), std::exception);
+  int iterations[2];
+  double tolerance[2] = {1e-4, 1e-12};
+  for (int k = 0; k < 2; ++k) {
+    auto cg = solvers::LinearSolver::create("cg", {.cg_tolerance = tolerance[k]});
+    cg->factorize(A);
+    Eigen::VectorXd x;
+    ASSERT_TRUE(cg->solve(rhs, x));
+    EXPECT_LT((A * x - rhs).norm(), 10 * tolerance[k] * rhs.norm());
+    iterations[k] = cg->lastIterations();
+  }
+  EXPECT_LT(iterations[0], iterations[1]);
+  EXPECT_THROW(solvers::LinearSolver::create("cg", {.cg_tolerance = 0.0}), std::exception);
 }
