@@ -12,10 +12,10 @@ groups:
   - simulation.integrator: [implicit_euler]
     simulation.linear_solver: [cholmod, ldlt, cg]
     simulation.dt: [0.001, 0.0025, 0.005]
-  # With SUNDIALS in the build (cvode, and klu as its sparse direct solver):
-  # - simulation.integrator: [cvode]
-  #   simulation.linear_solver: [klu]
-  #   simulation.dt: [0.0025, 0.005]
+  # CVODE (BDF, error-controlled) through the CHOLMOD reduction and through KLU on the full system.
+  - simulation.integrator: [cvode]
+    simulation.linear_solver: [cholmod, klu]
+    simulation.dt: [0.0025, 0.005]
 parameters:
   robot.springs.stiffness: [200, 2000]
 set:
