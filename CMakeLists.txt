@@ -13,14 +13,15 @@ option(SOFTPATH_BUILD_TESTS "Build the tests and benchmarks" ON)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  # Paths relative to the source tree, so that another clone of the project hits the same cache.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR} ${CCACHE_PROGRAM})
 endif()
 
 # Warnings for the project's own targets only (CGAL/OMPL headers are system headers).
 add_library(softpath_warnings INTERFACE)
 target_compile_options(softpath_warnings INTERFACE -Wall -Wextra)
 if(SOFTPATH_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
