@@ -7,31 +7,27 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/Registry.h"
 
 namespace softpath::planning {
 
-// The registry: one X(config name, factory) line per builder; each factory is defined in its
-// builder's own file. An explicit list rather than static self-registration, because the linker
-// drops the objects of a static library that nothing references, registrars included.
-#define SOFTPATH_ROADMAP_BUILDERS(X)     \
-  X("prm", makeOmplPrmBuilder)           \
-  X("prm_star", makeOmplPrmStarBuilder)  \
-  X("lazy_prm", makeOmplLazyPrmBuilder)
-
-#define SOFTPATH_DECLARE_BUILDER(name, factory) std::unique_ptr<RoadmapBuilder> factory();
-SOFTPATH_ROADMAP_BUILDERS(SOFTPATH_DECLARE_BUILDER)
-#undef SOFTPATH_DECLARE_BUILDER
+// Each factory is defined in its builder's own file.
+std::unique_ptr<RoadmapBuilder> makeOmplPrmBuilder();
+std::unique_ptr<RoadmapBuilder> makeOmplPrmStarBuilder();
+std::unique_ptr<RoadmapBuilder> makeOmplLazyPrmBuilder();
 
 namespace {
 
-struct Registered {
-  const char* name;
-  std::unique_ptr<RoadmapBuilder> (*make)();
-};
-
-#define SOFTPATH_LIST_BUILDER(name, factory) Registered{name, &factory},
-const Registered kBuilders[] = {SOFTPATH_ROADMAP_BUILDERS(SOFTPATH_LIST_BUILDER)};
-#undef SOFTPATH_LIST_BUILDER
+using Factory = std::unique_ptr<RoadmapBuilder> (*)();
+const core::Registry<Factory>& registry() {
+  static const core::Registry<Factory> r("roadmap.planner", "planner",
+                                         {
+                                             {"prm", makeOmplPrmBuilder},
+                                             {"prm_star", makeOmplPrmStarBuilder},
+                                             {"lazy_prm", makeOmplLazyPrmBuilder},
+                                         });
+  return r;
+}
 
 std::string format(const Eigen::Vector3d& p) {
   std::ostringstream s;
@@ -85,20 +81,9 @@ RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
   return doBuild(obstacles, workspace, cfg, start, goal, seed, out);
 }
 
-std::unique_ptr<RoadmapBuilder> RoadmapBuilder::create(const std::string& name) {
-  for (const Registered& r : kBuilders)
-    if (name == r.name) return r.make();
-  std::string known;
-  for (const std::string& n : names()) known += (known.empty() ? "" : ", ") + n;
-  throw core::InputError("roadmap.planner: unknown planner '" + name + "' (known: " + known +
-                         ")");
-}
+std::unique_ptr<RoadmapBuilder> RoadmapBuilder::create(const std::string& name) { return registry().find(name)(); }
 
-std::vector<std::string> RoadmapBuilder::names() {
-  std::vector<std::string> out;
-  for (const Registered& r : kBuilders) out.emplace_back(r.name);
-  return out;
-}
+std::vector<std::string> RoadmapBuilder::names() { return registry().names(); }
 
 double RoadmapBuilder::milestoneClearance(const geometry::ObstacleSet& obstacles,
                                           const core::RoadmapConfig& cfg,

@@ -5,17 +5,19 @@
 #include <utility>
 
 #include "core/Error.h"
+#include "core/Registry.h"
 
 namespace softpath::solvers {
 
 namespace {
 using Factory = std::function<std::unique_ptr<Integrator>(const IntegratorOptions&)>;
-const std::vector<std::pair<std::string, Factory>>& registry() {
-  static const std::vector<std::pair<std::string, Factory>> r = {
-      {"explicit", makeSymplecticEuler},
-      {"implicit_euler", makeImplicitEuler},
-      {"cvode", makeCvode},
-  };
+const core::Registry<Factory>& registry() {
+  static const core::Registry<Factory> r("simulation.integrator", "integrator",
+                                         {
+                                             {"explicit", makeSymplecticEuler},
+                                             {"implicit_euler", makeImplicitEuler},
+                                             {"cvode", makeCvode},
+                                         });
   return r;
 }
 }  // namespace
@@ -34,17 +36,9 @@ StepStats Integrator::step(const RobotDynamics& dynamics, const Eigen::Ref<const
 std::unique_ptr<Integrator> Integrator::create(const std::string& name, const IntegratorOptions& options) {
   if (options.refactor != "every_step" && options.refactor != "when_needed")
     throw core::InputError("simulation.refactor: unknown policy '" + options.refactor + "' (known: every_step, when_needed)");
-  for (const auto& [key, make] : registry())
-    if (key == name) return make(options);
-  std::string known;
-  for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-  throw core::InputError("simulation.integrator: unknown integrator '" + name + "' (known: " + known + ")");
+  return registry().find(name)(options);
 }
 
-std::vector<std::string> Integrator::names() {
-  std::vector<std::string> out;
-  for (const auto& entry : registry()) out.push_back(entry.first);
-  return out;
-}
+std::vector<std::string> Integrator::names() { return registry().names(); }
 
 }  // namespace softpath::solvers

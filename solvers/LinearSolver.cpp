@@ -3,16 +3,18 @@
 #include <utility>
 
 #include "core/Error.h"
+#include "core/Registry.h"
 
 namespace softpath::solvers {
 
 namespace {
-const std::vector<std::pair<std::string, LinearSolverFactory>>& registry() {
-  static const std::vector<std::pair<std::string, LinearSolverFactory>> r = {
-      {"cholmod", makeCholmodSolver},
-      {"ldlt", makeLdltSolver},
-      {"cg", makeConjugateGradientSolver},
-  };
+const core::Registry<LinearSolverFactory>& registry() {
+  static const core::Registry<LinearSolverFactory> r("simulation.linear_solver", "solver",
+                                                     {
+                                                         {"cholmod", makeCholmodSolver},
+                                                         {"ldlt", makeLdltSolver},
+                                                         {"cg", makeConjugateGradientSolver},
+                                                     });
   return r;
 }
 }  // namespace
@@ -22,17 +24,9 @@ std::unique_ptr<LinearSolver> LinearSolver::create(const std::string& name, cons
     throw core::InputError("simulation.cholmod: unknown mode '" + options.cholmod + "' (known: auto, supernodal, simplicial)");
   if (!(options.cg_tolerance > 0 && options.cg_tolerance < 1))
     throw core::InputError("simulation.cg_tolerance: must be in (0, 1), got " + std::to_string(options.cg_tolerance));
-  for (const auto& [key, make] : registry())
-    if (key == name) return make(options);
-  std::string known;
-  for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-  throw core::InputError("simulation.linear_solver: unknown solver '" + name + "' (known: " + known + ")");
+  return registry().find(name)(options);
 }
 
-std::vector<std::string> LinearSolver::names() {
-  std::vector<std::string> out;
-  for (const auto& entry : registry()) out.push_back(entry.first);
-  return out;
-}
+std::vector<std::string> LinearSolver::names() { return registry().names(); }
 
 }  // namespace softpath::solvers

@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/Error.h"
+#include "core/Registry.h"
 
 namespace softpath::solvers {
 
@@ -19,11 +20,12 @@ class LocalPressure final : public VolumeMethod {
 };
 
 using Factory = std::function<std::unique_ptr<VolumeMethod>(const core::VolumeConfig&)>;
-const std::vector<std::pair<std::string, Factory>>& registry() {
-  static const std::vector<std::pair<std::string, Factory>> r = {
-      {"local_pressure", makeLocalPressure},
-      {"global_nlopt", makeGlobalNlopt},
-  };
+const core::Registry<Factory>& registry() {
+  static const core::Registry<Factory> r("volume.method", "method",
+                                         {
+                                             {"local_pressure", makeLocalPressure},
+                                             {"global_nlopt", makeGlobalNlopt},
+                                         });
   return r;
 }
 
@@ -32,17 +34,9 @@ const std::vector<std::pair<std::string, Factory>>& registry() {
 std::unique_ptr<VolumeMethod> makeLocalPressure(const core::VolumeConfig&) { return std::make_unique<LocalPressure>(); }
 
 std::unique_ptr<VolumeMethod> VolumeMethod::create(const core::VolumeConfig& config) {
-  for (const auto& [key, make] : registry())
-    if (key == config.method) return make(config);
-  std::string known;
-  for (const auto& n : names()) known += (known.empty() ? "" : ", ") + n;
-  throw core::InputError("volume.method: unknown method '" + config.method + "' (known: " + known + ")");
+  return registry().find(config.method)(config);
 }
 
-std::vector<std::string> VolumeMethod::names() {
-  std::vector<std::string> out;
-  for (const auto& entry : registry()) out.push_back(entry.first);
-  return out;
-}
+std::vector<std::string> VolumeMethod::names() { return registry().names(); }
 
 }  // namespace softpath::solvers
