@@ -9,6 +9,7 @@ function(softpath_layer_tests layer)
   endif()
   add_executable(${layer}_tests ${sources})
   target_link_libraries(${layer}_tests PRIVATE ${ARGN} GTest::gtest_main softpath_warnings)
+  target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${layer}_tests PRIVATE
     SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     SOFTPATH_BINARY="$<TARGET_FILE:softpath>")
@@ -27,4 +28,5 @@ if(bench_sources)
   add_executable(softpath_bench ${bench_sources})
   target_link_libraries(softpath_bench PRIVATE softpath_experiments benchmark::benchmark fcl softpath_warnings)
   target_compile_definitions(softpath_bench PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_include_directories(softpath_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

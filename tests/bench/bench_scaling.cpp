@@ -12,22 +12,19 @@
 #include "geometry/Primitives.h"
 #include "solvers/Integrator.h"
 #include "solvers/RobotDynamics.h"
+#include "support/TestRobots.h"
 
 using namespace softpath;
 
 namespace {
 
+// k = 1000 per edge; a small stretch to oscillate from.
 struct Ball {
-  core::SpringNetwork net;
-  core::PressureModel gas;
-  solvers::RobotDynamics dyn;
+  test_support::PressureBall robot;
   Eigen::VectorXd X0;
-  explicit Ball(int subdivisions)
-      : net(geometry::icosphere(1.0, subdivisions), {1.0, 1000.0, 0.0}),
-        gas(core::PressureModel::autoNRT(4.0, 1000.0, net.characteristicRadius(), net.restVolume()), net.restVolume()),
-        dyn(net, gas, 2.0) {
-    X0 = net.restPositions();
-    for (int i = 0; i < net.numNodes(); ++i) X0[3 * i] *= 1.05;  // a small stretch to oscillate from
+  explicit Ball(int subdivisions) : robot(1000.0, 2.0, subdivisions) {
+    X0 = robot.net.restPositions();
+    for (int i = 0; i < robot.net.numNodes(); ++i) X0[3 * i] *= 1.05;
   }
 };
 
@@ -44,7 +41,7 @@ void BM_Step(benchmark::State& state, const char* integrator, const char* solver
   Eigen::VectorXd X = b.X0, V = Eigen::VectorXd::Zero(X.size());
   int refactored = 0, steps = 0;
   for (auto _ : state) {
-    const auto s = integ->step(b.dyn, Eigen::VectorXd(), dt, X, V);
+    const auto s = integ->step(b.robot.dyn, Eigen::VectorXd(), dt, X, V);
     refactored += s.refactored;
     ++steps;
     if (!s.ok) {
@@ -52,7 +49,7 @@ void BM_Step(benchmark::State& state, const char* integrator, const char* solver
       break;
     }
   }
-  state.counters["nodes"] = b.net.numNodes();
+  state.counters["nodes"] = b.robot.net.numNodes();
   state.counters["refactor_fraction"] = double(refactored) / std::max(steps, 1);
   state.counters["dt"] = dt;  // wall time per simulated second = time per step / dt
 }

@@ -16,29 +16,14 @@
 #include "solvers/FirstOrderSystem.h"
 #include "solvers/Integrator.h"
 #include "solvers/RobotDynamics.h"
+#include "support/TestRobots.h"
 
 using namespace softpath;
 
 namespace {
 
-struct Ball {
-  core::SpringNetwork net;
-  core::PressureModel gas;
-  solvers::RobotDynamics dyn;
-  Ball(double k, double damping, int subdivisions, double nRT, double gas_rest_volume = 0)
-      : net(geometry::icosphere(1.0, subdivisions), {1.0, k, 0.0}),
-        gas(nRT, gas_rest_volume > 0 ? gas_rest_volume : net.restVolume()),
-        dyn(net, gas, damping) {}
-};
-
-Eigen::VectorXd deformed(const core::SpringNetwork& net, double stretch) {
-  Eigen::VectorXd X = net.restPositions();
-  for (int i = 0; i < net.numNodes(); ++i) {
-    Eigen::Vector3d p = X.segment<3>(3 * i);
-    X.segment<3>(3 * i) = Eigen::Vector3d(p.x() * stretch, p.y() / std::sqrt(stretch), p.z() + 0.05 * p.x() * p.y());
-  }
-  return X;
-}
+using Ball = test_support::PressureBall;
+using test_support::deformed;
 
 Eigen::VectorXd stack(const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
   Eigen::VectorXd y(X.size() + V.size());
@@ -61,7 +46,7 @@ TEST(CvodeSystem, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   const core::SpringNetwork probe(geometry::icosphere(1.0, 1), {1.0, 100.0, 0.0});
   Eigen::VectorXd X = 1.2 * probe.restPositions();
   X += 0.01 * Eigen::VectorXd::Random(X.size());
-  Ball b(100.0, 1.5, 1, 400.0, core::prismVolume(X, probe.faces()));
+  Ball b(100.0, 1.5, 1, {.nRT = 400.0, .rest_volume = core::prismVolume(X, probe.faces())});
   const Eigen::VectorXd V = Eigen::VectorXd::Random(X.size());
   const Eigen::VectorXd y = stack(X, V);
   solvers::FirstOrderSystem sys(b.dyn);
@@ -98,7 +83,7 @@ TEST(CvodeSystem, JacobianMatchesFiniteDifferencesOfTheRightHandSide) {
 }
 
 TEST(CvodeSystem, ReducedNewtonSolveSolvesTheFullSystem) {
-  Ball b(200.0, 2.0, 2, 600.0);
+  Ball b(200.0, 2.0, 2, {.nRT = 600.0});
   solvers::FirstOrderSystem sys(b.dyn);
   const Eigen::VectorXd y = stack(deformed(b.net, 1.15), Eigen::VectorXd::Random(b.net.numDofs()));
   sys.linearize(y.data());
@@ -126,7 +111,7 @@ TEST(CvodeSystem, ReducedNewtonSolveSolvesTheFullSystem) {
 // its radius, every spring keeps its direction, so the motion is exactly harmonic,
 // X(t) = (1 + a cos wt) X0, with w from the spring force of a uniform stretch.
 TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
-  Ball b(100.0, 0.0, 0, 0.0);
+  Ball b(100.0, 0.0, 0, {.nRT = 0.0});
   const Eigen::VectorXd X0 = b.net.restPositions();
   const double m = b.net.masses()[0];
   ASSERT_NEAR(b.net.masses().maxCoeff(), b.net.masses().minCoeff(), 1e-12);
@@ -169,7 +154,7 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
 TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
   // A mildly deformed, damped ball with a gas, falling: smooth enough that the tolerance, not
   // the chaos of undamped fast modes, sets the difference.
-  Ball b(200.0, 2.0, 1, 0.0);
+  Ball b(200.0, 2.0, 1, {.nRT = 0.0});
   const double nRT = core::PressureModel::autoNRT(4.0, 200.0, b.net.characteristicRadius(), b.net.restVolume());
   const core::PressureModel gas(nRT, b.net.restVolume());
   const solvers::RobotDynamics dyn(b.net, gas, 2.0);
@@ -196,7 +181,7 @@ TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
 TEST(Cvode, EveryStepStartsAfreshFromTheGivenState) {
   // The contact resolver changes (X, V) between steps; a used integrator must then step exactly
   // like a new one from the corrected state.
-  Ball b(200.0, 2.0, 1, 300.0);
+  Ball b(200.0, 2.0, 1, {.nRT = 300.0});
   const Eigen::VectorXd F = gravity(b.net);
   for (const std::string solver : {"cholmod", "klu"}) {
     auto used = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
@@ -214,7 +199,7 @@ TEST(Cvode, EveryStepStartsAfreshFromTheGivenState) {
 
 TEST(Cvode, IsImplicitAndStableAtLargeSteps) {
   // As for implicit Euler: k = 1000 per edge, where the explicit scheme needs h < 1e-3.
-  Ball b(1000.0, 0.0, 1, 0.0);
+  Ball b(1000.0, 0.0, 1, {.nRT = 0.0});
   const double nRT = core::PressureModel::autoNRT(10.0, 1000.0, b.net.characteristicRadius(), b.net.restVolume());
   const core::PressureModel gas(nRT, b.net.restVolume());
   const solvers::RobotDynamics dyn(b.net, gas, 0.0);

@@ -10,29 +10,14 @@
 #include "solvers/Integrator.h"
 #include "solvers/LinearSolver.h"
 #include "solvers/RobotDynamics.h"
+#include "support/TestRobots.h"
 
 using namespace softpath;
 
 namespace {
 
-struct Ball {
-  core::SpringNetwork net;
-  core::PressureModel gas;
-  solvers::RobotDynamics dyn;
-  Ball(double k, double damping, int subdivisions = 1, double bulk_ratio = 4.0)
-      : net(geometry::icosphere(1.0, subdivisions), {1.0, k, 0.0}),
-        gas(core::PressureModel::autoNRT(bulk_ratio, k, net.characteristicRadius(), net.restVolume()), net.restVolume()),
-        dyn(net, gas, damping) {}
-};
-
-Eigen::VectorXd deformed(const core::SpringNetwork& net, double stretch) {
-  Eigen::VectorXd X = net.restPositions();
-  for (int i = 0; i < net.numNodes(); ++i) {
-    Eigen::Vector3d p = X.segment<3>(3 * i);
-    X.segment<3>(3 * i) = Eigen::Vector3d(p.x() * stretch, p.y() / std::sqrt(stretch), p.z() + 0.05 * p.x() * p.y());
-  }
-  return X;
-}
+using Ball = test_support::PressureBall;
+using test_support::deformed;
 
 double totalEnergy(const solvers::RobotDynamics& d, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
   return d.potentialEnergy(X) + 0.5 * V.dot(d.massDiagonal().cwiseProduct(V));
@@ -174,7 +159,7 @@ TEST(Integrators, ConvergeAtFirstOrder) {
 
 TEST(Integrators, ImplicitEulerIsStableWhereExplicitDiverges) {
   // k = 1000 per edge on 42 nodes: explicit is stable only below about 1e-3; take 1/60.
-  Ball b(1000.0, 0.0, 1, 10.0);
+  Ball b(1000.0, 0.0, 1, {.bulk_ratio = 10.0});
   const double h = 1.0 / 60.0;
   const Eigen::VectorXd X0 = deformed(b.net, 1.1), V0 = Eigen::VectorXd::Zero(X0.size());
   const double E0 = totalEnergy(b.dyn, X0, V0);

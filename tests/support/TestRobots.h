@@ -1,0 +1,45 @@
+#pragma once
+// Robots shared by the solver tests and benchmarks: a pressure ball (icosphere of radius 1, total
+// mass 1, edge springs of stiffness k) with its gas and dynamics, and a deformation to start from.
+#include <cmath>
+#include <limits>
+
+#include "core/PressureModel.h"
+#include "core/SpringNetwork.h"
+#include "geometry/Primitives.h"
+#include "solvers/RobotDynamics.h"
+
+namespace softpath::test_support {
+
+struct GasSpec {
+  double bulk_ratio = 4.0;                                 // nRT = bulk_ratio * k / R * V0 ...
+  double nRT = std::numeric_limits<double>::quiet_NaN();  // ... unless given here
+  double rest_volume = 0;                                  // 0: the network's rest volume
+};
+
+struct PressureBall {
+  core::SpringNetwork net;
+  core::PressureModel gas;
+  solvers::RobotDynamics dyn;
+  PressureBall(double k, double damping, int subdivisions = 1, GasSpec g = {})
+      : net(geometry::icosphere(1.0, subdivisions), {1.0, k, 0.0}),
+        gas(std::isnan(g.nRT) ? core::PressureModel::autoNRT(g.bulk_ratio, k, net.characteristicRadius(), net.restVolume())
+                              : g.nRT,
+            g.rest_volume > 0 ? g.rest_volume : net.restVolume()),
+        dyn(net, gas, damping) {}
+  PressureBall(const PressureBall&) = delete;  // dyn refers to net and gas
+  PressureBall& operator=(const PressureBall&) = delete;
+};
+
+// Stretched along x by `stretch` at constant volume, and sheared: a deformation with every kind
+// of mode in it.
+inline Eigen::VectorXd deformed(const core::SpringNetwork& net, double stretch) {
+  Eigen::VectorXd X = net.restPositions();
+  for (int i = 0; i < net.numNodes(); ++i) {
+    const Eigen::Vector3d p = X.segment<3>(3 * i);
+    X.segment<3>(3 * i) = Eigen::Vector3d(p.x() * stretch, p.y() / std::sqrt(stretch), p.z() + 0.05 * p.x() * p.y());
+  }
+  return X;
+}
+
+}  // namespace softpath::test_support
