@@ -21,8 +21,10 @@ double PressureModel::potential(double V) const {
 
 double PressureModel::addForces(const Eigen::Ref<const Eigen::VectorXd>& X, const Faces& F,
                                 Eigen::Ref<Eigen::VectorXd> forces, Eigen::Ref<Eigen::VectorXd> g) const {
-  // Per face, A n = (b - a) x (c - a) / 2; a third of P A n goes to each vertex.
+  // Per face, A n = (b - a) x (c - a) / 2; a third of P A n goes to each vertex. The same loop
+  // sums the face's prism (core/Volume.h): A_base h = (A n)_z (a_z + b_z + c_z) / 3.
   g.setZero();
+  double V = 0;
   for (int f = 0; f < F.rows(); ++f) {
     const int ia = 3 * F(f, 0), ib = 3 * F(f, 1), ic = 3 * F(f, 2);
     const Eigen::Vector3d a = X.segment<3>(ia), b = X.segment<3>(ib), c = X.segment<3>(ic);
@@ -30,8 +32,8 @@ double PressureModel::addForces(const Eigen::Ref<const Eigen::VectorXd>& X, cons
     g.segment<3>(ia) += An3;
     g.segment<3>(ib) += An3;
     g.segment<3>(ic) += An3;
+    V += An3.z() * (a.z() + b.z() + c.z());
   }
-  const double V = prismVolume(X, F);
   if (!(V > 0)) return V;  // inverted robot: the caller reports the failed constraint
   forces += gaugePressure(V) * g;
   return V;

@@ -134,8 +134,6 @@ class RunRecorder final : public planning::PathQueryObserver {
   void onPrune(int, int, const std::string&) override { ++prunes; }
   void onStep(const planning::StepRecord& r, const Eigen::VectorXd& X) override {
     out_.logStep(r);
-    last_step = r.step;
-    last_X = X;
     if (frames_every_ > 0 && r.step % frames_every_ == 0) {
       out_.writeFrame(r.step, robot_.surface(X));
       last_frame = r.step;
@@ -154,8 +152,7 @@ class RunRecorder final : public planning::PathQueryObserver {
 
   std::vector<std::vector<int>> paths;
   std::vector<Eigen::VectorXd> frames;  // positions of the frames written during the run
-  int prunes = 0, last_step = 0, last_frame = -1;
-  Eigen::VectorXd last_X;
+  int prunes = 0, last_frame = -1;
 
  private:
   OutputWriter& out_;

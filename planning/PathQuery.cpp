@@ -187,6 +187,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       continue;
     }
 
+    const Eigen::Vector3d c_now = net.centroid(X);  // after a possible undo on the way back
     const double volume_error = std::abs(check.volume - net.restVolume()) / net.restVolume();
     out.max_volume_error = std::max(out.max_volume_error, volume_error);
     out.max_strain = std::max(out.max_strain, check.max_strain);
@@ -196,7 +197,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       StepRecord r;
       r.step = step;
       r.t = t;
-      r.centroid = net.centroid(X);
+      r.centroid = c_now;
       r.volume = check.volume;
       r.energy = dynamics_.potentialEnergy(X);
       r.max_strain = check.max_strain;
@@ -204,7 +205,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       r.target_milestone = poly_ids[follower.target()];
       observer->onStep(r, X);
     }
-    if ((net.centroid(X) - goal).norm() <= params_.goal_tolerance) {
+    if ((c_now - goal).norm() <= params_.goal_tolerance) {
       if (out.followed.back() != query_.goal) out.followed.push_back(query_.goal);
       return finish("goal");
     }

@@ -103,7 +103,7 @@ class CvodeIntegrator final : public Integrator {
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
   std::string name() const override { return "cvode"; }
-  IntegratorCaps caps() const override { return {true, true, 0}; }
+  IntegratorCaps caps() const override { return {true, true}; }
 
  protected:
   StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,

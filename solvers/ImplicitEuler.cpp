@@ -25,7 +25,7 @@ class ImplicitEuler final : public Integrator {
   explicit ImplicitEuler(const IntegratorOptions& o)
       : solver_(LinearSolver::create(o.linear_solver, o.solver)), reuse_(o.refactor == "when_needed" && solver_->caps().direct) {}
   std::string name() const override { return "implicit_euler"; }
-  IntegratorCaps caps() const override { return {true, true, 0}; }
+  IntegratorCaps caps() const override { return {true, true}; }
 
  protected:
   StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,

@@ -15,9 +15,6 @@ namespace softpath::solvers {
 struct IntegratorCaps {
   bool implicit = false;
   bool uses_linear_solver = false;
-  // Largest stable h is about stability_factor * sqrt(m_min / k_max) for explicit schemes; 0 when
-  // unconditionally stable for linear springs.
-  double stability_factor = 0;
 };
 
 struct StepStats {
