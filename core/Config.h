@@ -63,6 +63,7 @@ struct RobotShapeConfig {
   int segments = 24;
   int rings = 14;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
+  bool round_ends = false;  // hemispherical ends (a capsule of the same length) instead of flat caps
   // mesh
   std::string mesh;
 };
@@ -105,6 +106,8 @@ struct RoadmapConfig {
   double clearance_weight = 0.0;
   int max_milestones = 4000;  // growth cap while start and goal are not connected
   bool shortcut = true;       // straighten path estimates through visible milestones
+  bool centering = true;      // move path estimates away from the obstacles (elastic band)
+  double centering_distance = kAuto;  // obstacles nearer than this push the path; auto = 3 R
 };
 
 struct SimulationConfig {

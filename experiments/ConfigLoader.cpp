@@ -98,14 +98,15 @@ const KeySpec& schema() {
                    {section("shape",
                             {section("icosphere", {leaf("radius"), leaf("subdivisions")}),
                              section("cylinder", {leaf("radius"), leaf("length"), leaf("segments"),
-                                                  leaf("rings"), leaf("axis")}),
+                                                  leaf("rings"), leaf("axis"), leaf("round_ends")}),
                              leaf("mesh")}),
                     leaf("start"), leaf("goal"), leaf("mass"),
                     section("springs", {leaf("stiffness"), leaf("damping"), leaf("bending")}),
                     section("pressure", {leaf("nRT"), leaf("bulk_ratio")}),
                     section("limits", {leaf("max_strain"), leaf("max_pressure_change")})}),
            section("roadmap", {leaf("planner"), leaf("milestones"), leaf("neighbors"),
-                               leaf("clearance_weight"), leaf("max_milestones"), leaf("shortcut")}),
+                               leaf("clearance_weight"), leaf("max_milestones"), leaf("shortcut"),
+                               leaf("centering"), leaf("centering_distance")}),
            section("simulation",
                    {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("cholmod"), leaf("cg_tolerance"),
                     leaf("rtol"), leaf("atol"),
@@ -533,6 +534,9 @@ void parseShape(const Ctx& ctx, const Section& s, core::RobotShapeConfig& shape)
     cyl.integer("segments", shape.segments, 3, kMaxSegments);
     cyl.integer("rings", shape.rings, 2, kMaxSegments);
     cyl.vec3("axis", shape.axis);
+    cyl.boolean("round_ends", shape.round_ends);
+    if (shape.round_ends && shape.length < 2.0 * shape.radius)
+      failAt(ctx, cyl.path("length"), cyl.where("length"), "must be at least twice the radius with round_ends: true");
     if (shape.axis.norm() == 0.0)
       failAt(ctx, cyl.path("axis"), cyl.where("axis"), "must not be the zero vector");
   } else {
@@ -607,6 +611,8 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   rm.number("clearance_weight", cfg.roadmap.clearance_weight, Bound::NonNegative);
   rm.integer("max_milestones", cfg.roadmap.max_milestones, 1);
   rm.boolean("shortcut", cfg.roadmap.shortcut);
+  rm.boolean("centering", cfg.roadmap.centering);
+  rm.numberOrAuto("centering_distance", cfg.roadmap.centering_distance, Bound::Positive);
 
   const Section sim = top.sub("simulation");
   auto& sc = cfg.simulation;
@@ -968,6 +974,7 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
       shape["cylinder"]["length"] = r.shape.length;
       shape["cylinder"]["segments"] = r.shape.segments;
       shape["cylinder"]["rings"] = r.shape.rings;
+      shape["cylinder"]["round_ends"] = r.shape.round_ends;
       shape["cylinder"]["axis"] = vec(r.shape.axis);
       break;
     case core::RobotShapeConfig::Kind::Mesh:
@@ -992,6 +999,8 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   rm["clearance_weight"] = c.roadmap.clearance_weight;
   rm["max_milestones"] = c.roadmap.max_milestones;
   rm["shortcut"] = c.roadmap.shortcut;
+  rm["centering"] = c.roadmap.centering;
+  rm["centering_distance"] = orAuto(c.roadmap.centering_distance);
   auto& sim = j["simulation"];
   const auto& s = c.simulation;
   sim["integrator"] = s.integrator;

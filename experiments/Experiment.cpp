@@ -40,7 +40,8 @@ nlohmann::json ResolvedParameters::toJson() const {
           {"lookahead", lookahead},
           {"path_damping", path_damping},
           {"explicit_dt_limit", explicit_dt_limit},
-          {"atol", atol}};
+          {"atol", atol},
+          {"centering_distance", centering_distance}};
 }
 
 planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
@@ -56,6 +57,9 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
   p.stall_distance = 0.02 * resolved.radius;
   p.max_wall_s = s.max_wall_s;
   p.shortcut = config.roadmap.shortcut;
+  p.center = config.roadmap.centering;
+  p.centering.spacing = 0.5 * resolved.radius;
+  p.centering.influence = resolved.centering_distance;
   p.limits = config.robot.limits;
   p.workspace = Eigen::AlignedBox3d(config.workspace.min, config.workspace.max);
   return p;
@@ -89,6 +93,7 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   e.resolved.lookahead = orAuto(s.lookahead, R);
   e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
   e.resolved.atol = orAuto(s.atol, s.rtol * R);
+  e.resolved.centering_distance = orAuto(cfg.roadmap.centering_distance, 3.0 * R);
 
   // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
   // (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
@@ -192,6 +197,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
     return !e.obstacles.segmentCollides(roadmap.milestone(a).position, roadmap.milestone(b).position);
   };
   planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, e.pathQueryParams(), validate);
+  path_query.setObstacles(&e.obstacles);
   // Clearance along a link, sampled at a quarter of the robot's radius (exact distances).
   const double clearance_step = 0.25 * e.resolved.radius;
   path_query.setLinkClearance([&](int a, int b) {

@@ -24,6 +24,7 @@ struct ResolvedParameters {
   double goal_tolerance = 0, contact_tolerance = 0, lookahead = 0, path_damping = 0;
   double explicit_dt_limit = 0;  // largest stable dt of the explicit integrator (estimate)
   double atol = 0;               // cvode's absolute position tolerance (simulation.atol)
+  double centering_distance = 0; // roadmap.centering_distance
   nlohmann::json toJson() const;
 };
 

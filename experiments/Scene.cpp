@@ -62,7 +62,7 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
         s.robot = geometry::icosphere(shape.radius, shape.subdivisions);
         break;
       case core::RobotShapeConfig::Kind::Cylinder:
-        s.robot = geometry::cylinder(shape.radius, shape.length, shape.segments, shape.rings, shape.axis);
+        s.robot = geometry::cylinder(shape.radius, shape.length, shape.segments, shape.rings, shape.axis, shape.round_ends);
         break;
       case core::RobotShapeConfig::Kind::Mesh: {
         geometry::MeshLoadReport report;

@@ -982,6 +982,12 @@ double ObstacleSet::clearance(const Eigen::Vector3d& p) const {
   m.requireFinalized();
   if (m.tris.empty()) return kInf;
   if (m.inside(p)) return 0;
+  return surfaceDistance(p);
+}
+
+double ObstacleSet::surfaceDistance(const Eigen::Vector3d& p) const {
+  const Impl& m = *impl_;
+  m.requireFinalized();
   double best = kInf;
   m.nearestTriangles(p, [&](int, const Vec3&, double d) {
     best = d;

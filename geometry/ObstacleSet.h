@@ -66,6 +66,8 @@ class ObstacleSet {
   bool segmentCollides(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
   // Distance from p to the obstacle surface (0 when inside); for clearance weights.
   double clearance(const Eigen::Vector3d& p) const;
+  // Unsigned distance from p to the obstacle surface, inside or not (no inside test: cheaper).
+  double surfaceDistance(const Eigen::Vector3d& p) const;
 
   // Per-step query: the closest surface point if it is within max_distance (<= margin) of p,
   // or p is inside an obstacle (then the closest surface point through which p leaves to the

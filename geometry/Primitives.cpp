@@ -128,7 +128,8 @@ TriangleMesh icosphere(double radius, int subdivisions, const Eigen::Vector3d& c
   return b.finish();
 }
 
-TriangleMesh cylinder(double radius, double length, int segments, int rings, const Eigen::Vector3d& axis) {
+TriangleMesh cylinder(double radius, double length, int segments, int rings, const Eigen::Vector3d& axis,
+                      bool round_ends) {
   requirePositive("cylinder", "radius", radius);
   requirePositive("cylinder", "length", length);
   if (segments < 3) throw InputError("cylinder: segments must be >= 3, got " + std::to_string(segments));
@@ -136,6 +137,9 @@ TriangleMesh cylinder(double radius, double length, int segments, int rings, con
   const double axisNorm = axis.norm();
   if (!finite(axis) || !(axisNorm > 0.0)) throw InputError("cylinder: axis must be a finite non-zero vector");
   requireFaceBudget("cylinder", 2 * static_cast<std::int64_t>(segments) * rings);
+  if (round_ends && length < 2.0 * radius)
+    throw InputError("cylinder: with round_ends the length (" + num(length) + ") must be at least twice the radius (" +
+                     num(radius) + ")");
 
   const Eigen::Vector3d a = axis / axisNorm;
   Eigen::Vector3d u, v;
@@ -144,11 +148,32 @@ TriangleMesh cylinder(double radius, double length, int segments, int rings, con
   MeshBuilder b;
   b.vertices.reserve(static_cast<std::size_t>(segments) * rings + 2);
   // Ring k, segment j has index k * segments + j.
+  // Ring k sits at axial position t with radius r: evenly spaced along the side for flat ends;
+  // for round ends evenly spaced in arc length along the capsule's profile, poles excluded.
+  const double straight = length - 2.0 * radius, quarter = 0.5 * std::numbers::pi * radius;
+  auto ring = [&](int k, double& t, double& r) {
+    if (!round_ends) {
+      t = -0.5 * length + length * static_cast<double>(k) / (rings - 1);
+      r = radius;
+      return;
+    }
+    const double s = (2.0 * quarter + straight) * (k + 1) / (rings + 1);  // arc length from the bottom pole
+    if (s < quarter) {
+      const double phi = s / radius;
+      t = -0.5 * straight - radius * std::cos(phi), r = radius * std::sin(phi);
+    } else if (s <= quarter + straight) {
+      t = -0.5 * straight + (s - quarter), r = radius;
+    } else {
+      const double phi = (s - quarter - straight) / radius;
+      t = 0.5 * straight + radius * std::sin(phi), r = radius * std::cos(phi);
+    }
+  };
   for (int k = 0; k < rings; ++k) {
-    const double t = -0.5 * length + length * static_cast<double>(k) / (rings - 1);
+    double t, r;
+    ring(k, t, r);
     for (int j = 0; j < segments; ++j) {
       const double th = 2.0 * std::numbers::pi * j / segments;
-      b.add(t * a + radius * (std::cos(th) * u + std::sin(th) * v));
+      b.add(t * a + r * (std::cos(th) * u + std::sin(th) * v));
     }
   }
   const int bottom = b.add(-0.5 * length * a);

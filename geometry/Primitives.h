@@ -13,8 +13,12 @@ core::TriangleMesh icosphere(double radius, int subdivisions,
 // Closed cylinder centred at the origin along `axis`: `segments` around, `rings` vertex rings
 // along the length (rings >= 2), end caps fanned to a centre vertex each.
 // Faces: 2 * segments * (rings - 1) + 2 * segments.
+// `round_ends`: the same mesh laid out as a capsule of the same overall length (hemispherical
+// ends, length >= 2 radius): the rings are spread evenly along the capsule's profile and the
+// centre vertices become its poles. A flat end meets an opening smaller than itself with a rim
+// that only crushes; a round one is pushed toward the middle of the opening.
 core::TriangleMesh cylinder(double radius, double length, int segments, int rings,
-                            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitX());
+                            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitX(), bool round_ends = false);
 
 // Axis-aligned box, 12 faces.
 core::TriangleMesh box(const Eigen::Vector3d& min, const Eigen::Vector3d& max);

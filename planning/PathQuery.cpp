@@ -67,9 +67,40 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     return out;
   };
 
+  // The follower runs along the path estimate, centred in the free space when enabled; seg_of
+  // maps each of its points back to the roadmap link (poly_ids[k], poly_ids[k + 1]) it lies on.
+  // After a failure the path starts with the way back to the last valid milestone (segment 0):
+  // that leg is followed as it is and only the rest is centred, so that the band cannot pull
+  // the turning point at the milestone away from it and fold the path short of it.
+  std::vector<int> seg_of;
+  auto makeFollower = [&](const std::vector<Eigen::Vector3d>& pts, bool way_back) {
+    const int fixed = way_back ? 1 : 0;  // pts[0, fixed) are followed as they are
+    const std::vector<Eigen::Vector3d> rest(pts.begin() + fixed, pts.end());
+    CenteredPath tail;
+    if (params_.center && obstacles_) {
+      const auto t0 = Clock::now();
+      tail = centerPath(rest, *obstacles_, params_.centering);
+      path_time += secondsSince(t0);
+    } else {
+      tail.points = rest;
+      for (std::size_t k = 0; k < rest.size(); ++k) tail.segment.push_back(k == 0 ? 0 : static_cast<int>(k) - 1);
+    }
+    std::vector<Eigen::Vector3d> followed(pts.begin(), pts.begin() + fixed);
+    seg_of.clear();
+    for (int k = 0; k < fixed; ++k) seg_of.push_back(std::max(0, k - 1));
+    for (std::size_t j = 0; j < tail.points.size(); ++j) {
+      followed.push_back(tail.points[j]);
+      // A vertex belongs to the segment that ends at it: the tail's first point ends the way back.
+      seg_of.push_back(j == 0 ? std::max(0, fixed - 1) : tail.segment[j] + fixed);
+    }
+    return PathFollower(std::move(followed), params_.lookahead, reach);
+  };
+  // The roadmap link being followed: index k of (poly_ids[k], poly_ids[k + 1]).
+  auto currentLink = [&](const PathFollower& f) { return seg_of[f.target()]; };
+
   std::vector<int> poly_ids = plan(query_.start);
   if (poly_ids.empty()) return finish("no_path");
-  PathFollower follower(positions(poly_ids), params_.lookahead, reach);
+  PathFollower follower = makeFollower(positions(poly_ids), false);
   int reached = 0;
   double best_progress = -std::numeric_limits<double>::infinity(), progress_time = 0, t = 0;
 
@@ -84,7 +115,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     for (int i = 0; i < net.numNodes(); ++i) vc += masses[i] * V.segment<3>(3 * i);
     vc /= total_mass;
     follower.update(c);
-    for (; reached < follower.lastReached(); ++reached) {
+    for (; reached < currentLink(follower); ++reached) {
       const int id = poly_ids[reached + 1];
       if (id >= 0 && out.followed.back() != id) out.followed.push_back(id);
     }
@@ -133,7 +164,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     // A failed hard constraint or a stall prunes the link being followed and replans. On the way
     // back to the last valid milestone the robot is still deformed by the failure: limits there
     // prune no more links, and a stall means it is stuck.
-    const bool returning = poly_ids[follower.lastReached()] < 0;
+    const bool returning = poly_ids[currentLink(follower)] < 0;
     std::string failure;
     if (!check.ok() && !returning) failure = core::toString(check.violation);
     if (!volume_step.ok && !returning && failure.empty()) failure = "volume: " + volume_step.message;
@@ -163,7 +194,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     if (!failure.empty()) {
       if (!check.ok() || !volume_step.ok) X = X_prev;  // the failing step is undone
       V.setZero();
-      const int seg = follower.lastReached();
+      const int seg = currentLink(follower);
       const int a_id = poly_ids[seg], b_id = poly_ids[std::min<int>(seg + 1, poly_ids.size() - 1)];
       const int last_valid = a_id;
       if (a_id >= 0 && b_id >= 0 && roadmap_.prune(a_id, b_id)) {
@@ -180,7 +211,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       poly_ids.insert(poly_ids.end(), ids.begin(), ids.end());
       std::vector<Eigen::Vector3d> pts = positions(poly_ids);
       pts[0] = net.centroid(X);
-      follower = PathFollower(std::move(pts), params_.lookahead, reach);
+      follower = makeFollower(pts, true);
       reached = 0;
       best_progress = -std::numeric_limits<double>::infinity();
       progress_time = t;
@@ -202,7 +233,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
       r.energy = dynamics_.potentialEnergy(X);
       r.max_strain = check.max_strain;
       r.min_clearance = cs.min_clearance;
-      r.target_milestone = poly_ids[follower.target()];
+      r.target_milestone = poly_ids[std::min<int>(currentLink(follower) + 1, poly_ids.size() - 1)];
       observer->onStep(r, X);
     }
     if ((c_now - goal).norm() <= params_.goal_tolerance) {

@@ -14,6 +14,7 @@
 
 #include "core/Config.h"
 #include "core/Limits.h"
+#include "planning/PathCentering.h"
 #include "planning/Roadmap.h"
 #include "planning/RoadmapBuilder.h"
 #include "solvers/ContactResolver.h"
@@ -33,6 +34,8 @@ struct PathQueryParams {
   double max_wall_s = 3600;
   int max_replans = 100;
   bool shortcut = true;  // straighten each path estimate through visible milestones
+  bool center = true;    // move each path estimate away from the obstacles (needs setObstacles)
+  CenteringParams centering;
   core::LimitsConfig limits;
   Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
 };
@@ -86,6 +89,9 @@ class PathQuery {
   // their distance (none: shortcuts only need to be free).
   void setLinkClearance(std::function<double(int, int)> clearance) { link_clearance_ = std::move(clearance); }
 
+  // The obstacles, for centring the path estimates (none: the roadmap's polyline is followed).
+  void setObstacles(const geometry::ObstacleSet* obstacles) { obstacles_ = obstacles; }
+
   PathQueryOutcome run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer = nullptr,
                        const std::atomic<bool>* interrupt = nullptr);
 
@@ -99,6 +105,7 @@ class PathQuery {
   std::function<bool(int, int)> validate_link_;
   solvers::VolumeMethod* volume_ = nullptr;
   std::function<double(int, int)> link_clearance_;
+  const geometry::ObstacleSet* obstacles_ = nullptr;
 };
 
 }  // namespace softpath::planning

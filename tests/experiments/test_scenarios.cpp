@@ -13,81 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "support/RunOutput.h"
+
 namespace fs = std::filesystem;
 
+using namespace softpath::test_support;
+
 namespace {
-
-struct Mesh {
-  std::vector<std::array<double, 3>> v;
-  std::vector<std::array<int, 3>> f;
-};
-
-Mesh readObj(const fs::path& p) {
-  Mesh m;
-  std::ifstream in(p);
-  std::string tag;
-  for (std::string line; std::getline(in, line);) {
-    std::istringstream s(line);
-    if (!(s >> tag)) continue;
-    if (tag == "v") {
-      std::array<double, 3> x{};
-      s >> x[0] >> x[1] >> x[2];
-      m.v.push_back(x);
-    } else if (tag == "f") {
-      std::array<int, 3> t{};
-      s >> t[0] >> t[1] >> t[2];
-      m.f.push_back({t[0] - 1, t[1] - 1, t[2] - 1});
-    }
-  }
-  return m;
-}
-
-// Generalised winding number by solid angles: an inside test that shares no code with the
-// obstacle grid the simulator uses.
-double winding(const Mesh& m, const std::array<double, 3>& p) {
-  double total = 0;
-  for (const auto& t : m.f) {
-    double a[3][3];
-    for (int k = 0; k < 3; ++k)
-      for (int c = 0; c < 3; ++c) a[k][c] = m.v[t[k]][c] - p[c];
-    auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-    const double la = std::sqrt(dot(a[0], a[0])), lb = std::sqrt(dot(a[1], a[1])), lc = std::sqrt(dot(a[2], a[2]));
-    const double cross[3] = {a[1][1] * a[2][2] - a[1][2] * a[2][1], a[1][2] * a[2][0] - a[1][0] * a[2][2],
-                             a[1][0] * a[2][1] - a[1][1] * a[2][0]};
-    const double num = dot(a[0], cross);
-    const double den = la * lb * lc + dot(a[0], a[1]) * lc + dot(a[1], a[2]) * la + dot(a[2], a[0]) * lb;
-    total += 2 * std::atan2(num, den);
-  }
-  return total / (4 * std::numbers::pi);
-}
-
-std::array<double, 3> centroid(const Mesh& m) {
-  std::array<double, 3> c{0, 0, 0};
-  for (const auto& x : m.v)
-    for (int k = 0; k < 3; ++k) c[k] += x[k] / m.v.size();
-  return c;
-}
-
-double distance(const std::array<double, 3>& a, const std::vector<double>& b) {
-  return std::sqrt(std::pow(a[0] - b[0], 2) + std::pow(a[1] - b[1], 2) + std::pow(a[2] - b[2], 2));
-}
-
-int runSoftpath(const std::string& args) {
-  const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > /dev/null 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-fs::path scratch(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("softpath_scenario_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  return p;
-}
 
 const std::string kBallInCup = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml";
 
@@ -120,7 +52,7 @@ void checkBallInCup(const fs::path& out) {
     const Mesh m = readObj(f);
     ASSERT_EQ(m.v.size(), rest.v.size());
     for (std::size_t i = 0; i < m.v.size(); ++i)
-      ASSERT_LT(winding(cup, m.v[i]), 0.5) << f.filename() << " node " << i << " is inside the cup";
+      ASSERT_LE(penetrationDepth(cup, m.v[i]), tolerance) << f.filename() << " node " << i << " is inside the cup";
   }
   // First frame at the start, last one at the goal (vertex centroids: the lumped masses of an
   // icosphere are nearly uniform, so allow a little more than the goal tolerance).

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -141,6 +142,31 @@ TEST(Primitives, CylinderMinimalAndDefaultAxis) {
   // A non-unit axis is normalised, not used as a length.
   const TriangleMesh s = cylinder(1.0, 2.0, 8, 3, Eigen::Vector3d(0, 0, 5));
   EXPECT_NEAR(s.boundsMax().z(), 1.0, 1e-15);
+}
+
+TEST(Primitives, CylinderWithRoundEndsIsACapsule) {
+  const double r = 0.6, L = 2.0;
+  const int segs = 24, rings = 15;  // 720 faces: the Walls with Holes and Tunnel robot
+  const TriangleMesh m = cylinder(r, L, segs, rings, Eigen::Vector3d::UnitX(), true);
+  EXPECT_EQ(m.numFaces(), 720);
+  EXPECT_TRUE(isClosedOriented(m));
+  EXPECT_EQ(eulerCharacteristic(m), 2);
+  // Every vertex on the capsule's surface: radius r about the axis segment |x| <= L/2 - r.
+  const double half = 0.5 * L - r;
+  for (int i = 0; i < m.numVertices(); ++i) {
+    const Eigen::Vector3d p = m.vertex(i);
+    const Eigen::Vector3d on_axis(std::clamp(p.x(), -half, half), 0, 0);
+    EXPECT_NEAR((p - on_axis).norm(), r, 1e-12) << "vertex " << i;
+  }
+  EXPECT_NEAR(m.boundsMin().x(), -0.5 * L, 1e-12);
+  EXPECT_NEAR(m.boundsMax().x(), 0.5 * L, 1e-12);
+  // Inscribed in the capsule (pi r^2 (L - 2r) + 4/3 pi r^3), and close to it.
+  const double capsule = kPi * r * r * (L - 2 * r) + 4.0 / 3.0 * kPi * r * r * r;
+  const double v = exactVolume(m);
+  EXPECT_LT(v, capsule);
+  EXPECT_GT(v, 0.95 * capsule);
+  // Shorter than its diameter it cannot be a capsule.
+  EXPECT_THROW(cylinder(1.0, 1.5, 8, 4, Eigen::Vector3d::UnitX(), true), core::InputError);
 }
 
 TEST(Primitives, CylinderRejectsBadArguments) {
