@@ -30,3 +30,12 @@ if(bench_sources)
   target_compile_definitions(softpath_bench PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(softpath_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+
+# The Python tools of experiments/ (plot_run.py, run_scenarios.py) on a real Ball in Cup run, with
+# the system interpreter their shebang names; skipped (77) without matplotlib and numpy.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME experiments_scripts
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments/test_scripts.py
+                   --binary $<TARGET_FILE:softpath> --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(experiments_scripts PROPERTIES LABELS experiments SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
