@@ -258,7 +258,7 @@ def snapshot_figure(run, args, plt, np, Poly3DCollection, out_png):
     timing, physics = result.get("timing", {}), result.get("physics", {})
     status = "success" if result.get("success") else f"failed ({result.get('stopped', '?')})"
     fig.suptitle(f"{result.get('name', '?')}: {status}, seed {result.get('seed', '?')}, "
-                 f"{timing.get('steps', '?')} steps, mean step {1e3 * timing.get('mean_step_s', math.nan):.2g} ms\n"
+                 f"{timing.get('steps', '?')} steps, {physics.get('simulated_time', math.nan):.3g} s simulated\n"
                  f"frames at steps {', '.join(map(str, steps))}; max strain {physics.get('max_strain', math.nan):.3g}, "
                  f"max penetration {physics.get('max_penetration', math.nan):.3g}", fontsize=9, y=0.97)
     ax.legend(loc="upper left", fontsize=7, framealpha=0.8)

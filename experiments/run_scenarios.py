@@ -121,7 +121,8 @@ def run_one(binary, config, seed, out_dir, timeout):
         run["exit_code"] = p.returncode
         run["summary"] = p.stdout.strip()
         if p.returncode not in (0, 1):
-            run["error"] = (p.stderr.strip() or p.stdout.strip() or "no message").splitlines()[-1]
+            message = (p.stderr.strip() or p.stdout.strip() or "no message").splitlines()[-1]
+            run["error"] = f"exit code {p.returncode}: " + (message[len("error: "):] if message.startswith("error: ") else message)
     except subprocess.TimeoutExpired:
         run["error"] = f"timed out after {timeout:g} s"
     if run["error"] is None:
@@ -184,11 +185,20 @@ STAT_KEYS = ["path_estimation_s", "simulation_s", "mean_step_s", "total_s", "ste
              "max_volume_error", "max_strain", "max_penetration", "contact_tolerance"]
 
 
+def errors_by_message(rows):
+    """'seeds 1, 2: message' for the runs that did not execute, one entry per distinct message."""
+    seeds = {}
+    for r in rows:
+        if r["error"]:
+            seeds.setdefault(r["error"], []).append(str(r["seed"]))
+    return [f"seed{'s' if len(v) > 1 else ''} {', '.join(v)}: {m}" for m, v in seeds.items()]
+
+
 def summarise(scenario, rows):
     done = [r for r in rows if not r["error"]]
     s = {"scenario": scenario, "name": done[0]["name"] if done else scenario, "runs": len(rows),
          "executed": len(done), "successes": sum(r["success"] for r in done),
-         "errors": [f"seed {r['seed']}: {r['error']}" for r in rows if r["error"]]}
+         "errors": errors_by_message(rows)}
     for key in ("obstacle_triangles", "robot_triangles"):
         values = sorted({r[key] for r in done})
         s[key] = values[0] if len(values) == 1 else values
@@ -215,7 +225,8 @@ def goals(s, paper):
     if paper and s["mean_step_s"]:
         g["step_30x_below_paper"] = paper["mean_step_s"] / s["mean_step_s"]["median"] >= GOAL_STEP_FACTOR
     g["success_9_of_10"] = s["successes"] >= GOAL_SUCCESS_FRACTION * s["runs"]
-    g["penetration_within_tolerance"] = s["penetration_within_tolerance"] and s["successes"] > 0
+    if s["successes"] > 0:
+        g["penetration_within_tolerance"] = s["penetration_within_tolerance"]
     return g
 
 
@@ -242,7 +253,9 @@ def stat(s, key, scale=1.0, integer=False):
 
 
 def triangles(value):
-    return "/".join(str(v) for v in value) if isinstance(value, list) else str(value)
+    if isinstance(value, list):
+        return "/".join(str(v) for v in value) if value else "–"
+    return str(value)
 
 
 def yes_no(flag):
@@ -254,10 +267,20 @@ def machine():
     try:
         with open("/proc/cpuinfo") as f:
             for line in f:
-                if line.startswith("model name"):
-                    info["cpu"] = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
+                key, _, value = line.partition(":")
+                key, value = key.strip(), value.strip()
+                if key == "model name" and "model_name" not in info:
+                    info["cpu"] = info["model_name"] = value
+                elif key == "cpu MHz" and "mhz" not in info:
+                    info["mhz"] = float(value)
+                elif key == "flags" and "simd" not in info:
+                    flags = value.split()
+                    info["simd"] = [f for f in ("sse4_2", "avx", "avx2", "avx512f") if f in flags]
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith("MemTotal:"):
+                    info["memory_gib"] = round(int(line.split()[1]) / 2**20, 1)
+    except (OSError, ValueError):
         pass
     os_name = platform.system()
     try:
@@ -336,7 +359,7 @@ def write_markdown(path, summaries, meta):
              "then the range over the seeds in brackets."))
     L.append("")
     if meta["skipped"]:
-        L.append("Not run, config not written yet: " + ", ".join(f"`{os.path.relpath(p, ROOT)}`" for p in meta["skipped"]) + ".")
+        L.append(paragraph("Not run, config not written yet: " + ", ".join(f"`{os.path.relpath(p, ROOT)}`" for p in meta["skipped"]) + "."))
         L.append("")
     L.append("## Ours")
     L.append("")
@@ -348,7 +371,7 @@ def write_markdown(path, summaries, meta):
                  f"{stat(s, 'path_estimation_s')} | {stat(s, 'simulation_s')} | {stat(s, 'mean_step_s', 1e3)} | "
                  f"{stat(s, 'total_s')} | {stat(s, 'steps', integer=True)} | {stat(s, 'replans', integer=True)} | "
                  f"{stat(s, 'max_volume_error')} | {stat(s, 'max_penetration')} | {stat(s, 'contact_tolerance')} | "
-                 f"{s['successes']}/{s['runs']} |")
+                 f"{s['successes']}/{s['runs']}" + (f", {s['runs'] - s['executed']} did not run" if s["executed"] < s["runs"] else "") + " |")
     L.append("")
     L.append(paragraph("Path estimation is the roadmap's construction (`timing.roadmap_s`) plus the path queries "
              "(`timing.path_estimation_s`: Dijkstra and shortcuts, at the start and at every replan); "
@@ -356,10 +379,10 @@ def write_markdown(path, summaries, meta):
              "simulation / steps; total is `timing.total_s`, the whole `softpath run` from loading the "
              "scene to writing result.json (frames included). The max penetration is the deepest any "
              "node ended a step inside an obstacle; the contact tolerance is `resolved.contact_tolerance`."))
-    errors = [(s["name"], e) for s in summaries for e in s["errors"]]
+    errors = [(title(s), e) for s in summaries for e in s["errors"]]
     if errors:
         L.append("")
-        L.append("Runs that did not execute: " + "; ".join(f"{n} {e}" for n, e in errors) + ".")
+        L.append(paragraph("Runs that did not execute: " + "; ".join(f"{n} {e}" for n, e in errors) + "."))
     L.append("")
     L.append("## The paper's Table I")
     L.append("")
@@ -409,12 +432,17 @@ def write_markdown(path, summaries, meta):
     L.append("## How these numbers were made")
     L.append("")
     m, b = meta["machine"], meta["build"]
-    L.append(f"- machine: {m['cpu']}, {m['logical_cpus']} logical CPUs; {m['os']}")
+    cpu = m["cpu"] + (f" at {m['mhz']:.0f} MHz" if "mhz" in m else "")
+    cpu += f" ({', '.join(m['simd'])})" if m.get("simd") else ""
+    memory = f", {m['memory_gib']:g} GiB of memory" if "memory_gib" in m else ""
+    L.append(f"- machine: {cpu}, {m['logical_cpus']} logical CPUs{memory}; {m['os']}")
     compiler = b.get("compiler", b.get("CMAKE_CXX_COMPILER", "unknown"))
     build_type = b.get("CMAKE_BUILD_TYPE", "unknown")
     flags = b.get("CMAKE_CXX_FLAGS_RELEASE", "")
     L.append(f"- compiler: {compiler}; build type {build_type}" + (f" ({flags})" if build_type == "Release" and flags else ""))
     at_a_time = "one run at a time" if meta["jobs"] == 1 else f"{meta['jobs']} runs at a time"
+    real = os.path.realpath(b["binary"])
+    L.append(f"- executable: `{shown_path(b['binary'])}`" + (f" (that is `{real}`)" if real != b["binary"] else ""))
     L.append(f"- date: {meta['date']}; {at_a_time}; load average (1, 5, 15 min) {meta['load_before']} "
              f"before, {meta['load_after']} after")
     L.append(f"- git commit: {meta['commit']}")
