@@ -172,10 +172,18 @@ def snapshot_figure(run, args, plt, np, Poly3DCollection, out_png):
     result, log = run["result"], run["log"]
     scene_V, scene_F = run["scene"]
     rest_V, rest_F = run["rest"]
-    last_step = int(log["step"][-1])
+    last_step = max(int(log["step"][-1]), max(run["frames"]))
     steps = pick_frames(args.frames, run["frames"], last_step)
-    t_of_step = dict(zip(log["step"].astype(int).tolist(), log["t"].tolist()))
-    t_end = max(log["t"][-1], 1e-12)
+    dt = result.get("config", {}).get("simulation", {}).get("dt")
+
+    def time_of(step):
+        """Simulated time of a step: from log.csv, which has no row for a step that was undone
+        (a limit violated, the link pruned); past its last row, dt per step."""
+        if step > log["step"][-1] and isinstance(dt, (int, float)):
+            return float(log["t"][-1] + (step - log["step"][-1]) * dt)
+        return float(np.interp(step, log["step"], log["t"]))
+
+    t_end = max(time_of(last_step), 1e-12)
 
     start = result.get("config", {}).get("robot", {}).get("start")
     goal = result.get("config", {}).get("robot", {}).get("goal")
@@ -212,7 +220,7 @@ def snapshot_figure(run, args, plt, np, Poly3DCollection, out_png):
         tris = V[F]
         k = shade(unit_normals(tris, np), light, np)[:, None]
         if args.color_by == "time":
-            base = np.tile(cmap(t_of_step.get(s, 0.0) / t_end)[:3], (len(tris), 1))
+            base = np.tile(cmap(time_of(s) / t_end)[:3], (len(tris), 1))
         else:
             vmax = strain_max or max(float(x.max()) for x in strains.values()) or 1.0
             base = cmap(np.clip(strains[s] / vmax, 0, 1))[:, :3]

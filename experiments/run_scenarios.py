@@ -214,6 +214,9 @@ def summarise(scenario, rows):
         s["ratio_paper_over_ours"] = {
             k: paper[k] / s[k]["median"] for k in ("path_estimation_s", "simulation_s", "mean_step_s", "total_s")
             if s[k] and s[k]["median"] > 0}
+        s["ratio_paper_over_fastest_seed"] = {
+            k: paper[k] / s[k]["min"] for k in ("path_estimation_s", "simulation_s", "mean_step_s", "total_s")
+            if s[k] and s[k]["min"] > 0}
     s["goals"] = goals(s, paper)
     return s
 
@@ -401,7 +404,9 @@ def write_markdown(path, summaries, meta):
     L.append("")
     L.append("## Paper / ours")
     L.append("")
-    L.append("Ratios of the paper's numbers to our medians (how many times less time softpath takes).")
+    L.append(paragraph("How many times less time softpath takes: the paper's number over our median, "
+                       "then over our fastest seed in brackets (on a shared machine the fastest seed is "
+                       "the one least slowed by other processes)."))
     L.append("")
     L.append("| scenario | path estimation | simulation | mean step | total |")
     L.append("|---|---|---|---|---|")
@@ -410,8 +415,9 @@ def write_markdown(path, summaries, meta):
         if ratio is None:
             L.append(f"| {title(s)} | – | – | – | – |")
             continue
-        cells = [f"{ratio[k]:.0f}×" if k in ratio else "–"
-                 for k in ("path_estimation_s", "simulation_s", "mean_step_s", "total_s")]
+        fastest = s.get("ratio_paper_over_fastest_seed", {})
+        cells = [(f"{ratio[k]:.0f}×" + (f" ({fastest[k]:.0f}×)" if k in fastest and s["executed"] > 1 else ""))
+                 if k in ratio else "–" for k in ("path_estimation_s", "simulation_s", "mean_step_s", "total_s")]
         L.append(f"| {title(s)} | " + " | ".join(cells) + " |")
     L.append("")
     L.append("## Goals")

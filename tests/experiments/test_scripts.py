@@ -144,7 +144,7 @@ class Scripts(unittest.TestCase):
         self.assertEqual([x["mean step (ms)"] for x in paper], ["15", "77", "37", "68"])
         self.assertEqual([x["total (s)"] for x in paper], ["42.5", "334.16", "653.958", "1408.24"])
         ratio = markdown_table(text, "Paper / ours")[0]["mean step"]
-        self.assertTrue(math.isclose(float(ratio.rstrip("×")), 15.0 / (1e3 * t["mean_step_s"]), rel_tol=0.02, abs_tol=0.5),
+        self.assertTrue(math.isclose(float(ratio.split()[0].rstrip("×")), 15.0 / (1e3 * t["mean_step_s"]), rel_tol=0.02, abs_tol=0.5),
                         ratio)
         self.assertIn("--seeds 1 --configs", text)  # the command that made it
         # The machine-readable copies beside it.
