@@ -481,7 +481,9 @@ def write_csv(path, rows):
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
         w.writeheader()
-        w.writerows(rows)
+        for row in rows:  # booleans as in result.json; NaN as an empty cell
+            w.writerow({k: ("true" if v else "false") if isinstance(v, bool) else
+                        "" if isinstance(v, float) and math.isnan(v) else v for k, v in row.items()})
 
 
 def main(argv):
