@@ -32,7 +32,9 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import textwrap
+import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DEFAULT_CONFIGS = ["ball_in_cup", "many_spheres", "walls_with_holes", "tunnel"]
@@ -109,6 +111,29 @@ def resolve_configs(positional, option):
     return configs, skipped
 
 
+def run_measured(cmd, timeout):
+    """Runs cmd; returns (exit code or None on timeout, stdout, stderr, CPU seconds user + system).
+    The CPU time is the process's own (os.wait4), so it counts little of the time a busy machine
+    makes it wait, unlike the wall times in result.json."""
+    with tempfile.TemporaryFile("w+") as out, tempfile.TemporaryFile("w+") as err:
+        p = subprocess.Popen(cmd, stdout=out, stderr=err, text=True)
+        deadline = time.monotonic() + timeout
+        while True:
+            pid, status, usage = os.wait4(p.pid, os.WNOHANG)
+            if pid == p.pid:
+                break
+            if time.monotonic() > deadline:
+                p.kill()
+                p.wait()
+                return None, "", "", math.nan
+            time.sleep(0.005)
+        p.returncode = os.waitstatus_to_exitcode(status)  # reaped here: keep Popen from waiting again
+        out.seek(0)
+        err.seek(0)
+        code = p.returncode if p.returncode >= 0 else 128 - p.returncode
+        return code, out.read(), err.read(), usage.ru_utime + usage.ru_stime
+
+
 def run_one(binary, config, seed, out_dir, timeout):
     os.makedirs(out_dir, exist_ok=True)
     result_path = os.path.join(out_dir, "result.json")
@@ -116,15 +141,16 @@ def run_one(binary, config, seed, out_dir, timeout):
         os.remove(result_path)  # never read a previous run's result
     cmd = [binary, "run", config, "--seed", str(seed), "--out", out_dir, "--quiet"]
     run = {"config": config, "seed": seed, "out": out_dir, "exit_code": None, "error": None, "result": None}
-    try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-        run["exit_code"] = p.returncode
-        run["summary"] = p.stdout.strip()
-        if p.returncode not in (0, 1):
-            message = (p.stderr.strip() or p.stdout.strip() or "no message").splitlines()[-1]
-            run["error"] = f"exit code {p.returncode}: " + (message[len("error: "):] if message.startswith("error: ") else message)
-    except subprocess.TimeoutExpired:
+    code, stdout, stderr, cpu_s = run_measured(cmd, timeout)
+    run["cpu_s"] = cpu_s
+    if code is None:
         run["error"] = f"timed out after {timeout:g} s"
+    else:
+        run["exit_code"] = code
+        run["summary"] = stdout.strip()
+        if code not in (0, 1):
+            message = (stderr.strip() or stdout.strip() or "no message").splitlines()[-1]
+            run["error"] = f"exit code {code}: " + (message[len("error: "):] if message.startswith("error: ") else message)
     if run["error"] is None:
         try:
             with open(result_path) as f:
@@ -170,7 +196,7 @@ def run_row(run, scenario):
         "roadmap_s": roadmap_s, "path_query_s": query_s,
         "path_estimation_s": roadmap_s + query_s,
         "simulation_s": get(t, "simulation_s"), "mean_step_s": get(t, "mean_step_s"),
-        "total_s": get(t, "total_s"), "steps": get(t, "steps"),
+        "total_s": get(t, "total_s"), "cpu_s": run.get("cpu_s", math.nan), "steps": get(t, "steps"),
         "replans": get(r, "path", "replans"), "pruned_links": get(r, "path", "pruned_links"),
         "max_volume_error": get(r, "physics", "max_volume_error"),
         "max_strain": get(r, "physics", "max_strain"),
@@ -181,7 +207,7 @@ def run_row(run, scenario):
     }
 
 
-STAT_KEYS = ["path_estimation_s", "simulation_s", "mean_step_s", "total_s", "steps", "replans",
+STAT_KEYS = ["path_estimation_s", "simulation_s", "mean_step_s", "total_s", "cpu_s", "steps", "replans",
              "max_volume_error", "max_strain", "max_penetration", "contact_tolerance"]
 
 
@@ -367,12 +393,12 @@ def write_markdown(path, summaries, meta):
     L.append("## Ours")
     L.append("")
     L.append("| scenario | obstacle tris | robot tris | path estimation (s) | simulation (s) | mean step (ms) | "
-             "total (s) | steps | replans | max volume error | max penetration | contact tolerance | success |")
-    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+             "total (s) | CPU (s) | steps | replans | max volume error | max penetration | contact tolerance | success |")
+    L.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for s in summaries:
         L.append(f"| {title(s)} | {triangles(s['obstacle_triangles'])} | {triangles(s['robot_triangles'])} | "
                  f"{stat(s, 'path_estimation_s')} | {stat(s, 'simulation_s')} | {stat(s, 'mean_step_s', 1e3)} | "
-                 f"{stat(s, 'total_s')} | {stat(s, 'steps', integer=True)} | {stat(s, 'replans', integer=True)} | "
+                 f"{stat(s, 'total_s')} | {stat(s, 'cpu_s')} | {stat(s, 'steps', integer=True)} | {stat(s, 'replans', integer=True)} | "
                  f"{stat(s, 'max_volume_error')} | {stat(s, 'max_penetration')} | {stat(s, 'contact_tolerance')} | "
                  f"{s['successes']}/{s['runs']}" + (f", {s['runs'] - s['executed']} did not run" if s["executed"] < s["runs"] else "") + " |")
     L.append("")
@@ -380,7 +406,9 @@ def write_markdown(path, summaries, meta):
              "(`timing.path_estimation_s`: Dijkstra and shortcuts, at the start and at every replan); "
              "simulation is `timing.simulation_s`, the wall time of the stepping loop; mean step is "
              "simulation / steps; total is `timing.total_s`, the whole `softpath run` from loading the "
-             "scene to writing result.json (frames included). The max penetration is the deepest any "
+             "scene to writing result.json (frames included); CPU is the user and system time of that "
+                       "process (softpath pins itself to one thread), which a busy machine inflates much less "
+                       "than the wall times. The max penetration is the deepest any "
              "node ended a step inside an obstacle; the contact tolerance is `resolved.contact_tolerance`."))
     errors = [(title(s), e) for s in summaries for e in s["errors"]]
     if errors:

@@ -140,6 +140,7 @@ class Scripts(unittest.TestCase):
                               ("contact tolerance", r["resolved"]["contact_tolerance"])]:
             self.assertTrue(math.isclose(median_of(row[column]), value, rel_tol=6e-3, abs_tol=1e-12),
                             f"{column}: {row[column]} against {value}")
+        self.assertGreater(median_of(row["CPU (s)"]), 0.0)  # the run's own CPU time, measured by the script
         paper = markdown_table(text, "The paper's Table I")
         self.assertEqual([x["mean step (ms)"] for x in paper], ["15", "77", "37", "68"])
         self.assertEqual([x["total (s)"] for x in paper], ["42.5", "334.16", "653.958", "1408.24"])
