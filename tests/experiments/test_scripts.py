@@ -70,8 +70,8 @@ class Scripts(unittest.TestCase):
     def tearDownClass(cls):
         shutil.rmtree(cls.tmp, ignore_errors=True)
 
-    def script(self, name, *args):
-        return run([PYTHON, os.path.join(ARGS.source, "experiments", name), *args])
+    def script(self, name, *args, cwd=None):
+        return run([PYTHON, os.path.join(ARGS.source, "experiments", name), *args], cwd=cwd)
 
     def assert_picture(self, path, width=960, height=720):
         self.assertTrue(os.path.isfile(path), path)
@@ -115,8 +115,9 @@ class Scripts(unittest.TestCase):
     def test_run_scenarios_writes_the_runs_numbers(self):
         md = os.path.join(self.tmp, "results.md")
         out = os.path.join(self.tmp, "scenarios")
-        p = self.script("run_scenarios.py", "--seeds", "1", "--configs", self.config, "--results-md", md,
-                        "--out", out, "--binary", ARGS.binary)
+        # From the repository's root with the config's relative path, as in docs/usage.md.
+        p = self.script("run_scenarios.py", "--seeds", "1", "--configs", "experiments/ball_in_cup.yaml",
+                        "--results-md", md, "--out", out, "--binary", ARGS.binary, cwd=ARGS.source)
         self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
         with open(os.path.join(out, "ball_in_cup", "seed_1", "result.json")) as f:
             r = json.load(f)
