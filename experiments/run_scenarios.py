@@ -406,9 +406,10 @@ def write_markdown(path, summaries, meta):
              "(`timing.path_estimation_s`: Dijkstra and shortcuts, at the start and at every replan); "
              "simulation is `timing.simulation_s`, the wall time of the stepping loop; mean step is "
              "simulation / steps; total is `timing.total_s`, the whole `softpath run` from loading the "
-             "scene to writing result.json (frames included); CPU is the user and system time of that "
-                       "process (softpath pins itself to one thread), which a busy machine inflates much less "
-                       "than the wall times. The max penetration is the deepest any "
+             "scene to writing result.json (frames included); CPU is the user and system time of the "
+                       "whole `softpath` process, its start (loading the libraries, restarting itself with "
+                       "one BLAS thread) included, which total is not; softpath runs on one thread, and a "
+                       "busy machine inflates CPU time much less than wall time. The max penetration is the deepest any "
              "node ended a step inside an obstacle; the contact tolerance is `resolved.contact_tolerance`."))
     errors = [(title(s), e) for s in summaries for e in s["errors"]]
     if errors:
