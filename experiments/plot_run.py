@@ -165,7 +165,7 @@ def camera(scene_V, start, goal):
     if horizontal < 0.3 * abs(d[2]) or horizontal == 0:
         return 15.0, -60.0  # mostly vertical motion: from the side, slightly above
     heading = math.degrees(math.atan2(d[1], d[0]))
-    return 25.0, heading - 70.0  # across the motion, a little from behind the start
+    return 25.0, heading - 55.0  # obliquely across the motion, from behind the start: walls across it show their faces
 
 
 def snapshot_figure(run, args, plt, np, Poly3DCollection, out_png):
