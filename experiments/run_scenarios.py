@@ -57,6 +57,20 @@ PAPER = {
 for _row in PAPER.values():
     _row["total_s"] = _row["path_estimation_s"] + _row["simulation_s"]
 
+# Other names a scenario's config or result.json `name` may carry (the paper's own names).
+ALIASES = {"sphere_world": "many_spheres", "spheres": "many_spheres", "holes_in_walls": "walls_with_holes",
+           "walls": "walls_with_holes"}
+
+
+def paper_key(stem, name):
+    """The PAPER row of a scenario, from its config's file name or its result.json name."""
+    for key in (stem, name):
+        key = ALIASES.get(key, key)
+        if key in PAPER:
+            return key
+    return None
+
+
 # The goals the table is checked against.
 GOAL_TOTAL_S = 10.0          # every run, end to end
 GOAL_STEP_FACTOR = 30.0      # median mean step at least this many times below the paper's
@@ -234,7 +248,8 @@ def summarise(scenario, rows):
                   if values else None)
     ok = [r for r in done if r["success"]]
     s["penetration_within_tolerance"] = all(r["max_penetration"] <= r["contact_tolerance"] for r in ok)
-    paper = PAPER.get(scenario)
+    s["paper_row"] = paper_key(scenario, s["name"])
+    paper = PAPER.get(s["paper_row"])
     if paper:
         s["paper"] = dict(paper)
         s["ratio_paper_over_ours"] = {
@@ -375,7 +390,7 @@ def paragraph(text):
 
 
 def title(s):
-    return PAPER[s["scenario"]]["title"] if s["scenario"] in PAPER else s["name"]
+    return PAPER[s["paper_row"]]["title"] if s["paper_row"] else s["name"]
 
 
 def write_markdown(path, summaries, meta):
