@@ -14,6 +14,7 @@
 #include "experiments/ConfigLoader.h"
 #include "experiments/Experiment.h"
 #include "experiments/Sweep.h"
+#include "experiments/Viewer.h"
 #include "geometry/ExactVolume.h"
 
 namespace {
@@ -66,6 +67,20 @@ int cmdSweep(const std::string& sweep_path, const std::string& out, const std::s
   const experiments::SweepSummary s = experiments::runSweep(plan, opt);
   std::printf("%s\n", s.line.c_str());
   return s.exit_code;
+}
+
+int cmdView(const std::string& dir, bool serve, int port) {
+  const fs::path html = experiments::writeViewer(dir);
+  std::printf("wrote %s\n", html.string().c_str());
+  if (!serve) return 0;
+  // Without SA_RESTART, so that Ctrl-C wakes the server from waiting for a connection.
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  experiments::serveFile(html, port, &g_interrupted);
+  return 0;
 }
 
 int cmdValidate(const std::string& config_path) {
@@ -164,6 +179,19 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("scenes", "list the built-in experiment configs");
 
+  bool serve = false;
+  int port = 8000;
+  auto* view = app.add_subcommand("view", "write OUT_DIR/viewer.html, a self-contained viewer of a run (docs/viewer.md)");
+  view->add_option("out_dir", out, "a run's output directory")->required();
+  view->add_flag("--serve", serve, "also serve viewer.html on 127.0.0.1 until Ctrl-C");
+  view->add_option("--port", port, "port for --serve (0: any free port; default 8000)");
+
+  std::string fig_frames = "0,25%,50%,75%,100%", fig_size = "1200x800";
+  auto* figures = app.add_subcommand("figures", "render PNG snapshots of a run through headless Chromium (docs/viewer.md)");
+  figures->add_option("out_dir", out, "a run's output directory")->required();
+  figures->add_option("--frames", fig_frames, "frame indices or percentages along the frames (default 0,25%,50%,75%,100%)");
+  figures->add_option("--size", fig_size, "image size WIDTHxHEIGHT (default 1200x800)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -174,6 +202,8 @@ int main(int argc, char** argv) {
     if (run->parsed()) return cmdRun(config_path, out, seed, sets, quiet);
     if (validate->parsed()) return cmdValidate(config_path);
     if (sweep->parsed()) return cmdSweep(config_path, out, shard, jobs, quiet);
+    if (view->parsed()) return cmdView(out, serve, port);
+    if (figures->parsed()) return experiments::writeFigures(out, fig_frames, fig_size);
     return cmdScenes();
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages softpath builds with (run as root, or with sudo available).
+# nodejs and npm build the viewer (softpath view); chromium and chromium-driver run softpath figures
+# and the browser test.
 set -euo pipefail
 SUDO=""
 if [ "$(id -u)" != 0 ]; then SUDO=sudo; fi
@@ -10,4 +12,10 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libeigen3-dev libsuitesparse-dev libopenblas-dev libsundials-dev libfcl-dev libnlopt-cxx-dev \
   libcgal-dev libgmp-dev libmpfr-dev libompl-dev libboost-filesystem-dev libboost-serialization-dev \
   libboost-system-dev libboost-program-options-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib ompl-demos
+  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib ompl-demos \
+  chromium chromium-driver
+# Debian's nodejs and npm, unless a Node.js that carries its own npm is installed already (such
+# packages conflict with Debian's npm).
+if ! command -v npm >/dev/null 2>&1; then
+  $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
+fi

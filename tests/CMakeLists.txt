@@ -30,3 +30,21 @@ if(bench_sources)
   target_compile_definitions(softpath_bench PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(softpath_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+
+# Browser test of `softpath view` (label browser): a real Ball in Cup run, its viewer.html in
+# Debian's headless Chromium through playwright-core (tests/browser/viewer_test.cjs). It needs
+# node, the viewer bundle (npm) and /usr/bin/chromium: scripts/install-deps.sh installs them, and
+# without them the test fails saying so rather than passing unseen.
+find_program(SOFTPATH_TEST_NODE NAMES node nodejs)
+set(SOFTPATH_TEST_CHROMIUM /usr/bin/chromium CACHE FILEPATH "Chromium for the browser tests")
+if(SOFTPATH_TEST_NODE AND SOFTPATH_VIEWER_AVAILABLE)
+  add_test(NAME browser.viewer
+    COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${PROJECT_BINARY_DIR}/viewer/node_modules
+            ${SOFTPATH_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_test.cjs
+            --softpath $<TARGET_FILE:softpath> --config ${PROJECT_SOURCE_DIR}/experiments/ball_in_cup.yaml
+            --viewer-src ${PROJECT_SOURCE_DIR}/viewer --chromium ${SOFTPATH_TEST_CHROMIUM})
+else()
+  add_test(NAME browser.viewer COMMAND sh -c
+    "echo 'browser.viewer needs node, npm and chromium: bash scripts/install-deps.sh, then reconfigure'; exit 1")
+endif()
+set_tests_properties(browser.viewer PROPERTIES LABELS browser TIMEOUT 180)

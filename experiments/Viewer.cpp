@@ -1,0 +1,557 @@
+#include "experiments/Viewer.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "core/Error.h"
+#include "experiments/OutputWriter.h"
+
+extern char** environ;
+
+namespace softpath::experiments {
+
+namespace fs = std::filesystem;
+using core::InputError;
+using nlohmann::json;
+
+namespace {
+
+constexpr const char* kBundleName = "softpath-viewer.js";
+constexpr const char* kBuildHint =
+    "build it with nodejs and npm installed (apt-get install nodejs npm, or bash scripts/install-deps.sh), "
+    "then reconfigure and rebuild: cmake -S . -B build && cmake --build build";
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw InputError(p.string() + ": cannot read");
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// ---- base64 of little-endian binary arrays --------------------------------------------------
+
+std::string base64(const std::uint8_t* data, std::size_t n) {
+  static const char* A = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((n + 2) / 3 * 4);
+  std::size_t i = 0;
+  for (; i + 2 < n; i += 3) {
+    const std::uint32_t v = (std::uint32_t(data[i]) << 16) | (std::uint32_t(data[i + 1]) << 8) | data[i + 2];
+    out += A[v >> 18];
+    out += A[(v >> 12) & 63];
+    out += A[(v >> 6) & 63];
+    out += A[v & 63];
+  }
+  if (i < n) {
+    std::uint32_t v = std::uint32_t(data[i]) << 16;
+    if (i + 1 < n) v |= std::uint32_t(data[i + 1]) << 8;
+    out += A[v >> 18];
+    out += A[(v >> 12) & 63];
+    out += i + 1 < n ? A[(v >> 6) & 63] : '=';
+    out += '=';
+  }
+  return out;
+}
+
+template <class T>
+std::string base64Of(const std::vector<T>& v) {
+  static_assert(std::is_arithmetic_v<T>);
+  std::vector<std::uint8_t> bytes(v.size() * sizeof(T));
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    std::uint8_t raw[sizeof(T)];
+    std::memcpy(raw, &v[i], sizeof(T));
+    // Little-endian on the wire, whatever the host.
+    if constexpr (std::endian::native == std::endian::big) std::reverse(raw, raw + sizeof(T));
+    std::memcpy(&bytes[i * sizeof(T)], raw, sizeof(T));
+  }
+  return base64(bytes.data(), bytes.size());
+}
+
+// ---- OBJ (as OutputWriter writes it; polygons fanned, v/vt/vn face tokens accepted) --------
+
+struct Obj {
+  std::vector<double> v;          // xyz per vertex
+  std::vector<std::uint32_t> f;   // 0-based triangle indices
+};
+
+Obj readObj(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) throw InputError(p.string() + ": cannot read");
+  Obj o;
+  std::string line;
+  int line_no = 0;
+  std::vector<long> poly;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.size() < 2) continue;
+    if (line[0] == 'v' && line[1] == ' ') {
+      const char* s = line.c_str() + 2;
+      for (int k = 0; k < 3; ++k) {
+        char* end = nullptr;
+        const double x = std::strtod(s, &end);
+        if (end == s || !std::isfinite(x))
+          throw InputError(p.string() + ":" + std::to_string(line_no) + ": malformed vertex: " + line);
+        o.v.push_back(x);
+        s = end;
+      }
+    } else if (line[0] == 'f' && line[1] == ' ') {
+      poly.clear();
+      std::istringstream ls(line.substr(2));
+      for (std::string tok; ls >> tok;) {
+        char* end = nullptr;
+        const long idx = std::strtol(tok.c_str(), &end, 10);
+        if (end == tok.c_str() || idx == 0)
+          throw InputError(p.string() + ":" + std::to_string(line_no) + ": malformed face: " + line);
+        const long nv = static_cast<long>(o.v.size() / 3);
+        const long i0 = idx > 0 ? idx - 1 : nv + idx;
+        if (i0 < 0 || i0 >= nv)
+          throw InputError(p.string() + ":" + std::to_string(line_no) + ": face index out of range: " + line);
+        poly.push_back(i0);
+      }
+      if (poly.size() < 3) throw InputError(p.string() + ":" + std::to_string(line_no) + ": face with fewer than 3 vertices");
+      for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
+        o.f.push_back(static_cast<std::uint32_t>(poly[0]));
+        o.f.push_back(static_cast<std::uint32_t>(poly[k]));
+        o.f.push_back(static_cast<std::uint32_t>(poly[k + 1]));
+      }
+    }
+  }
+  return o;
+}
+
+json meshJson(const Obj& o) {
+  std::vector<float> pos(o.v.begin(), o.v.end());
+  return {{"positions", base64Of(pos)}, {"faces", base64Of(o.f)}, {"vertices", o.v.size() / 3},
+          {"triangles", o.f.size() / 3}};
+}
+
+// ---- frames ---------------------------------------------------------------------------------
+
+std::vector<std::pair<int, fs::path>> listFrames(const fs::path& dir) {
+  std::vector<std::pair<int, fs::path>> frames;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return frames;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.size() < 11 || name.rfind("frame_", 0) != 0 || e.path().extension() != ".obj") continue;
+    const std::string digits = name.substr(6, name.size() - 10);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
+    frames.emplace_back(std::stoi(digits), e.path());
+  }
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
+
+// Each frame's positions quantised to 16 bits against the frame's own bounding box (stored as
+// float32 min and extent): the error is at most extent / 131070 per coordinate, about 1.5e-5 of
+// the robot's size, whatever the size of the scene.
+json framesJson(const fs::path& out_dir, const Obj& rest) {
+  const auto frames = listFrames(out_dir / "frames");
+  if (frames.empty())
+    throw InputError((out_dir / "frames").string() +
+                     ": no frames (frame_NNNNNN.obj): run with output.frames_every > 0 (the default is 10)");
+  const std::size_t n3 = rest.v.size();
+  std::vector<std::uint16_t> q;
+  q.reserve(frames.size() * n3);
+  std::vector<float> boxes;
+  boxes.reserve(frames.size() * 6);
+  std::vector<int> steps;
+  for (const auto& [step, path] : frames) {
+    const Obj o = readObj(path);
+    if (o.v.size() != n3)
+      throw InputError(path.string() + ": " + std::to_string(o.v.size() / 3) + " vertices, rest.obj has " +
+                       std::to_string(n3 / 3) + ": frames and rest.obj are not of the same run");
+    std::array<float, 3> lo{}, ext{};
+    for (int k = 0; k < 3; ++k) {
+      double mn = std::numeric_limits<double>::infinity(), mx = -mn;
+      for (std::size_t i = k; i < n3; i += 3) mn = std::min(mn, o.v[i]), mx = std::max(mx, o.v[i]);
+      lo[k] = static_cast<float>(mn);
+      ext[k] = static_cast<float>(mx - static_cast<double>(lo[k]));
+    }
+    for (int k = 0; k < 3; ++k) boxes.push_back(lo[k]);
+    for (int k = 0; k < 3; ++k) boxes.push_back(ext[k]);
+    for (std::size_t i = 0; i < n3; ++i) {
+      const int k = static_cast<int>(i % 3);
+      const double u = ext[k] > 0 ? (o.v[i] - lo[k]) / ext[k] : 0.0;
+      q.push_back(static_cast<std::uint16_t>(std::lround(std::clamp(u, 0.0, 1.0) * 65535.0)));
+    }
+    steps.push_back(step);
+  }
+  return {{"count", frames.size()}, {"steps", steps}, {"encoding", "uint16 per frame box"},
+          {"boxes", base64Of(boxes)}, {"positions", base64Of(q)}};
+}
+
+// ---- log.csv --------------------------------------------------------------------------------
+
+json logJson(const fs::path& p) {
+  std::ifstream in(p);
+  if (!in) return nullptr;
+  std::string header;
+  if (!std::getline(in, header)) return nullptr;
+  std::vector<std::string> names;
+  {
+    std::istringstream hs(header);
+    for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
+  }
+  const std::vector<std::string> wanted = {"step", "t", "cx", "cy", "cz", "volume", "energy", "max_strain",
+                                           "min_clearance", "target_milestone"};
+  std::map<std::string, int> col;
+  for (const auto& w : wanted) {
+    const auto it = std::find(names.begin(), names.end(), w);
+    if (it == names.end()) throw InputError(p.string() + ": header has no column '" + w + "'");
+    col[w] = static_cast<int>(it - names.begin());
+  }
+  std::map<std::string, std::vector<float>> f;
+  std::vector<std::int32_t> step, target;
+  std::vector<double> cells;
+  std::string line;
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    cells.clear();
+    const char* s = line.c_str();
+    while (true) {
+      char* end = nullptr;
+      const double v = std::strtod(s, &end);  // "inf" and "nan" parse too
+      if (end == s) throw InputError(p.string() + ":" + std::to_string(line_no) + ": not a number: " + line);
+      cells.push_back(v);
+      if (*end == '\0') break;
+      if (*end != ',') throw InputError(p.string() + ":" + std::to_string(line_no) + ": malformed row: " + line);
+      s = end + 1;
+    }
+    if (cells.size() != names.size())
+      throw InputError(p.string() + ":" + std::to_string(line_no) + ": " + std::to_string(cells.size()) +
+                       " columns, the header has " + std::to_string(names.size()));
+    step.push_back(static_cast<std::int32_t>(cells[col["step"]]));
+    target.push_back(static_cast<std::int32_t>(cells[col["target_milestone"]]));
+    for (const char* k : {"t", "cx", "cy", "cz", "volume", "energy", "max_strain", "min_clearance"})
+      f[k].push_back(static_cast<float>(cells[col[k]]));
+  }
+  json j = {{"rows", step.size()}, {"step", base64Of(step)}, {"target_milestone", base64Of(target)}};
+  for (const auto& [k, v] : f) j[k] = base64Of(v);
+  if (step.empty())
+    for (const char* k : {"t", "cx", "cy", "cz", "volume", "energy", "max_strain", "min_clearance"}) j[k] = "";
+  return j;
+}
+
+json readJson(const fs::path& p) {
+  std::error_code ec;
+  if (!fs::exists(p, ec)) return nullptr;
+  try {
+    return json::parse(readFile(p));
+  } catch (const json::exception& e) {
+    throw InputError(p.string() + ": not valid JSON: " + e.what());
+  }
+}
+
+fs::path selfDir() {
+  char buf[4096];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return {};
+  buf[n] = '\0';
+  return fs::path(buf).parent_path();
+}
+
+std::optional<fs::path> findProgram(const std::vector<std::string>& names) {
+  const char* path = std::getenv("PATH");
+  std::istringstream ps(path ? path : "/usr/local/bin:/usr/bin:/bin");
+  for (std::string dir; std::getline(ps, dir, ':');) {
+    if (dir.empty()) continue;
+    for (const auto& n : names) {
+      const fs::path p = fs::path(dir) / n;
+      if (access(p.c_str(), X_OK) == 0) return p;
+    }
+  }
+  return std::nullopt;
+}
+
+void sendAll(int fd, const std::string& s) {
+  std::size_t off = 0;
+  while (off < s.size()) {
+    const ssize_t n = send(fd, s.data() + off, s.size() - off, MSG_NOSIGNAL);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return;
+    off += static_cast<std::size_t>(n);
+  }
+}
+
+void answer(int fd, const fs::path& file) {
+  std::string req;
+  char buf[4096];
+  while (req.find("\r\n\r\n") == std::string::npos && req.size() < 16384) {
+    pollfd p{fd, POLLIN, 0};
+    if (poll(&p, 1, 2000) <= 0) return;
+    const ssize_t n = recv(fd, buf, sizeof buf, 0);
+    if (n <= 0) return;
+    req.append(buf, static_cast<std::size_t>(n));
+  }
+  std::istringstream rs(req);
+  std::string method, target;
+  rs >> method >> target;
+  const std::string name = "/" + file.filename().string();
+  auto respond = [&](const char* status, const char* type, const std::string& body, bool head) {
+    sendAll(fd, std::string("HTTP/1.1 ") + status + "\r\nContent-Type: " + type +
+                    "\r\nContent-Length: " + std::to_string(body.size()) +
+                    "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n" + (head ? std::string() : body));
+  };
+  const bool head = method == "HEAD";
+  if (method != "GET" && !head) return respond("405 Method Not Allowed", "text/plain", "GET only\n", false);
+  const std::string path = target.substr(0, target.find('?'));
+  if (path != "/" && path != name) return respond("404 Not Found", "text/plain", "not found: " + path + "\n", head);
+  std::string body;
+  try {
+    body = readFile(file);
+  } catch (const InputError& e) {
+    return respond("500 Internal Server Error", "text/plain", std::string(e.what()) + "\n", head);
+  }
+  respond("200 OK", "text/html; charset=utf-8", body, head);
+}
+
+}  // namespace
+
+std::optional<fs::path> findViewerDir() {
+  std::vector<fs::path> dirs;
+  if (const char* env = std::getenv("SOFTPATH_VIEWER_DIR")) dirs.emplace_back(env);
+  const fs::path self = selfDir();
+  if (!self.empty()) dirs.push_back(self.parent_path() / "share" / "softpath");
+#ifdef SOFTPATH_VIEWER_BUILD_DIR
+  dirs.emplace_back(SOFTPATH_VIEWER_BUILD_DIR);
+#endif
+  std::error_code ec;
+  for (const auto& d : dirs)
+    if (fs::is_regular_file(d / kBundleName, ec)) return d;
+  return std::nullopt;
+}
+
+json viewerData(const fs::path& out_dir) {
+  std::error_code ec;
+  if (!fs::is_directory(out_dir, ec)) throw InputError(out_dir.string() + ": no such directory (a run's --out DIR)");
+  const fs::path rest_path = out_dir / "rest.obj";
+  if (!fs::exists(rest_path, ec))
+    throw InputError(rest_path.string() + ": missing: " + out_dir.string() + " is not the output of softpath run");
+  const Obj rest = readObj(rest_path);
+  if (rest.v.empty() || rest.f.empty()) throw InputError(rest_path.string() + ": no vertices or no faces");
+  json d;
+  d["format"] = 1;
+  d["rest"] = meshJson(rest);
+  d["frames"] = framesJson(out_dir, rest);
+  d["result"] = readJson(out_dir / "result.json");
+  d["roadmap"] = readJson(out_dir / "roadmap.json");
+  d["log"] = logJson(out_dir / "log.csv");
+  const fs::path scene_path = out_dir / "scene.obj";
+  d["scene"] = fs::exists(scene_path, ec) ? meshJson(readObj(scene_path)) : json(nullptr);
+  std::string name = fs::absolute(out_dir).lexically_normal().filename().string();
+  if (d["result"].is_object() && d["result"].contains("name") && d["result"]["name"].is_string())
+    name = d["result"]["name"].get<std::string>();
+  d["name"] = name;
+  return d;
+}
+
+std::string viewerHtml(const json& data, const std::string& bundle_js) {
+  // '<' only occurs inside JSON strings, where \u003c means the same: nothing in the data can
+  // close the script element.
+  std::string payload;
+  const std::string dumped = data.dump(-1, ' ', false, json::error_handler_t::replace);
+  payload.reserve(dumped.size());
+  for (char c : dumped) {
+    if (c == '<') payload += "\\u003c";
+    else payload += c;
+  }
+  // Inside the script, "</script" (any case) would end it early: "<\/" is the same in JS strings,
+  // template literals and regular expressions.
+  std::string script;
+  script.reserve(bundle_js.size());
+  for (std::size_t i = 0; i < bundle_js.size(); ++i) {
+    if (bundle_js[i] == '<' && i + 1 < bundle_js.size() && bundle_js[i + 1] == '/' && i + 8 <= bundle_js.size()) {
+      std::string w = bundle_js.substr(i + 2, 6);
+      std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (w == "script") {
+        script += "<\\/";
+        ++i;
+        continue;
+      }
+    }
+    script += bundle_js[i];
+  }
+  std::string title = data.value("name", std::string("run"));
+  std::string safe_title;
+  for (char c : title) {
+    if (c == '<') safe_title += "&lt;";
+    else if (c == '&') safe_title += "&amp;";
+    else safe_title += c;
+  }
+  std::string html;
+  html.reserve(payload.size() + script.size() + 512);
+  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+          "<meta name=\"generator\" content=\"softpath view\">\n<title>softpath: ";
+  html += safe_title;
+  html += "</title>\n</head>\n<body>\n<script type=\"application/json\" id=\"softpath-data\">";
+  html += payload;
+  html += "</script>\n<script>\n";
+  html += script;
+  html += "\n</script>\n</body>\n</html>\n";
+  return html;
+}
+
+fs::path writeViewer(const fs::path& out_dir) {
+  json data = viewerData(out_dir);  // bad input first: it is the user's to fix either way
+  const auto dir = findViewerDir();
+  if (!dir)
+    throw InputError(std::string("the viewer bundle (") + kBundleName +
+                     ") is missing: softpath was built without npm; " + kBuildHint);
+  const std::string bundle = readFile(*dir / kBundleName);
+  const fs::path html = out_dir / "viewer.html";
+  writeFileAtomically(html.string(), viewerHtml(data, bundle));
+  return html;
+}
+
+void serveFile(const fs::path& file, int port, const std::atomic<bool>* stop) {
+  if (port < 0 || port > 65535) throw InputError("--port " + std::to_string(port) + ": must be in [0, 65535]");
+  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
+  const int one = 1;
+  setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(static_cast<std::uint16_t>(port));
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || listen(fd, 16) != 0) {
+    const std::string why = std::strerror(errno);
+    close(fd);
+    throw InputError("--port " + std::to_string(port) + ": cannot listen on 127.0.0.1: " + why);
+  }
+  socklen_t len = sizeof addr;
+  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
+  std::printf("serving %s on http://127.0.0.1:%d/%s (Ctrl-C to stop)\n", file.string().c_str(), ntohs(addr.sin_port),
+              file.filename().string().c_str());
+  std::fflush(stdout);
+  while (!(stop && stop->load())) {
+    pollfd p{fd, POLLIN, 0};
+    const int r = poll(&p, 1, 250);
+    if (r <= 0) continue;  // timeout, or EINTR from Ctrl-C: look at *stop again
+    const int c = accept4(fd, nullptr, nullptr, SOCK_CLOEXEC);
+    if (c < 0) continue;
+    answer(c, file);
+    close(c);
+  }
+  close(fd);
+}
+
+std::vector<int> parseFrameList(const std::string& text, int frame_count) {
+  if (frame_count < 1) throw InputError("--frames: the run has no frames");
+  std::vector<int> out;
+  std::istringstream ts(text);
+  for (std::string tok; std::getline(ts, tok, ',');) {
+    tok.erase(0, tok.find_first_not_of(" \t"));
+    tok.erase(tok.find_last_not_of(" \t") + 1);
+    const std::string where = "--frames '" + text + "': '" + tok + "'";
+    if (tok.empty()) throw InputError("--frames '" + text + "': empty entry");
+    char* end = nullptr;
+    if (tok.back() == '%') {
+      const double p = std::strtod(tok.c_str(), &end);
+      if (end != tok.c_str() + tok.size() - 1 || !std::isfinite(p) || p < 0 || p > 100)
+        throw InputError(where + ": a percentage must be a number in [0, 100] followed by %");
+      out.push_back(static_cast<int>(std::lround(p / 100.0 * (frame_count - 1))));
+    } else {
+      const long i = std::strtol(tok.c_str(), &end, 10);
+      if (end != tok.c_str() + tok.size())
+        throw InputError(where + ": not a frame index (0-based, negative from the end) or a percentage (50%)");
+      const long j = i < 0 ? frame_count + i : i;
+      if (j < 0 || j >= frame_count)
+        throw InputError(where + ": out of range: the run has " + std::to_string(frame_count) + " frames (0 to " +
+                         std::to_string(frame_count - 1) + ")");
+      out.push_back(static_cast<int>(j));
+    }
+  }
+  if (out.empty()) throw InputError("--frames '" + text + "': no frames given");
+  return out;
+}
+
+ImageSize parseImageSize(const std::string& text) {
+  ImageSize s;
+  char x = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 || (x != 'x' && x != 'X'))
+    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1200x800");
+  if (s.width < 16 || s.height < 16 || s.width > 8192 || s.height > 8192)
+    throw InputError("--size '" + text + "': each side must be in [16, 8192] pixels");
+  return s;
+}
+
+int writeFigures(const fs::path& out_dir, const std::string& frames, const std::string& size) {
+  const ImageSize sz = parseImageSize(size);
+  const fs::path html = writeViewer(out_dir);
+  const auto frames_found = listFrames(out_dir / "frames");
+  const std::vector<int> chosen = parseFrameList(frames, static_cast<int>(frames_found.size()));
+  const auto dir = findViewerDir();  // writeViewer found it
+  const fs::path script = *dir / "figures.cjs";
+  const fs::path modules = *dir / "node_modules";
+  std::error_code ec;
+  if (!fs::exists(script, ec) || !fs::exists(modules / "playwright-core", ec))
+    throw InputError((*dir).string() + ": figures.cjs or node_modules/playwright-core missing; " + kBuildHint);
+  const auto node = findProgram({"node", "nodejs"});
+  if (!node) throw InputError("softpath figures needs Node.js: apt-get install nodejs (or bash scripts/install-deps.sh)");
+  std::string chromium;
+  if (const char* env = std::getenv("SOFTPATH_CHROMIUM")) chromium = env;
+  else if (access("/usr/bin/chromium", X_OK) == 0) chromium = "/usr/bin/chromium";
+  else if (const auto c = findProgram({"chromium", "chromium-browser"})) chromium = c->string();
+  if (chromium.empty() || access(chromium.c_str(), X_OK) != 0)
+    throw InputError("softpath figures needs Chromium: apt-get install chromium (or bash scripts/install-deps.sh)" +
+                     std::string(chromium.empty() ? "" : "; not executable: " + chromium));
+  const fs::path fig_dir = out_dir / "figures";
+  fs::create_directories(fig_dir, ec);
+  if (ec) throw InputError(fig_dir.string() + ": cannot create: " + ec.message());
+  std::string idx, steps;
+  for (int i : chosen) {
+    if (!idx.empty()) idx += ',', steps += ',';
+    idx += std::to_string(i);
+    steps += std::to_string(frames_found[static_cast<std::size_t>(i)].first);
+  }
+  std::vector<std::string> args = {node->string(), script.string(), "--html", fs::absolute(html).string(),
+                                   "--out", fs::absolute(fig_dir).string(), "--frames", idx, "--steps", steps,
+                                   "--size", std::to_string(sz.width) + "x" + std::to_string(sz.height),
+                                   "--chromium", chromium};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env_store;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "NODE_PATH=", 10) != 0) env_store.emplace_back(*e);
+  env_store.push_back("NODE_PATH=" + modules.string());
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid = 0;
+  if (posix_spawn(&pid, node->c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0)
+    throw std::runtime_error("cannot start " + node->string());
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status) == 0 ? 0 : (WEXITSTATUS(status) == 2 ? 2 : 1);
+  return 1;
+}
+
+}  // namespace softpath::experiments
