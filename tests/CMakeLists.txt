@@ -43,6 +43,13 @@ if(SOFTPATH_TEST_NODE AND SOFTPATH_VIEWER_AVAILABLE)
             ${SOFTPATH_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_test.cjs
             --softpath $<TARGET_FILE:softpath> --config ${PROJECT_SOURCE_DIR}/experiments/ball_in_cup.yaml
             --viewer-src ${PROJECT_SOURCE_DIR}/viewer --chromium ${SOFTPATH_TEST_CHROMIUM})
+  # Size and load time of the viewer of a 20 000-step run; alone, so that the timing is its own.
+  add_test(NAME browser.viewer_large
+    COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${PROJECT_BINARY_DIR}/viewer/node_modules
+            ${SOFTPATH_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_large_test.cjs
+            --softpath $<TARGET_FILE:softpath> --config ${PROJECT_SOURCE_DIR}/experiments/ball_in_cup.yaml
+            --viewer-src ${PROJECT_SOURCE_DIR}/viewer --chromium ${SOFTPATH_TEST_CHROMIUM})
+  set_tests_properties(browser.viewer_large PROPERTIES LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
 else()
   add_test(NAME browser.viewer COMMAND sh -c
     "echo 'browser.viewer needs node, npm and chromium: bash scripts/install-deps.sh, then reconfigure'; exit 1")

@@ -50,9 +50,17 @@ class Viewer {
     this.frame = 0;
     this.playing = false;
     this.speed = 1;
-    this.colorMode = 'vertex_mean';
-    const limits = run.result && run.result.config && run.result.config.robot && run.result.config.robot.limits;
-    this.strainScale = limits && limits.max_strain > 0 ? limits.max_strain : 0.35;
+    this.colorMode = 'vertex_max';
+    // The colour scale tops at the run's largest strain (result.json, rounded up to two
+    // significant digits), else at the configured limit.
+    const res = run.result || {};
+    const peak = res.physics && res.physics.max_strain;
+    const limits = res.config && res.config.robot && res.config.robot.limits;
+    if (peak > 0) {
+      const unit = Math.pow(10, Math.floor(Math.log10(peak)) - 1);
+      this.strainScale = Number((Math.ceil(peak / unit - 1e-9) * unit).toPrecision(2));
+    }
+    else this.strainScale = limits && limits.max_strain > 0 ? limits.max_strain : 0.35;
     this.positions = new Float32Array(run.rest.positions.length);
     this.strain = new Strain(run.rest.positions, run.rest.faces);
     this.buildDom();
@@ -147,8 +155,8 @@ class Viewer {
     s.append(el('h2', {}, 'Robot colour'));
     this.colorSelect = el('select', { id: 'colorMode' });
     for (const [v, t] of [
-      ['vertex_mean', 'strain per vertex (mean of its edges)'],
       ['vertex_max', 'strain per vertex (max of its edges)'],
+      ['vertex_mean', 'strain per vertex (mean of its edges)'],
       ['edge', 'strain per spring (surface edges)'],
       ['none', 'plain'],
     ])
@@ -390,11 +398,22 @@ class Viewer {
     const box = this.contentBox();
     const c = box.getCenter(new THREE.Vector3());
     const radius = Math.max(1e-6, box.getSize(new THREE.Vector3()).length() / 2);
+    // From the side of the robot's overall motion, a little above, so that its frames do not
+    // hide one another.
     const dir = new THREE.Vector3(1.0, -1.7, 0.75).normalize();
+    const f = this.run.frames;
+    const a = f.box(0);
+    const b = f.box(f.count - 1);
+    const move = new THREE.Vector3(...b.min).add(new THREE.Vector3(...b.max)).sub(new THREE.Vector3(...a.min)).sub(new THREE.Vector3(...a.max));
+    if (move.length() > 1e-9) {
+      move.normalize();
+      const side = dir.clone().addScaledVector(move, -0.6 * dir.dot(move));
+      if (side.length() > 0.2) dir.copy(side.normalize());
+    }
     const fov = (this.camera.fov * Math.PI) / 180;
     const aspect = Math.max(0.2, this.camera.aspect);
     const fit = radius / Math.sin(Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * aspect)) / 2);
-    this.camera.position.copy(c).addScaledVector(dir, fit * 1.02);
+    this.camera.position.copy(c).addScaledVector(dir, fit * 0.85);
     this.camera.near = fit / 100;
     this.camera.far = fit * 100;
     this.camera.updateProjectionMatrix();
@@ -640,6 +659,8 @@ class Viewer {
       this.ghosts.add(m);
     }
     this.strain.update(this.positions);
+    // "this frame" would speak of one robot among several.
+    if (this.legendMax) this.legendMax.style.display = frames.length ? 'none' : '';
     this.render();
   }
 
@@ -660,15 +681,22 @@ function fail(err) {
 
 function start() {
   let viewer;
+  const t0 = performance.now();
+  let t1 = t0;
   try {
-    viewer = new Viewer(loadRun());
+    const run = loadRun();
+    t1 = performance.now();
+    viewer = new Viewer(run);
   } catch (err) {
     fail(err);
     return;
   }
   const gl = viewer.renderer.getContext();
+  const t2 = performance.now();
   window.softpath = {
     ready: true,
+    // Milliseconds since navigation: the script starts, the data is decoded, the first frame is drawn.
+    timings: { start: t0, decoded: t1, ready: t2 },
     viewer,
     frameCount: viewer.run.frames.count,
     steps: viewer.run.frames.steps,

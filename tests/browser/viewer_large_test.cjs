@@ -1,0 +1,76 @@
+// The viewer of a long run (ctest label browser, run alone): 20 000 steps of Ball in Cup with a
+// frame every 10 steps (the path gain lowered so that the goal is never reached). viewer.html must
+// stay under 20 MB and be ready in headless Chromium within 3 s of navigating to it.
+// Usage: NODE_PATH=BUILD/viewer/node_modules node viewer_large_test.cjs --softpath BIN
+//   --config experiments/ball_in_cup.yaml --viewer-src viewer --chromium /usr/bin/chromium
+const fs = require('node:fs');
+const os = require('node:os');
+const path = require('node:path');
+const { spawnSync } = require('node:child_process');
+const { pathToFileURL } = require('node:url');
+
+const opt = {};
+for (let i = 2; i + 1 < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
+const { launch, harmless } = require(path.resolve(opt['viewer-src'], 'chromium.cjs'));
+const MAX_BYTES = 20 * 1024 * 1024;
+const MAX_LOAD_MS = 3000;
+
+let passed = 0;
+let failed = 0;
+function check(cond, what, detail = '') {
+  cond ? passed++ : failed++;
+  console.log((cond ? 'ok - ' : 'FAIL - ') + what + (!cond && detail ? ': ' + detail : ''));
+}
+
+async function main() {
+  const work = fs.mkdtempSync(path.join(os.tmpdir(), 'softpath-browser-large-'));
+  const out = path.join(work, 'run');
+  try {
+    const run = spawnSync(opt.softpath, ['run', opt.config, '--out', out, '--quiet', '--set', 'simulation.max_steps=20000',
+      '--set', 'simulation.path_gain=0.01', '--set', 'output.frames_every=10'], { encoding: 'utf8', timeout: 120000 });
+    check(run.status === 0 || run.status === 1, 'the 20 000-step run completes', run.stdout + run.stderr);
+    const result = JSON.parse(fs.readFileSync(path.join(out, 'result.json'), 'utf8'));
+    check(result.timing.steps === 20000, `it ran ${result.timing.steps} steps`);
+    const frames = fs.readdirSync(path.join(out, 'frames')).filter((f) => /^frame_\d+\.obj$/.test(f)).length;
+    const t = Date.now();
+    const view = spawnSync(opt.softpath, ['view', out], { encoding: 'utf8', timeout: 60000 });
+    const viewMs = Date.now() - t;
+    check(view.status === 0, `softpath view took ${viewMs} ms`, view.stderr);
+    const html = path.join(out, 'viewer.html');
+    const bytes = fs.statSync(html).size;
+    check(bytes < MAX_BYTES, `viewer.html of ${frames} frames x ${result.robot_nodes} nodes is ${(bytes / 1e6).toFixed(2)} MB (< 20 MiB)`);
+
+    const browser = await launch(opt.chromium);
+    const errors = [];
+    try {
+      const page = await (await browser.newContext({ viewport: { width: 1280, height: 800 } })).newPage();
+      page.on('pageerror', (e) => errors.push(String(e)));
+      page.on('console', (m) => m.type() === 'error' && !harmless(m.text()) && errors.push(m.text()));
+      const t0 = Date.now();
+      await page.goto(pathToFileURL(html).href);
+      await page.waitForFunction(() => window.softpath && (window.softpath.ready || window.softpath.error), null, { polling: 10, timeout: 20000 });
+      const wall = Date.now() - t0;
+      const s = await page.evaluate(() => ({ ready: window.softpath.ready, frames: window.softpath.frameCount, timings: window.softpath.timings }));
+      check(s.ready && s.frames === frames, `the viewer shows all ${frames} frames`);
+      check(wall < MAX_LOAD_MS, `ready ${wall} ms after navigating (script start ${s.timings.start.toFixed(0)} ms, data decoded ${s.timings.decoded.toFixed(0)} ms, first frame drawn ${s.timings.ready.toFixed(0)} ms, page clock)`);
+      const t1 = Date.now();
+      await page.evaluate((n) => { for (let i = 0; i < n; i += Math.max(1, Math.floor(n / 100))) window.softpath.setFrame(i); }, frames);
+      check(true, `100 frame changes in ${Date.now() - t1} ms`);
+      check(errors.length === 0, 'no console errors', errors.join('\n'));
+    } finally {
+      await browser.close();
+    }
+  } finally {
+    fs.rmSync(work, { recursive: true, force: true });
+  }
+}
+
+main()
+  .catch((e) => {
+    failed++;
+    console.log('FAIL - ' + (e && e.stack ? e.stack : e));
+  })
+  .finally(() => {
+    console.log(`${passed} passed, ${failed} failed`);
+    process.exitCode = failed ? 1 : 0;
+  });
