@@ -472,7 +472,7 @@ std::vector<int> parseFrameList(const std::string& text, int frame_count) {
     char* end = nullptr;
     if (tok.back() == '%') {
       const double p = std::strtod(tok.c_str(), &end);
-      if (end != tok.c_str() + tok.size() - 1 || !std::isfinite(p) || p < 0 || p > 100)
+      if (tok.size() < 2 || end != tok.c_str() + tok.size() - 1 || !std::isfinite(p) || p < 0 || p > 100)
         throw InputError(where + ": a percentage must be a number in [0, 100] followed by %");
       out.push_back(static_cast<int>(std::lround(p / 100.0 * (frame_count - 1))));
     } else {
@@ -486,7 +486,7 @@ std::vector<int> parseFrameList(const std::string& text, int frame_count) {
       out.push_back(static_cast<int>(j));
     }
   }
-  if (out.empty()) throw InputError("--frames '" + text + "': no frames given");
+  if (out.empty() || text.back() == ',') throw InputError("--frames '" + text + "': no frames given, or an empty entry");
   return out;
 }
 
