@@ -142,11 +142,13 @@ class Viewer {
     toggle('estimate', 'path estimates (first, then replans)', '#ff9f0a', true);
     toggle('followed', 'path followed (milestones)', '#30d158', true);
     toggle('trajectory', 'centroid trajectory (log.csv)', '#64d2ff', false);
-    const opacity = el('input', { type: 'range', id: 'obstacleOpacity', min: '0.05', max: '1', step: '0.05', value: '0.35' });
+    const opacity = el('input', { type: 'range', id: 'obstacleOpacity', min: '0.05', max: '1', step: '0.05', value: '0.25' });
     opacity.addEventListener('input', () => {
       this.obstacleMaterial.opacity = Number(opacity.value);
       this.obstacleMaterial.transparent = this.obstacleMaterial.opacity < 1;
       this.obstacleMaterial.depthWrite = !this.obstacleMaterial.transparent;
+      // See-through: front faces only, so that a closed obstacle's far walls do not double the veil.
+      this.obstacleMaterial.side = this.obstacleMaterial.transparent ? THREE.FrontSide : THREE.DoubleSide;
       this.obstacleMaterial.needsUpdate = true;
       this.render();
     });
@@ -232,7 +234,7 @@ class Viewer {
 
     // Obstacles.
     this.obstacleMaterial = new THREE.MeshStandardMaterial({
-      color: 0x9aa3ad, roughness: 0.8, metalness: 0.0, side: THREE.DoubleSide, transparent: true, opacity: 0.35, depthWrite: false,
+      color: 0x9aa3ad, roughness: 0.8, metalness: 0.0, side: THREE.FrontSide, transparent: true, opacity: 0.25, depthWrite: false,
     });
     this.obstacles = new THREE.Group();
     if (run.scene && run.scene.faces.length) {
@@ -413,7 +415,7 @@ class Viewer {
     const fov = (this.camera.fov * Math.PI) / 180;
     const aspect = Math.max(0.2, this.camera.aspect);
     const fit = radius / Math.sin(Math.min(fov, 2 * Math.atan(Math.tan(fov / 2) * aspect)) / 2);
-    this.camera.position.copy(c).addScaledVector(dir, fit * 0.85);
+    this.camera.position.copy(c).addScaledVector(dir, fit * 0.95);
     this.camera.near = fit / 100;
     this.camera.far = fit * 100;
     this.camera.updateProjectionMatrix();
