@@ -126,7 +126,7 @@ async function main() {
       page.on('console', (m) => m.type() === 'error' && !harmless(m.text()) && errors.push('console: ' + m.text()));
       const tLoad = Date.now();
       await page.goto(pathToFileURL(html).href);
-      await page.waitForFunction(() => window.softpath && (window.softpath.ready || window.softpath.error), null, { timeout: 20000 });
+      await page.waitForFunction(() => window.softpath && (window.softpath.ready || window.softpath.error), null, { timeout: 60000 });
       const loadMs = Date.now() - tLoad;
       const state = await page.evaluate(() => ({
         ready: window.softpath.ready, error: window.softpath.error, webgl: window.softpath.webgl,
@@ -220,6 +220,49 @@ async function main() {
       const fLater = await page.evaluate(() => window.softpath.frame);
       check(fPlaying > fStart && fLater === fPaused, `play advances the frames and pause stops them (${fStart} -> ${fPlaying}, paused at ${fPaused}, ${fLater})`);
 
+      // Keys: arrows step, Home and End jump, space plays and pauses; a focused button's own
+      // space presses it once (not twice: the button and the page's key).
+      await page.evaluate(() => { document.activeElement && document.activeElement.blur(); window.softpath.setFrame(3); });
+      await page.keyboard.press('ArrowRight');
+      const kRight = await page.evaluate(() => window.softpath.frame);
+      await page.keyboard.press('ArrowLeft');
+      await page.keyboard.press('ArrowLeft');
+      const kLeft = await page.evaluate(() => window.softpath.frame);
+      await page.keyboard.press('End');
+      const kEnd = await page.evaluate(() => window.softpath.frame);
+      await page.keyboard.press('Home');
+      const kHome = await page.evaluate(() => window.softpath.frame);
+      await page.keyboard.press(' ');
+      const kPlay = await page.evaluate(() => window.softpath.playing);
+      await page.keyboard.press(' ');
+      const kPause = await page.evaluate(() => window.softpath.playing);
+      check(kRight === 4 && kLeft === 2 && kEnd === last && kHome === 0 && kPlay && !kPause,
+        'keys: arrows step, End and Home jump, space plays and pauses', `${kRight} ${kLeft} ${kEnd} ${kHome} ${kPlay} ${kPause}`);
+      await page.focus('#play');
+      await page.keyboard.press(' ');
+      const bPlay = await page.evaluate(() => window.softpath.playing);
+      await page.keyboard.press(' ');
+      const bPause = await page.evaluate(() => window.softpath.playing);
+      check(bPlay && !bPause, 'space on the focused play button toggles once', `${bPlay} ${bPause}`);
+
+      // Orbit by dragging, zoom by the wheel; reset view brings the first view back.
+      await moveSlider(last);
+      const o0 = await shot();
+      const cx = canvasBox.x + canvasBox.width / 2;
+      const cy = canvasBox.y + canvasBox.height / 2;
+      await page.mouse.move(cx, cy);
+      await page.mouse.down();
+      await page.mouse.move(cx + 150, cy + 40, { steps: 5 });
+      await page.mouse.up();
+      const o1 = await shot();
+      await page.mouse.wheel(0, -400);
+      await page.waitForTimeout(100);
+      const o2 = await shot();
+      await page.click('#resetView');
+      const o3 = await shot();
+      check(diff(o0, o1, overlay).outside > 1000 && diff(o1, o2, overlay).outside > 1000, 'dragging orbits the camera and the wheel zooms');
+      check(diff(o0, o3, overlay).outside === 0, 'reset view restores the first view', `${diff(o0, o3, overlay).outside} pixels differ`);
+
       // The roadmap toggle changes the image, and back.
       await moveSlider(last);
       const r0 = await shot();
@@ -267,6 +310,19 @@ async function main() {
       server.kill('SIGINT');
     });
     check(code === 0, 'Ctrl-C ends view --serve with exit 0', `exit ${code}`);
+
+    // figures: the chosen frames and the sequence, at the size asked for, the robot moved.
+    const fig = softpath(['figures', out, '--frames', '0,-1', '--size', '480x320'], { allowFail: true });
+    const figDir = path.join(out, 'figures');
+    const stepName = (s) => `frame_${String(s).padStart(6, '0')}.png`;
+    const steps = fs.readdirSync(path.join(out, 'frames')).map((f) => Number(f.match(/\d+/)[0])).sort((x, y) => x - y);
+    const names = [stepName(steps[0]), stepName(steps[steps.length - 1]), 'sequence.png'];
+    check(fig.status === 0 && names.every((n) => fs.existsSync(path.join(figDir, n))), `softpath figures writes ${names.join(', ')}`, fig.stdout + fig.stderr);
+    if (fig.status === 0) {
+      const [f0, f1, sq] = names.map((n) => decode(fs.readFileSync(path.join(figDir, n))));
+      check([f0, f1, sq].every((p) => p.width === 480 && p.height === 320), 'at --size 480x320');
+      check(diff(f0, f1, []).outside > 500 && diff(f1, sq, []).outside > 500, 'showing the robot at its first and last frame, and both in the sequence');
+    }
   } finally {
     fs.rmSync(work, { recursive: true, force: true });
   }

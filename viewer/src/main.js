@@ -539,7 +539,10 @@ class Viewer {
 
   bindKeys() {
     window.addEventListener('keydown', (e) => {
-      if (e.target && (e.target.tagName === 'INPUT' && e.target.type !== 'range' || e.target.tagName === 'SELECT')) return;
+      const tag = e.target && e.target.tagName;
+      // Leave typing, menus, and a focused button's own space/enter to the browser.
+      if (tag === 'SELECT' || tag === 'TEXTAREA' || (tag === 'INPUT' && e.target.type !== 'range')) return;
+      if (tag === 'BUTTON' && (e.key === ' ' || e.key === 'Enter')) return;
       if (e.key === ' ') this.togglePlay();
       else if (e.key === 'ArrowRight') this.step(1);
       else if (e.key === 'ArrowLeft') this.step(-1);
@@ -703,6 +706,7 @@ function start() {
     frameCount: viewer.run.frames.count,
     steps: viewer.run.frames.steps,
     get frame() { return viewer.frame; },
+    get playing() { return viewer.playing; },
     setFrame: (i) => { viewer.setFrame(i); return viewer.frame; },
     play: () => viewer.play(),
     pause: () => viewer.pause(),
