@@ -63,6 +63,9 @@ class Viewer {
     else this.strainScale = limits && limits.max_strain > 0 ? limits.max_strain : 0.35;
     this.positions = new Float32Array(run.rest.positions.length);
     this.strain = new Strain(run.rest.positions, run.rest.faces);
+    // One render at the end of the set-up, not one per step of it: in software (SwiftShader) each
+    // costs a full multisampled frame.
+    this.deferRender = true;
     this.buildDom();
     this.buildScene();
     this.buildPlots();
@@ -71,6 +74,8 @@ class Viewer {
     this.bindKeys();
     window.addEventListener('resize', () => this.resize());
     this.resize();
+    this.deferRender = false;
+    this.render();
     this.loop();
   }
 
@@ -598,6 +603,7 @@ class Viewer {
   }
 
   render() {
+    if (this.deferRender) return;
     this.light.position.copy(this.camera.position);
     this.light.target.position.copy(this.controls.target);
     this.renderer.render(this.scene, this.camera);
