@@ -19,3 +19,9 @@ $SUDO apt-get install -y -qq --no-install-recommends \
 if ! command -v npm >/dev/null 2>&1; then
   $SUDO apt-get install -y -qq --no-install-recommends nodejs npm
 fi
+# playwright-core (softpath figures, the browser tests) needs Node.js 20 or later; Debian 12's own
+# nodejs is 18, enough for the viewer's bundle (esbuild) but not for those.
+node_major=$(node -e 'console.log(process.versions.node.split(".")[0])')
+if [ "$node_major" -lt 20 ]; then
+  echo "install-deps.sh: Node.js $(node --version) is older than 20: softpath figures and the browser tests need Node.js 20 or later" >&2
+fi

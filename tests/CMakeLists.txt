@@ -35,9 +35,13 @@ endif()
 # Debian's headless Chromium through playwright-core (tests/browser/viewer_test.cjs). It needs
 # node, the viewer bundle (npm) and /usr/bin/chromium: scripts/install-deps.sh installs them, and
 # without them the test fails saying so rather than passing unseen.
+# Not in a sanitizer build: they test the page, in the Release tree, and the 20 000-step run and
+# the load-time limit mean nothing under ASan (test_viewer.cpp covers view's C++ there).
 find_program(SOFTPATH_TEST_NODE NAMES node nodejs)
 set(SOFTPATH_TEST_CHROMIUM /usr/bin/chromium CACHE FILEPATH "Chromium for the browser tests")
-if(SOFTPATH_TEST_NODE AND SOFTPATH_VIEWER_AVAILABLE)
+if(SOFTPATH_SANITIZE)
+  message(STATUS "browser tests: not registered in a sanitizer build (SOFTPATH_SANITIZE=ON)")
+elseif(SOFTPATH_TEST_NODE AND SOFTPATH_VIEWER_AVAILABLE)
   add_test(NAME browser.viewer
     COMMAND ${CMAKE_COMMAND} -E env NODE_PATH=${PROJECT_BINARY_DIR}/viewer/node_modules
             ${SOFTPATH_TEST_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/viewer_test.cjs
@@ -50,8 +54,9 @@ if(SOFTPATH_TEST_NODE AND SOFTPATH_VIEWER_AVAILABLE)
             --softpath $<TARGET_FILE:softpath> --config ${PROJECT_SOURCE_DIR}/experiments/ball_in_cup.yaml
             --viewer-src ${PROJECT_SOURCE_DIR}/viewer --chromium ${SOFTPATH_TEST_CHROMIUM})
   set_tests_properties(browser.viewer_large PROPERTIES LABELS browser TIMEOUT 300 RUN_SERIAL TRUE)
+  set_tests_properties(browser.viewer PROPERTIES LABELS browser TIMEOUT 300)
 else()
   add_test(NAME browser.viewer COMMAND sh -c
     "echo 'browser.viewer needs node, npm and chromium: bash scripts/install-deps.sh, then reconfigure'; exit 1")
+  set_tests_properties(browser.viewer PROPERTIES LABELS browser)
 endif()
-set_tests_properties(browser.viewer PROPERTIES LABELS browser TIMEOUT 180)

@@ -2,7 +2,8 @@
 # page's script bundled by esbuild into ${CMAKE_CURRENT_BINARY_DIR}/softpath-viewer.js, one classic
 # script that `softpath view` inlines into viewer.html. npm ci installs the pinned packages of
 # package-lock.json into this build directory (never into the source tree); nothing is fetched
-# when a page runs.
+# when a page runs. --prefer-offline: packages already in npm's cache (~/.npm) are taken from
+# there without asking the registry, so a second build tree or a rebuild needs no network.
 find_program(SOFTPATH_NODE NAMES node nodejs)
 find_program(SOFTPATH_NPM npm)
 set(SOFTPATH_VIEWER_AVAILABLE OFF PARENT_SCOPE)
@@ -13,6 +14,12 @@ if(NOT SOFTPATH_NODE OR NOT SOFTPATH_NPM)
   return()
 endif()
 set(SOFTPATH_VIEWER_AVAILABLE ON PARENT_SCOPE)
+execute_process(COMMAND ${SOFTPATH_NODE} --version OUTPUT_VARIABLE softpath_node_version OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REGEX MATCH "^v([0-9]+)" softpath_node_major "${softpath_node_version}")
+if(CMAKE_MATCH_1 AND CMAKE_MATCH_1 LESS 20)
+  message(WARNING "softpath viewer: Node.js ${softpath_node_version} builds the bundle, but playwright-core "
+                  "(softpath figures, the browser tests) needs Node.js 20 or later.")
+endif()
 
 set(out ${CMAKE_CURRENT_BINARY_DIR})
 set(stamp ${out}/node_modules/.package-lock.json)  # npm ci writes it last
@@ -20,7 +27,7 @@ add_custom_command(
   OUTPUT ${stamp}
   COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/package.json
           ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json ${out}
-  COMMAND ${SOFTPATH_NPM} ci --no-audit --no-fund --ignore-scripts --loglevel=error
+  COMMAND ${SOFTPATH_NPM} ci --prefer-offline --no-audit --no-fund --ignore-scripts --loglevel=error
   COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
   WORKING_DIRECTORY ${out}
   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
