@@ -111,7 +111,9 @@ struct SimulationConfig {
   std::string integrator = "implicit_euler";  // explicit | implicit_euler | cvode
   std::string linear_solver = "cholmod";      // cholmod | ldlt | cg | klu (cvode only)
   // every_step: factorise the implicit system every step; when_needed: reuse the last factor as
-  // a preconditioner and refactor only when it stops converging quickly (same answer, cheaper).
+  // a preconditioner and refactor only when it stops converging quickly (same answer, cheaper);
+  // never: one constant matrix per robot and dt (Liu et al. 2013), chord iterations on the exact
+  // nonlinear residual.
   std::string refactor = "when_needed";
   std::string cholmod = "auto";  // auto | supernodal | simplicial: CHOLMOD's factorisation method
   double cg_tolerance = 1e-10;   // relative residual at which the cg solver stops

@@ -58,6 +58,25 @@ SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams
   radius_ = std::cbrt(3.0 * rest_volume_ / (4.0 * std::numbers::pi));
 }
 
+SpringNetwork::SpringNetwork(const Eigen::VectorXd& rest_positions, const Eigen::VectorXd& masses,
+                             const std::vector<std::pair<int, int>>& edges, double k)
+    : faces_(0, 3), masses_(masses), rest_(rest_positions) {
+  const int n = static_cast<int>(masses.size());
+  if (n < 2 || rest_positions.size() != 3 * n) throw std::invalid_argument("SpringNetwork: need 3N positions for N >= 2 masses");
+  if (!rest_positions.allFinite()) throw std::invalid_argument("SpringNetwork: positions must be finite");
+  if (!(k > 0)) throw std::invalid_argument("SpringNetwork: stiffness must be positive");
+  for (int i = 0; i < n; ++i)
+    if (!(masses[i] > 0)) throw std::invalid_argument("SpringNetwork: masses must be positive");
+  for (const auto& [a, b] : edges) {
+    if (a < 0 || b < 0 || a >= n || b >= n || a == b) throw std::invalid_argument("SpringNetwork: bad spring nodes");
+    const double L = (rest_.segment<3>(3 * b) - rest_.segment<3>(3 * a)).norm();
+    if (!(L > 0)) throw std::invalid_argument("SpringNetwork: spring of zero rest length");
+    springs_.push_back({std::min(a, b), std::max(a, b), L, k, false});
+    longest_edge_ = std::max(longest_edge_, L);
+  }
+  num_edge_springs_ = static_cast<int>(springs_.size());
+}
+
 double SpringNetwork::elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const {
   double E = 0;
   for (const Spring& s : springs_)

@@ -4,6 +4,7 @@
 // every edge (joining the two vertices opposite it), and the faces that carry the pressure.
 // Positions are stacked as a 3N vector X = (x0 y0 z0 x1 ...) everywhere.
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "core/TriangleMesh.h"
@@ -28,6 +29,12 @@ class SpringNetwork {
  public:
   // `rest` must be closed and outward oriented (geometry::loadMesh checks it for files).
   SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams& params);
+  // A bare network given node by node: point masses at `rest_positions` (3N) joined by springs
+  // of stiffness k along `edges`, at their rest lengths. It has no surface: no faces, so no gas,
+  // no volume (restVolume() and characteristicRadius() are 0) and nothing for contact. For
+  // analytic checks of the integrators (a two-node spring); robots are built from meshes.
+  SpringNetwork(const Eigen::VectorXd& rest_positions, const Eigen::VectorXd& masses,
+                const std::vector<std::pair<int, int>>& edges, double k);
 
   int numNodes() const { return static_cast<int>(masses_.size()); }
   int numDofs() const { return 3 * numNodes(); }

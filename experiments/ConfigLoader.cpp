@@ -619,7 +619,12 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
                (sc.integrator == "explicit" ? std::string("explicit uses no linear solver")
                                             : sc.integrator + " takes cholmod, ldlt or cg"),
            {sim.path("integrator")});
-  sim.choice("refactor", sc.refactor, {"every_step", "when_needed"}, {});
+  sim.choice("refactor", sc.refactor, {"every_step", "when_needed", "never"}, {});
+  // never factorises one constant matrix; cg has no factor to keep.
+  if (sc.refactor == "never" && sc.integrator == "implicit_euler" && sc.linear_solver == "cg")
+    failAt(ctx, sim.path("refactor"), sim.where("refactor"),
+           "'never' needs a direct solver (simulation.linear_solver: cholmod or ldlt): it factorises one constant matrix",
+           {sim.path("linear_solver")});
   sim.choice("cholmod", sc.cholmod, {"auto", "supernodal", "simplicial"}, {});
   sim.number("cg_tolerance", sc.cg_tolerance, Bound::OpenUnit);
   sim.number("rtol", sc.rtol, Bound::OpenUnit);

@@ -38,6 +38,15 @@ class CholmodSolver final : public LinearSolver {
     // auto lets CHOLMOD choose by the flops per non-zero of the factor (supernodal for all but
     // the smallest robots here); the others force one method, for ablations.
     common_.supernodal = mode == "supernodal" ? CHOLMOD_SUPERNODAL : mode == "simplicial" ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
+    // Try AMD and METIS and keep the ordering with the smaller factor. CHOLMOD's default
+    // (nmethods = 0) tries METIS only when AMD's flops per factor entry reach 500; on the robots'
+    // surface meshes they stay below (429 at 10242 nodes), so it kept AMD, whose factor there has
+    // 4.2e6 entries and 1.8e9 flops against METIS's 3.3e6 and 0.9e9. The analysis is done once
+    // per robot, the factorisation every step: the extra METIS call is paid back in one step.
+    common_.nmethods = 2;
+    common_.method[0].ordering = CHOLMOD_AMD;
+    common_.method[1].ordering = CHOLMOD_METIS;
+    common_.postorder = 1;
   }
   ~CholmodSolver() override {
     if (factor_) cholmod_free_factor(&factor_, &common_);
@@ -50,6 +59,17 @@ class CholmodSolver final : public LinearSolver {
   CholmodSolver& operator=(const CholmodSolver&) = delete;
 
   std::string name() const override { return "cholmod"; }
+  std::string ordering() const override {
+    switch (ordering_) {
+      case CHOLMOD_NATURAL: return "natural";
+      case CHOLMOD_GIVEN: return "given";
+      case CHOLMOD_AMD: return "amd";
+      case CHOLMOD_METIS: return "metis";
+      case CHOLMOD_NESDIS: return "nesdis";
+      case CHOLMOD_COLAMD: return "colamd";
+      default: return {};
+    }
+  }
   LinearSolverCaps caps() const override { return {true, true}; }
 
   void analyzePattern(const Matrix& A) override {
@@ -57,6 +77,7 @@ class CholmodSolver final : public LinearSolver {
     cholmod_sparse view = wrap(A);
     factor_ = cholmod_analyze(&view, &common_);
     if (!factor_) throw std::runtime_error("CHOLMOD: symbolic analysis failed");
+    ordering_ = common_.method[common_.selected].ordering;
   }
 
   bool factorize(const Matrix& A) override {
@@ -105,6 +126,7 @@ class CholmodSolver final : public LinearSolver {
 
   cholmod_common common_{};
   cholmod_factor* factor_ = nullptr;
+  int ordering_ = -1;
   cholmod_dense *X_ = nullptr, *Y_ = nullptr, *E_ = nullptr;
 };
 

@@ -14,6 +14,7 @@ class LdltSolver final : public LinearSolver {
   std::string name() const override { return "ldlt"; }
   LinearSolverCaps caps() const override { return {true, true}; }
   void analyzePattern(const Matrix& A) override { ldlt_.analyzePattern(A); }
+  std::string ordering() const override { return "amd"; }  // Eigen's default for SimplicialLDLT
   bool factorize(const Matrix& A) override {
     ldlt_.factorize(A);
     return ldlt_.info() == Eigen::Success && (ldlt_.vectorD().array() > 0).all();

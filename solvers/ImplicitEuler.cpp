@@ -11,7 +11,28 @@
 // in a few iterations while the matrix changes slowly; when it needs more than
 // kMaxReuseIterations the matrix is refactored. Either way the current system is solved to
 // kReuseTolerance, so the policy changes the cost, not the answer.
+//
+// refactor: never (Liu, Bargteil, O'Brien and Kavan 2013, "Fast Simulation of Mass-Spring
+// Systems"): one constant matrix per robot and h, factorised once,
+//   A_c = (M + h C + h^2 L) (x) I_3,   L = sum_s k_s (e_i - e_j)(e_i - e_j)^T,
+// the springs' graph Laplacian. It is an N x N matrix (the three axes decouple), so its factor is
+// about 27 times cheaper to compute than the 3N one and its solves 3 times cheaper. L (x) I_3 is
+// not the rest-state Hessian (k d0 d0^T per spring) but bounds every spring Hessian from above at
+// any state, rotated or stretched; the rest-state Hessian does not: once the robot turns or its
+// springs stretch, the current stiffness acts along directions where the rest-state matrix has
+// only mass, and the chord iteration below amplifies those errors by about h^2 k / m, which
+// diverges at large steps. With A_c >= A(x) the iteration is a majorise-minimise descent on the
+// step's incremental potential and converges at any h (slowly for the modes that L stiffens but
+// the robot does not resist, the small-scale bending of the skin).
+// The step is backward Euler on the nonlinear system, residual exact at the current iterate:
+//   r(dv) = h (F(X + h (V + dv), V + dv) + F_ext) - M dv,   dv <- dv + (A_c + c g g^T)^-1 r(dv),
+// from dv = 0, the gas's rank-one term c g g^T (c = h^2 nRT / V^2, g = dV/dX at the step's
+// predicted state) by Sherman-Morrison against the constant factor. The chord iteration runs
+// until the update is below kChordTolerance of the velocity, at most kMaxChordIterations times
+// (docs/performance.md: how many it takes and what the cap costs).
 #include <algorithm>
+
+#include "core/Error.h"
 
 #include "solvers/Integrator.h"
 #include "solvers/LinearSolver.h"
@@ -23,13 +44,20 @@ namespace {
 class ImplicitEuler final : public Integrator {
  public:
   explicit ImplicitEuler(const IntegratorOptions& o)
-      : solver_(LinearSolver::create(o.linear_solver, o.solver)), reuse_(o.refactor == "when_needed" && solver_->caps().direct) {}
+      : solver_(LinearSolver::create(o.linear_solver, o.solver)),
+        reuse_(o.refactor == "when_needed" && solver_->caps().direct),
+        constant_(o.refactor == "never") {
+    if (constant_ && !solver_->caps().direct)
+      throw core::InputError("simulation.refactor: 'never' needs a direct solver (cholmod or ldlt): it factorises one "
+                             "constant matrix; '" + o.linear_solver + "' factorises nothing");
+  }
   std::string name() const override { return "implicit_euler"; }
   IntegratorCaps caps() const override { return {true, true}; }
 
  protected:
   StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
                    Eigen::VectorXd& X, Eigen::VectorXd& V) override {
+    if (constant_) return chordStep(dyn, external, h, X, V);
     StepStats stats;
     dyn.evaluate(X, V, external, eval_);
     dyn.assembleSpringStiffness(X, K_);
@@ -70,6 +98,119 @@ class ImplicitEuler final : public Integrator {
  private:
   static constexpr int kMaxReuseIterations = 8;
   static constexpr double kReuseTolerance = 1e-8;
+  static constexpr int kMaxChordIterations = 20;
+  static constexpr double kChordTolerance = 1e-5;
+  static constexpr int kMaxHalvings = 4;
+
+  // refactor: never. Factorises (M + h C + h^2 L) once per robot and h (N x N).
+  bool prepareConstant(const RobotDynamics& dyn, double h) {
+    const int n = dyn.network().numNodes();
+    if (constant_ready_ && constant_for_ == &dyn && constant_h_ == h && An_.rows() == n) return true;
+    constant_ready_ = false;
+    An_ = (h * h) * dyn.springLaplacian();
+    const double diag_scale = 1.0 + h * dyn.damping();
+    for (int i = 0; i < n; ++i) An_.coeffRef(i, i) += diag_scale * dyn.network().masses()[i];
+    An_.makeCompressed();
+    solver_->analyzePattern(An_);
+    if (!solver_->factorize(An_)) return false;
+    constant_for_ = &dyn;
+    constant_h_ = h;
+    constant_ready_ = true;
+    return true;
+  }
+
+  // x = (A_c (x) I_3)^-1 b, one N x N solve per axis.
+  bool solveAxes(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    const Eigen::Index n = b.size() / 3;
+    x.resize(b.size());
+    for (int c = 0; c < 3; ++c) {
+      axis_b_ = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<3>>(b.data() + c, n);
+      if (!solver_->solve(axis_b_, axis_x_)) return false;
+      Eigen::Map<Eigen::VectorXd, 0, Eigen::InnerStride<3>>(x.data() + c, n) = axis_x_;
+    }
+    return true;
+  }
+
+  // The step's incremental potential as a function of the new velocity W (backward Euler is its
+  // minimiser: its gradient is -r / h):
+  //   Psi(W) = (1 + h d)/2 |W - V / (1 + h d)|_M^2 + E(X + h W) - h F_ext . W,  d = damping.
+  double incrementalPotential(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                              const Eigen::VectorXd& X, const Eigen::VectorXd& V, const Eigen::VectorXd& W) {
+    const double s = 1.0 + h * dyn.damping();
+    const double kinetic = 0.5 * s * (W - V / s).cwiseAbs2().dot(dyn.massDiagonal());
+    const double work = external.size() == W.size() ? h * external.dot(W) : 0.0;
+    return kinetic + dyn.potentialEnergy(X + h * W) - work;
+  }
+
+  StepStats chordStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                      Eigen::VectorXd& X, Eigen::VectorXd& V) {
+    StepStats stats;
+    if (!constant_ready_ || constant_for_ != &dyn || constant_h_ != h) {
+      stats.refactored = true;
+      if (!prepareConstant(dyn, h)) {
+        stats.ok = false;
+        return stats;
+      }
+    }
+    const Eigen::VectorXd& m = dyn.massDiagonal();
+    // Start from the better of W = V (inertia) and W = 0 (at rest) by Psi; every iterate keeps
+    // Psi at or below it. Psi(W) <= Psi(0) is what makes backward Euler dissipate:
+    // it gives KE(W) + E(X + h W) <= KE(V) + E(X) - (h d / 2) |W|_M^2 without external forces.
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(V.size());
+    const double psi_moving = incrementalPotential(dyn, external, h, X, V, V);
+    const double psi_rest = incrementalPotential(dyn, external, h, X, V, zero);
+    v_next_ = psi_moving <= psi_rest ? V : zero;
+    double psi = std::min(psi_moving, psi_rest);
+    dyn.evaluate(X + h * v_next_, v_next_, external, eval_);
+    rhs_ = h * eval_.force - m.cwiseProduct(v_next_ - V);
+    // The gas's rank-one term at the starting point, for the whole step.
+    const double c = eval_.volume > 0 ? h * h * dyn.gas().volumeStiffness(eval_.volume) : 0.0;
+    double gz = 0;
+    if (c > 0) {
+      gas_g_ = eval_.volume_gradient;
+      if (!solveAxes(c * gas_g_, z_)) {
+        stats.ok = false;
+        return stats;
+      }
+      gz = gas_g_.dot(z_);
+    }
+    int it = 0;
+    while (it < kMaxChordIterations) {
+      ++it;
+      if (!solveAxes(rhs_, delta_)) {
+        stats.ok = false;
+        return stats;
+      }
+      if (c > 0) delta_ -= z_ * (gas_g_.dot(delta_) / (1.0 + gz));
+      if (!delta_.allFinite()) {
+        stats.ok = false;
+        return stats;
+      }
+      // The full chord step decreases Psi where the constant matrix bounds the stiffness; the
+      // gas's curvature is not bounded by it, so halve the step until Psi does not grow, and stop
+      // where halving does not help.
+      bool accepted = false;
+      for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving) {
+        trial_ = v_next_ + delta_;
+        const double psi_trial = incrementalPotential(dyn, external, h, X, V, trial_);
+        if (psi_trial <= psi) {
+          accepted = true;
+          psi = psi_trial;
+          v_next_ = trial_;
+        } else {
+          delta_ *= 0.5;
+        }
+      }
+      if (!accepted) break;
+      if (delta_.norm() <= kChordTolerance * v_next_.norm() || it == kMaxChordIterations) break;
+      dyn.evaluate(X + h * v_next_, v_next_, external, eval_);
+      rhs_ = h * eval_.force - m.cwiseProduct(v_next_ - V);
+    }
+    stats.solver_iterations = it;
+    V = v_next_;
+    X += h * V;
+    return stats;
+  }
 
   // Preconditioned CG on (A + c g g^T) dv = rhs with the last factorisation as preconditioner.
   // Returns false (and leaves the state alone) when it does not converge quickly.
@@ -103,6 +244,11 @@ class ImplicitEuler final : public Integrator {
 
   std::unique_ptr<LinearSolver> solver_;
   bool reuse_ = false, factored_ = false;
+  bool constant_ = false, constant_ready_ = false;
+  const RobotDynamics* constant_for_ = nullptr;
+  double constant_h_ = 0;
+  SparseMatrix An_;
+  Eigen::VectorXd axis_b_, axis_x_, delta_, v_next_, trial_, gas_g_;
   Eigen::VectorXd r_, p_;
   ForceEvaluation eval_;
   SparseMatrix K_;

@@ -34,8 +34,9 @@ StepStats Integrator::step(const RobotDynamics& dynamics, const Eigen::Ref<const
 }
 
 std::unique_ptr<Integrator> Integrator::create(const std::string& name, const IntegratorOptions& options) {
-  if (options.refactor != "every_step" && options.refactor != "when_needed")
-    throw core::InputError("simulation.refactor: unknown policy '" + options.refactor + "' (known: every_step, when_needed)");
+  if (options.refactor != "every_step" && options.refactor != "when_needed" && options.refactor != "never")
+    throw core::InputError("simulation.refactor: unknown policy '" + options.refactor +
+                           "' (known: every_step, when_needed, never)");
   return registry().find(name)(options);
 }
 

@@ -25,7 +25,7 @@ struct StepStats {
 
 struct IntegratorOptions {
   std::string linear_solver = "cholmod";  // simulation.linear_solver
-  std::string refactor = "when_needed";   // simulation.refactor: every_step | when_needed
+  std::string refactor = "when_needed";   // simulation.refactor: every_step | when_needed | never
   double rtol = 1e-4;                     // simulation.rtol (cvode)
   double atol = 1e-4;                     // simulation.atol (cvode): positions [L]; velocities atol / h
   LinearSolverOptions solver = {};        // simulation.cholmod, simulation.cg_tolerance

@@ -34,6 +34,9 @@ class LinearSolver {
   // Uses the last factorisation; false on failure (iterative: not converged).
   virtual bool solve(const Eigen::VectorXd& b, Eigen::VectorXd& x) = 0;
   virtual int lastIterations() const { return 0; }
+  // The fill-reducing ordering of the last analyzePattern() ("amd", "metis", ...); empty for
+  // solvers that factorise nothing.
+  virtual std::string ordering() const { return {}; }
 
   static std::unique_ptr<LinearSolver> create(const std::string& name, const LinearSolverOptions& options = {});
   // throws InputError for an unknown name or option

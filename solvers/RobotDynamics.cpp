@@ -85,6 +85,23 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
   }
 }
 
+SparseMatrix RobotDynamics::springLaplacian() const {
+  const int n = net_.numNodes();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(n + 4 * net_.springs().size());
+  for (int i = 0; i < n; ++i) t.emplace_back(i, i, 0.0);  // the whole diagonal, also of isolated nodes
+  for (const core::Spring& s : net_.springs()) {
+    t.emplace_back(s.i, s.i, s.stiffness);
+    t.emplace_back(s.j, s.j, s.stiffness);
+    t.emplace_back(s.i, s.j, -s.stiffness);
+    t.emplace_back(s.j, s.i, -s.stiffness);
+  }
+  SparseMatrix L(n, n);
+  L.setFromTriplets(t.begin(), t.end());
+  L.makeCompressed();
+  return L;
+}
+
 double RobotDynamics::potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const {
   const double V = core::prismVolume(X, net_.faces());
   return net_.elasticEnergy(X) + (V > 0 ? gas_.potential(V) : 0.0);

@@ -42,6 +42,12 @@ class RobotDynamics {
   // Builds the fixed pattern: 3x3 diagonal blocks and one block pair per spring.
   SparseMatrix stiffnessPattern() const;
 
+  // The springs' weighted graph Laplacian, N x N (both triangles): L = sum_s k_s (e_i - e_j)(e_i - e_j)^T.
+  // L (x) I_3 bounds every spring's Hessian from above, at any state (a spring's Hessian
+  // k (d d^T + (1 - L0/l)(I - d d^T)) has eigenvalues at most k), which makes it the constant
+  // stiffness of refactor: never (Liu et al. 2013).
+  SparseMatrix springLaplacian() const;
+
   // Total potential energy: springs plus gas.
   double potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const;
 

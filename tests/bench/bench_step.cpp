@@ -124,6 +124,8 @@ void BM_BallInCupRun(benchmark::State& state, std::vector<std::string> sets) {
 BENCHMARK_CAPTURE(BM_BallInCupRun, default, std::vector<std::string>{})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BallInCupRun, every_step, std::vector<std::string>{"simulation.refactor=every_step"})
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BallInCupRun, never, std::vector<std::string>{"simulation.refactor=never"})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BallInCupRun, cg, std::vector<std::string>{"simulation.linear_solver=cg"})->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BallInCupRun, explicit_dt_0_001,
                   std::vector<std::string>{"simulation.integrator=explicit", "simulation.dt=0.001"})
@@ -131,6 +133,7 @@ BENCHMARK_CAPTURE(BM_BallInCupRun, explicit_dt_0_001,
 BENCHMARK_CAPTURE(BM_IntegratorStep, explicit, "explicit", "cholmod", "every_step");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_every_step, "implicit_euler", "cholmod", "every_step");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_when_needed, "implicit_euler", "cholmod", "when_needed");
+BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_never, "implicit_euler", "cholmod", "never");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_ldlt_every_step, "implicit_euler", "ldlt", "every_step");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_ldlt_when_needed, "implicit_euler", "ldlt", "when_needed");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cg, "implicit_euler", "cg", "every_step");

@@ -249,3 +249,22 @@ TEST(LinearSolvers, CholmodMethodsAndCgToleranceAreHonoured) {
   EXPECT_LT(iterations[0], iterations[1]);
   EXPECT_THROW(solvers::LinearSolver::create("cg", {.cg_tolerance = 0.0}), std::exception);
 }
+
+TEST(LinearSolvers, CholmodOrdersLargeRobotsWithMetis) {
+  // CHOLMOD's default keeps AMD on these surface meshes (its flops per factor entry stay below
+  // the 500 at which it would try METIS); METIS halves the factorisation's flops at 10242 nodes
+  // and already gives the smaller factor at 2562, so the solver must pick it there.
+  Ball b(1000.0, 2.0, 4);
+  solvers::SparseMatrix K;
+  b.dyn.assembleSpringStiffness(deformed(b.net, 1.05), K);
+  solvers::ImplicitStepMatrix A;
+  A.assemble(b.dyn, K, 1.0 / 240);
+  auto s = solvers::LinearSolver::create("cholmod");
+  s->analyzePattern(A.matrix());
+  EXPECT_EQ(s->ordering(), "metis");
+  ASSERT_TRUE(s->factorize(A.matrix()));
+  const Eigen::VectorXd rhs = Eigen::VectorXd::Random(A.matrix().rows());
+  Eigen::VectorXd x;
+  ASSERT_TRUE(s->solve(rhs, x));
+  EXPECT_LT((A.matrix() * x - rhs).norm(), 1e-10 * rhs.norm());
+}

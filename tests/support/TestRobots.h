@@ -31,6 +31,33 @@ struct PressureBall {
   PressureBall& operator=(const PressureBall&) = delete;
 };
 
+// Two point masses m joined by one spring of stiffness k and rest length L0 along x, no gas
+// (nRT = 0), no damping unless asked: the separation oscillates harmonically about L0 with
+// omega = sqrt(2 k / m) (reduced mass m / 2).
+struct TwoNodeSpring {
+  core::SpringNetwork net;
+  core::PressureModel gas;
+  solvers::RobotDynamics dyn;
+  double m, k, L0;
+  TwoNodeSpring(double mass, double stiffness, double rest_length, double damping = 0.0)
+      : net((Eigen::VectorXd(6) << 0, 0, 0, rest_length, 0, 0).finished(), Eigen::Vector2d(mass, mass), {{0, 1}},
+            stiffness),
+        gas(0.0, 1.0),
+        dyn(net, gas, damping),
+        m(mass),
+        k(stiffness),
+        L0(rest_length) {}
+  TwoNodeSpring(const TwoNodeSpring&) = delete;
+  TwoNodeSpring& operator=(const TwoNodeSpring&) = delete;
+  double omega() const { return std::sqrt(2.0 * k / m); }
+  // Released at rest with separation L0 + a: the exact positions at time t.
+  Eigen::VectorXd exact(double a, double t) const {
+    const double s = L0 + a * std::cos(omega() * t);
+    const double c = 0.5 * L0;  // the centre of mass stays put
+    return (Eigen::VectorXd(6) << c - 0.5 * s, 0, 0, c + 0.5 * s, 0, 0).finished();
+  }
+};
+
 // Stretched along x by `stretch` at constant volume, and sheared: a deformation with every kind
 // of mode in it.
 inline Eigen::VectorXd deformed(const core::SpringNetwork& net, double stretch) {
