@@ -20,16 +20,24 @@
 // not the rest-state Hessian (k d0 d0^T per spring) but bounds every spring Hessian from above at
 // any state, rotated or stretched; the rest-state Hessian does not: once the robot turns or its
 // springs stretch, the current stiffness acts along directions where the rest-state matrix has
-// only mass, and the chord iteration below amplifies those errors by about h^2 k / m, which
-// diverges at large steps. With A_c >= A(x) the iteration is a majorise-minimise descent on the
+// only mass, and a chord iteration on it can amplify errors by up to about h^2 k / m per
+// iteration, far above 1 at large steps (the argument for L; not measured here). With A_c >= A(x) the iteration is a majorise-minimise descent on the
 // step's incremental potential and converges at any h (slowly for the modes that L stiffens but
 // the robot does not resist, the small-scale bending of the skin).
 // The step is backward Euler on the nonlinear system, residual exact at the current iterate:
-//   r(dv) = h (F(X + h (V + dv), V + dv) + F_ext) - M dv,   dv <- dv + (A_c + c g g^T)^-1 r(dv),
-// from dv = 0, the gas's rank-one term c g g^T (c = h^2 nRT / V^2, g = dV/dX at the step's
-// predicted state) by Sherman-Morrison against the constant factor. The chord iteration runs
-// until the update is below kChordTolerance of the velocity, at most kMaxChordIterations times
-// (docs/performance.md: how many it takes and what the cap costs).
+//   r(W) = h (F(X + h W, W) + F_ext) - M (W - V),  W the new velocity, from W = V (or W = 0,
+// whichever has the lower incremental potential Psi below; r = -grad Psi). Each iteration
+// applies the constant matrix, the gas's rank-one term c g g^T (c = h^2 nRT / V^2, g = dV/dX at
+// the starting point) by Sherman-Morrison, to the residual: the chord (fixed-Jacobian) step.
+// Plain chord steps converge slowly in the modes that L stiffens but the robot hardly resists
+// (small-scale bending of the skin, h^2 k / m large on fine meshes), so the steps are conjugated
+// (preconditioned nonlinear CG, Polak-Ribiere, secant step length), and every iterate keeps Psi
+// at or below its start, which makes the step dissipative whatever the gas does. Up to
+// kMaxChordIterations, until the update is below kChordTolerance of the velocity. Against the
+// step solved to round-off (bench_scaling.cpp, BM_StepAccuracy; docs/performance.md) the
+// conjugated iteration lands within 6e-5 of the velocity change on the 162-node ball at h = 1/240
+// (plain chord steps: 0.14, worse than one linearised Newton step's 0.016) and 7e-3 at 642 nodes
+// (0.31), but from 2562 nodes on it ends at the cap 0.1 to 0.2 off, no better than every_step.
 #include <algorithm>
 
 #include "core/Error.h"
@@ -132,7 +140,7 @@ class ImplicitEuler final : public Integrator {
   }
 
   // The step's incremental potential as a function of the new velocity W (backward Euler is its
-  // minimiser: its gradient is -r / h):
+  // minimiser: its gradient is -r, r the residual below):
   //   Psi(W) = (1 + h d)/2 |W - V / (1 + h d)|_M^2 + E(X + h W) - h F_ext . W,  d = damping.
   double incrementalPotential(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
                               const Eigen::VectorXd& X, const Eigen::VectorXd& V, const Eigen::VectorXd& W) {
@@ -175,20 +183,42 @@ class ImplicitEuler final : public Integrator {
       gz = gas_g_.dot(z_);
     }
     int it = 0;
+    bool have_direction = false;
+    double rz_previous = 0;
     while (it < kMaxChordIterations) {
       ++it;
-      if (!solveAxes(rhs_, delta_)) {
+      // The chord step: the constant matrix applied to the exact residual.
+      if (!solveAxes(rhs_, pz_)) {
         stats.ok = false;
         return stats;
       }
-      if (c > 0) delta_ -= z_ * (gas_g_.dot(delta_) / (1.0 + gz));
-      if (!delta_.allFinite()) {
+      if (c > 0) pz_ -= z_ * (gas_g_.dot(pz_) / (1.0 + gz));
+      if (!pz_.allFinite()) {
         stats.ok = false;
         return stats;
       }
-      // The full chord step decreases Psi where the constant matrix bounds the stiffness; the
-      // gas's curvature is not bounded by it, so halve the step until Psi does not grow, and stop
-      // where halving does not help.
+      // Polak-Ribiere (PR+) conjugation of the chord steps: preconditioned nonlinear CG on Psi,
+      // the constant factor as preconditioner. The step length along the direction comes from
+      // the secant of the residual between its two ends (one more force evaluation): plain
+      // chord steps of length 1 barely move the modes the constant matrix over-stiffens.
+      double beta = 0;
+      if (have_direction) beta = std::max(0.0, pz_.dot(rhs_ - rhs_previous_) / rz_previous);
+      if (beta > 0) {
+        direction_ = pz_ + beta * direction_;
+        if (!(direction_.dot(rhs_) > 0)) direction_ = pz_, beta = 0;  // not a descent direction: restart
+      } else {
+        direction_ = pz_;
+      }
+      rz_previous = pz_.dot(rhs_);
+      rhs_previous_ = rhs_;
+      trial_ = v_next_ + direction_;
+      dyn.evaluate(X + h * trial_, trial_, external, eval_);
+      const double curvature = direction_.dot(rhs_ - (h * eval_.force - m.cwiseProduct(trial_ - V)));
+      const double alpha = curvature > 0 ? direction_.dot(rhs_) / curvature : 1.0;
+      delta_ = alpha * direction_;
+      // Where the constant matrix bounds the stiffness the chord step decreases Psi; the gas's
+      // curvature is not bounded by it, so halve the step until Psi does not grow (after a
+      // restart from the plain chord step), and stop where halving does not help.
       bool accepted = false;
       for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving) {
         trial_ = v_next_ + delta_;
@@ -197,11 +227,15 @@ class ImplicitEuler final : public Integrator {
           accepted = true;
           psi = psi_trial;
           v_next_ = trial_;
+        } else if (halving == 0 && (beta > 0 || alpha != 1)) {
+          delta_ = pz_;  // the conjugate step overshot: fall back to the chord step
+          direction_ = pz_;
         } else {
           delta_ *= 0.5;
         }
       }
       if (!accepted) break;
+      have_direction = true;
       if (delta_.norm() <= kChordTolerance * v_next_.norm() || it == kMaxChordIterations) break;
       dyn.evaluate(X + h * v_next_, v_next_, external, eval_);
       rhs_ = h * eval_.force - m.cwiseProduct(v_next_ - V);
@@ -248,7 +282,7 @@ class ImplicitEuler final : public Integrator {
   const RobotDynamics* constant_for_ = nullptr;
   double constant_h_ = 0;
   SparseMatrix An_;
-  Eigen::VectorXd axis_b_, axis_x_, delta_, v_next_, trial_, gas_g_;
+  Eigen::VectorXd axis_b_, axis_x_, delta_, v_next_, trial_, gas_g_, pz_, direction_, rhs_previous_;
   Eigen::VectorXd r_, p_;
   ForceEvaluation eval_;
   SparseMatrix K_;

@@ -1,12 +1,14 @@
 // How the step cost grows with the robot: icospheres of 162, 642, 2562 and 10242 nodes (k per
 // edge, 1000 unless named, total mass 1, gas bulk modulus 4 k / R, damping 2), free oscillation of
-// a ball stretched by 5% along x, no contact. Two families:
+// a ball stretched by 5% along x, no contact. Three families:
 //  - BM_Step: one step per integrator, linear solver and refactor policy at a fixed dt (explicit
 //    1e-4, the others 1/240), symbolic analysis reused (the integrator lives across iterations).
 //  - BM_SimulatedSecond: the same rows at the largest dt that stays stable for that integrator
 //    (largestStableDt(), capped at kMaxDt), with the counter sim_per_wall = simulated seconds per
 //    wall second; wall time per simulated second is its inverse. This is the figure that matters
 //    for planning: explicit's stable dt shrinks as 1 / sqrt(k) and with the edge length.
+//  - BM_StepAccuracy: how far one step of every_step (linearised) and never (chord iterations
+//    on the nonlinear residual) lands from the backward-Euler step solved to round-off.
 // Run with OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 OMP_THREAD_LIMIT=1 (docs/performance.md).
 #include <benchmark/benchmark.h>
 
@@ -23,6 +25,7 @@
 #include "geometry/Primitives.h"
 #include "solvers/Integrator.h"
 #include "solvers/RobotDynamics.h"
+#include "support/ConvergedBackwardEuler.h"
 #include "support/TestRobots.h"
 
 using namespace softpath;
@@ -129,6 +132,58 @@ void BM_SimulatedSecond(benchmark::State& state, const char* integrator, const c
   runSteps(state, ball(s, k), integrator, solver, refactor, dt);
 }
 
+// One step from a moving state (the stretched ball after 0.05 s of every_step at the same dt)
+// against the backward-Euler step solved to round-off (support/ConvergedBackwardEuler.h):
+// rel_error = |W - W*| / |W* - V|, the error in the new velocity over the velocity change, and
+// the iterations the step took. range(0): subdivisions, range(1): 1 / dt. k = 1000.
+void BM_StepAccuracy(benchmark::State& state, const char* refactor) {
+  const int s = static_cast<int>(state.range(0));
+  const double dt = 1.0 / static_cast<double>(state.range(1));
+  Ball& b = ball(s, 1000.0);
+  const solvers::RobotDynamics& dyn = b.robot.dyn;
+  struct Start {
+    Eigen::VectorXd X, V, W;
+  };
+  static std::map<std::pair<int, int>, Start> starts;
+  Start& start = starts[{s, static_cast<int>(state.range(1))}];
+  if (start.X.size() == 0) {
+    auto every = solvers::Integrator::create("implicit_euler", options("cholmod", "every_step"));
+    start.X = b.X0;
+    start.V = Eigen::VectorXd::Zero(start.X.size());
+    for (int k = 0; k < static_cast<int>(std::ceil(0.05 / dt)); ++k) every->step(dyn, Eigen::VectorXd(), dt, start.X, start.V);
+    // 1e-10 of the first residual: round-off in the 3N forces floors it near there at 10242 nodes.
+    const test_support::ConvergedStep ref =
+        test_support::convergedBackwardEuler(dyn, Eigen::VectorXd(), dt, start.X, start.V, 1e-10);
+    if (!ref.ok) {
+      state.SkipWithError("the reference step did not converge");
+      for (auto _ : state) {
+      }
+      return;
+    }
+    start.W = ref.W;
+  }
+  auto integ = solvers::Integrator::create("implicit_euler", options("cholmod", refactor));
+  Eigen::VectorXd X = start.X, V = start.V;
+  integ->step(dyn, Eigen::VectorXd(), dt, X, V);  // factorises, outside the timing
+  long iterations = 0, steps = 0;
+  for (auto _ : state) {
+    X = start.X;
+    V = start.V;
+    const auto r = integ->step(dyn, Eigen::VectorXd(), dt, X, V);
+    iterations += r.solver_iterations;
+    ++steps;
+  }
+  state.counters["nodes"] = b.robot.net.numNodes();
+  state.counters["rel_error"] = (V - start.W).norm() / (start.W - start.V).norm();
+  state.counters["iterations_per_step"] = double(iterations) / std::max(steps, 1L);
+}
+
+void accuracyCases(benchmark::internal::Benchmark* b) {
+  for (int s = 2; s <= 5; ++s)
+    for (int inv_dt : {240, 60}) b->Args({s, inv_dt});
+  b->Unit(benchmark::kMicrosecond);
+}
+
 void sizes(benchmark::internal::Benchmark* b) {
   for (int s = 2; s <= 5; ++s) b->Arg(s);
   b->Unit(benchmark::kMicrosecond);
@@ -157,6 +212,9 @@ BENCHMARK_CAPTURE(BM_Step, implicit_ldlt_never, "implicit_euler", "ldlt", "never
 BENCHMARK_CAPTURE(BM_Step, implicit_cg, "implicit_euler", "cg", "every_step", 1.0 / 240)->Apply(sizes);
 BENCHMARK_CAPTURE(BM_Step, cvode_cholmod, "cvode", "cholmod", "when_needed", 1.0 / 240)->Apply(sizes);
 BENCHMARK_CAPTURE(BM_Step, cvode_klu, "cvode", "klu", "when_needed", 1.0 / 240)->Apply(sizes);
+
+BENCHMARK_CAPTURE(BM_StepAccuracy, every_step, "every_step")->Apply(accuracyCases);
+BENCHMARK_CAPTURE(BM_StepAccuracy, never, "never")->Apply(accuracyCases);
 
 BENCHMARK_CAPTURE(BM_SimulatedSecond, explicit, "explicit", "cholmod", "every_step")->Apply(sizesAndStiffness);
 BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cholmod_every_step, "implicit_euler", "cholmod", "every_step")->Apply(sizesAndStiffness);

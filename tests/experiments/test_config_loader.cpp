@@ -250,6 +250,16 @@ TEST(ConfigLoader, DefaultsFilledWhenKeysAbsent) {
   EXPECT_EQ(got, want);
 }
 
+TEST(ConfigLoader, RefactorPolicies) {
+  EXPECT_EQ(parse(kMinimal).simulation.refactor, "when_needed");
+  for (const std::string policy : {"every_step", "when_needed", "never"})
+    EXPECT_EQ(parse(kMinimal + "simulation: {refactor: " + policy + "}\n").simulation.refactor, policy);
+  EXPECT_EQ(parse(kMinimal + "simulation: {refactor: never, linear_solver: ldlt}\n").simulation.refactor, "never");
+  // cvode and explicit do not use the policy, so any value passes with them.
+  EXPECT_EQ(parse(kMinimal + "simulation: {integrator: cvode, refactor: never, linear_solver: cg}\n").simulation.refactor,
+            "never");
+}
+
 TEST(ConfigLoader, CvodeWithItsSolversAndTolerances) {
   const ExperimentConfig d = parse(kMinimal + "simulation: {integrator: cvode}\n");
   EXPECT_EQ(d.simulation.integrator, "cvode");
@@ -491,6 +501,14 @@ INSTANTIATE_TEST_SUITE_P(
                   kMinimal,
                   {"simulation.linear_solver=klu"},
                   {"t.yaml: --set simulation.linear_solver=klu: simulation.linear_solver", "cvode"}},
+        Rejection{"RefactorNeverNeedsADirectSolver",
+                  kMinimal + "simulation: {refactor: never, linear_solver: cg}\n",
+                  {},
+                  {"t.yaml:8: simulation.refactor", "'never' needs a direct solver", "cholmod or ldlt"}},
+        Rejection{"UnknownRefactorPolicy",
+                  kMinimal + "simulation: {refactor: sometimes}\n",
+                  {},
+                  {"t.yaml:8: simulation.refactor", "unknown value 'sometimes'", "every_step", "when_needed", "never"}},
         Rejection{"RtolNotBelowOne",
                   kMinimal + "simulation: {integrator: cvode, rtol: 1}\n",
                   {},

@@ -156,6 +156,20 @@ TEST(Scenario, BallInCupReachesTheGoalWithTheExplicitIntegrator) {
   fs::remove_all(out);
 }
 
+TEST(Scenario, BallInCupReachesTheGoalFactorisingOnceWithRefactorNever) {
+  const fs::path out = scratch("bic_never");
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
+                        " --set simulation.refactor=never --set output.frames_every=25"),
+            0);
+  checkBallInCup(out);
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_EQ(r["config"]["simulation"]["refactor"], "never");
+  // One factorisation for the whole run, and chord iterations on every step that moves.
+  EXPECT_EQ(r["timing"]["factorizations"].get<int>(), 1);
+  EXPECT_GT(r["timing"]["solver_iterations"].get<int>(), r["timing"]["steps"].get<int>());
+  fs::remove_all(out);
+}
+
 TEST(Scenario, BallInCupReachesTheGoalWithCvodeOnCholmod) {
   const fs::path out = scratch("bic_cvode_cholmod");
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +

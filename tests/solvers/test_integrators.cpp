@@ -79,6 +79,7 @@ TEST(LinearSolvers, AllAgreeOnTheImplicitSystem) {
   for (int d = 0; d < A.rows(); ++d) A.coeffRef(d, d) += b.dyn.massDiagonal()[d];
   A.makeCompressed();
   const Eigen::VectorXd rhs = Eigen::VectorXd::Random(A.rows());
+  Eigen::VectorXd first;  // the first solver's answer: every other gives the same step to 1e-8
   for (const std::string& name : solvers::LinearSolver::names()) {
     auto s = solvers::LinearSolver::create(name);
     s->analyzePattern(A);
@@ -86,6 +87,8 @@ TEST(LinearSolvers, AllAgreeOnTheImplicitSystem) {
     Eigen::VectorXd x;
     ASSERT_TRUE(s->solve(rhs, x)) << name;
     EXPECT_LT((A * x - rhs).norm(), 1e-8 * rhs.norm()) << name;
+    if (first.size() == 0) first = x;
+    EXPECT_LT((x - first).norm(), 1e-8 * first.norm()) << name;
     // Second factorisation with new values of the same pattern (symbolic analysis reused).
     solvers::SparseMatrix A2 = A;
     for (int d = 0; d < A2.rows(); ++d) A2.coeffRef(d, d) *= 2.0;

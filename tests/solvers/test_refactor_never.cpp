@@ -6,10 +6,12 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
+#include <utility>
 
 #include "core/Error.h"
 #include "core/Volume.h"
 #include "solvers/Integrator.h"
+#include "support/ConvergedBackwardEuler.h"
 #include "support/TestRobots.h"
 
 using namespace softpath;
@@ -73,6 +75,41 @@ TEST(RefactorNever, AgreesWithEveryStepOnASmallDeformation) {
   }
   ASSERT_GT(moved, 0.5 * amplitude);  // it did oscillate
   EXPECT_LT(worst, 0.01 * amplitude);
+}
+
+TEST(RefactorNever, StepIsTheConvergedBackwardEulerStep) {
+  // From a deformed, turning state, one step against backward Euler solved to round-off by damped
+  // Newton (support/ConvergedBackwardEuler.h, independent of the integrator). every_step, one
+  // linearised Newton step, is the contrast: its error is what linearisation costs, and it is what
+  // a chord iteration stopped too early or on the wrong residual would look like.
+  Ball b(1000.0, 2.0, 2);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 0).normalized()).toRotationMatrix();
+  const Eigen::VectorXd X0 = rotated(deformed(b.net, 1.1), R);
+  Eigen::VectorXd V0(X0.size());
+  const Eigen::Vector3d spin(1.0, 0, 3.0), drift(0, 0, -0.5);
+  for (int i = 0; i < b.net.numNodes(); ++i)
+    V0.segment<3>(3 * i) = drift + spin.cross(Eigen::Vector3d(X0.segment<3>(3 * i)));
+  Eigen::VectorXd gravity(X0.size());
+  for (int i = 0; i < b.net.numNodes(); ++i) gravity.segment<3>(3 * i) = b.net.masses()[i] * Eigen::Vector3d(0, 0, -9.81);
+  // The tolerance is what the iteration reaches within its cap: at h = 1/240 it converges (2e-5
+  // measured), at 1/60 it ends at the cap (2e-3). Plain, unconjugated chord steps miss both
+  // (7e-3 and 2e-2), a linearised step by more (every_step: 2e-2 and 0.2).
+  for (const std::pair<double, double>& c : {std::pair{1.0 / 240, 1e-4}, std::pair{1.0 / 60, 5e-3}}) {
+    const double h = c.first, tolerance = c.second;
+    const test_support::ConvergedStep ref = test_support::convergedBackwardEuler(b.dyn, gravity, h, X0, V0);
+    ASSERT_TRUE(ref.ok) << "h=" << h << " residual " << ref.residual;
+    const double change = (ref.W - V0).norm();
+    auto error = [&](const char* refactor) {
+      auto integ = solvers::Integrator::create("implicit_euler", policy(refactor));
+      Eigen::VectorXd X = X0, V = V0;
+      EXPECT_TRUE(integ->step(b.dyn, gravity, h, X, V).ok);
+      EXPECT_LT((X - (X0 + h * V)).norm(), 1e-12 * X.norm());  // positions follow the new velocity
+      return (V - ref.W).norm() / change;
+    };
+    const double never = error("never"), every = error("every_step");
+    EXPECT_LT(never, tolerance) << "h=" << h;
+    EXPECT_GT(every, 10 * never) << "h=" << h;  // the test tells a linearised step from the converged one
+  }
 }
 
 TEST(RefactorNever, FactorisesOncePerRobotAndStep) {
