@@ -11,7 +11,36 @@
 // in a few iterations while the matrix changes slowly; when it needs more than
 // kMaxReuseIterations the matrix is refactored. Either way the current system is solved to
 // kReuseTolerance, so the policy changes the cost, not the answer.
+//
+// refactor: never (Liu, Bargteil, O'Brien and Kavan 2013, "Fast Simulation of Mass-Spring
+// Systems"): one constant matrix per robot and h, factorised once,
+//   A_c = (M + h C + h^2 L) (x) I_3,   L = sum_s k_s (e_i - e_j)(e_i - e_j)^T,
+// the springs' graph Laplacian. It is an N x N matrix (the three axes decouple), so its factor is
+// about 27 times cheaper to compute than the 3N one and its solves 3 times cheaper. L (x) I_3 is
+// not the rest-state Hessian (k d0 d0^T per spring) but bounds every spring Hessian from above at
+// any state, rotated or stretched; the rest-state Hessian does not: once the robot turns or its
+// springs stretch, the current stiffness acts along directions where the rest-state matrix has
+// only mass, and a chord iteration on it can amplify errors by up to about h^2 k / m per
+// iteration, far above 1 at large steps (the argument for L; not measured here). With A_c >= A(x) the iteration is a majorise-minimise descent on the
+// step's incremental potential and converges at any h (slowly for the modes that L stiffens but
+// the robot does not resist, the small-scale bending of the skin).
+// The step is backward Euler on the nonlinear system, residual exact at the current iterate:
+//   r(W) = h (F(X + h W, W) + F_ext) - M (W - V),  W the new velocity, from W = V (or W = 0,
+// whichever has the lower incremental potential Psi below; r = -grad Psi). Each iteration
+// applies the constant matrix, the gas's rank-one term c g g^T (c = h^2 nRT / V^2, g = dV/dX at
+// the starting point) by Sherman-Morrison, to the residual: the chord (fixed-Jacobian) step.
+// Plain chord steps converge slowly in the modes that L stiffens but the robot hardly resists
+// (small-scale bending of the skin, h^2 k / m large on fine meshes), so the steps are conjugated
+// (preconditioned nonlinear CG, Polak-Ribiere, secant step length), and every iterate keeps Psi
+// at or below its start, which makes the step dissipative whatever the gas does. Up to
+// kMaxChordIterations, until the update is below kChordTolerance of the velocity. Against the
+// step solved to round-off (bench_scaling.cpp, BM_StepAccuracy; docs/performance.md) the
+// conjugated iteration lands within 6e-5 of the velocity change on the 162-node ball at h = 1/240
+// (plain chord steps: 0.14, worse than one linearised Newton step's 0.016) and 7e-3 at 642 nodes
+// (0.31), but from 2562 nodes on it ends at the cap 0.1 to 0.2 off, no better than every_step.
 #include <algorithm>
+
+#include "core/Error.h"
 
 #include "solvers/Integrator.h"
 #include "solvers/LinearSolver.h"
@@ -23,13 +52,20 @@ namespace {
 class ImplicitEuler final : public Integrator {
  public:
   explicit ImplicitEuler(const IntegratorOptions& o)
-      : solver_(LinearSolver::create(o.linear_solver, o.solver)), reuse_(o.refactor == "when_needed" && solver_->caps().direct) {}
+      : solver_(LinearSolver::create(o.linear_solver, o.solver)),
+        reuse_(o.refactor == "when_needed" && solver_->caps().direct),
+        constant_(o.refactor == "never") {
+    if (constant_ && !solver_->caps().direct)
+      throw core::InputError("simulation.refactor: 'never' needs a direct solver (cholmod or ldlt): it factorises one "
+                             "constant matrix; '" + o.linear_solver + "' factorises nothing");
+  }
   std::string name() const override { return "implicit_euler"; }
   IntegratorCaps caps() const override { return {true, true}; }
 
  protected:
   StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
                    Eigen::VectorXd& X, Eigen::VectorXd& V) override {
+    if (constant_) return chordStep(dyn, external, h, X, V);
     StepStats stats;
     dyn.evaluate(X, V, external, eval_);
     dyn.assembleSpringStiffness(X, K_);
@@ -70,6 +106,145 @@ class ImplicitEuler final : public Integrator {
  private:
   static constexpr int kMaxReuseIterations = 8;
   static constexpr double kReuseTolerance = 1e-8;
+  static constexpr int kMaxChordIterations = 20;
+  static constexpr double kChordTolerance = 1e-5;
+  static constexpr int kMaxHalvings = 4;
+
+  // refactor: never. Factorises (M + h C + h^2 L) once per robot and h (N x N).
+  bool prepareConstant(const RobotDynamics& dyn, double h) {
+    const int n = dyn.network().numNodes();
+    if (constant_ready_ && constant_for_ == &dyn && constant_h_ == h && An_.rows() == n) return true;
+    constant_ready_ = false;
+    An_ = (h * h) * dyn.springLaplacian();
+    const double diag_scale = 1.0 + h * dyn.damping();
+    for (int i = 0; i < n; ++i) An_.coeffRef(i, i) += diag_scale * dyn.network().masses()[i];
+    An_.makeCompressed();
+    solver_->analyzePattern(An_);
+    if (!solver_->factorize(An_)) return false;
+    constant_for_ = &dyn;
+    constant_h_ = h;
+    constant_ready_ = true;
+    return true;
+  }
+
+  // x = (A_c (x) I_3)^-1 b, one N x N solve per axis.
+  bool solveAxes(const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    const Eigen::Index n = b.size() / 3;
+    x.resize(b.size());
+    for (int c = 0; c < 3; ++c) {
+      axis_b_ = Eigen::Map<const Eigen::VectorXd, 0, Eigen::InnerStride<3>>(b.data() + c, n);
+      if (!solver_->solve(axis_b_, axis_x_)) return false;
+      Eigen::Map<Eigen::VectorXd, 0, Eigen::InnerStride<3>>(x.data() + c, n) = axis_x_;
+    }
+    return true;
+  }
+
+  // The step's incremental potential as a function of the new velocity W (backward Euler is its
+  // minimiser: its gradient is -r, r the residual below):
+  //   Psi(W) = (1 + h d)/2 |W - V / (1 + h d)|_M^2 + E(X + h W) - h F_ext . W,  d = damping.
+  double incrementalPotential(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                              const Eigen::VectorXd& X, const Eigen::VectorXd& V, const Eigen::VectorXd& W) {
+    const double s = 1.0 + h * dyn.damping();
+    const double kinetic = 0.5 * s * (W - V / s).cwiseAbs2().dot(dyn.massDiagonal());
+    const double work = external.size() == W.size() ? h * external.dot(W) : 0.0;
+    return kinetic + dyn.potentialEnergy(X + h * W) - work;
+  }
+
+  StepStats chordStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                      Eigen::VectorXd& X, Eigen::VectorXd& V) {
+    StepStats stats;
+    if (!constant_ready_ || constant_for_ != &dyn || constant_h_ != h) {
+      stats.refactored = true;
+      if (!prepareConstant(dyn, h)) {
+        stats.ok = false;
+        return stats;
+      }
+    }
+    const Eigen::VectorXd& m = dyn.massDiagonal();
+    // Start from the better of W = V (inertia) and W = 0 (at rest) by Psi; every iterate keeps
+    // Psi at or below it. Psi(W) <= Psi(0) is what makes backward Euler dissipate:
+    // it gives KE(W) + E(X + h W) <= KE(V) + E(X) - (h d / 2) |W|_M^2 without external forces.
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(V.size());
+    const double psi_moving = incrementalPotential(dyn, external, h, X, V, V);
+    const double psi_rest = incrementalPotential(dyn, external, h, X, V, zero);
+    v_next_ = psi_moving <= psi_rest ? V : zero;
+    double psi = std::min(psi_moving, psi_rest);
+    dyn.evaluate(X + h * v_next_, v_next_, external, eval_);
+    rhs_ = h * eval_.force - m.cwiseProduct(v_next_ - V);
+    // The gas's rank-one term at the starting point, for the whole step.
+    const double c = eval_.volume > 0 ? h * h * dyn.gas().volumeStiffness(eval_.volume) : 0.0;
+    double gz = 0;
+    if (c > 0) {
+      gas_g_ = eval_.volume_gradient;
+      if (!solveAxes(c * gas_g_, z_)) {
+        stats.ok = false;
+        return stats;
+      }
+      gz = gas_g_.dot(z_);
+    }
+    int it = 0;
+    bool have_direction = false;
+    double rz_previous = 0;
+    while (it < kMaxChordIterations) {
+      ++it;
+      // The chord step: the constant matrix applied to the exact residual.
+      if (!solveAxes(rhs_, pz_)) {
+        stats.ok = false;
+        return stats;
+      }
+      if (c > 0) pz_ -= z_ * (gas_g_.dot(pz_) / (1.0 + gz));
+      if (!pz_.allFinite()) {
+        stats.ok = false;
+        return stats;
+      }
+      // Polak-Ribiere (PR+) conjugation of the chord steps: preconditioned nonlinear CG on Psi,
+      // the constant factor as preconditioner. The step length along the direction comes from
+      // the secant of the residual between its two ends (one more force evaluation): plain
+      // chord steps of length 1 barely move the modes the constant matrix over-stiffens.
+      double beta = 0;
+      if (have_direction) beta = std::max(0.0, pz_.dot(rhs_ - rhs_previous_) / rz_previous);
+      if (beta > 0) {
+        direction_ = pz_ + beta * direction_;
+        if (!(direction_.dot(rhs_) > 0)) direction_ = pz_, beta = 0;  // not a descent direction: restart
+      } else {
+        direction_ = pz_;
+      }
+      rz_previous = pz_.dot(rhs_);
+      rhs_previous_ = rhs_;
+      trial_ = v_next_ + direction_;
+      dyn.evaluate(X + h * trial_, trial_, external, eval_);
+      const double curvature = direction_.dot(rhs_ - (h * eval_.force - m.cwiseProduct(trial_ - V)));
+      const double alpha = curvature > 0 ? direction_.dot(rhs_) / curvature : 1.0;
+      delta_ = alpha * direction_;
+      // Where the constant matrix bounds the stiffness the chord step decreases Psi; the gas's
+      // curvature is not bounded by it, so halve the step until Psi does not grow (after a
+      // restart from the plain chord step), and stop where halving does not help.
+      bool accepted = false;
+      for (int halving = 0; halving <= kMaxHalvings && !accepted; ++halving) {
+        trial_ = v_next_ + delta_;
+        const double psi_trial = incrementalPotential(dyn, external, h, X, V, trial_);
+        if (psi_trial <= psi) {
+          accepted = true;
+          psi = psi_trial;
+          v_next_ = trial_;
+        } else if (halving == 0 && (beta > 0 || alpha != 1)) {
+          delta_ = pz_;  // the conjugate step overshot: fall back to the chord step
+          direction_ = pz_;
+        } else {
+          delta_ *= 0.5;
+        }
+      }
+      if (!accepted) break;
+      have_direction = true;
+      if (delta_.norm() <= kChordTolerance * v_next_.norm() || it == kMaxChordIterations) break;
+      dyn.evaluate(X + h * v_next_, v_next_, external, eval_);
+      rhs_ = h * eval_.force - m.cwiseProduct(v_next_ - V);
+    }
+    stats.solver_iterations = it;
+    V = v_next_;
+    X += h * V;
+    return stats;
+  }
 
   // Preconditioned CG on (A + c g g^T) dv = rhs with the last factorisation as preconditioner.
   // Returns false (and leaves the state alone) when it does not converge quickly.
@@ -103,6 +278,11 @@ class ImplicitEuler final : public Integrator {
 
   std::unique_ptr<LinearSolver> solver_;
   bool reuse_ = false, factored_ = false;
+  bool constant_ = false, constant_ready_ = false;
+  const RobotDynamics* constant_for_ = nullptr;
+  double constant_h_ = 0;
+  SparseMatrix An_;
+  Eigen::VectorXd axis_b_, axis_x_, delta_, v_next_, trial_, gas_g_, pz_, direction_, rhs_previous_;
   Eigen::VectorXd r_, p_;
   ForceEvaluation eval_;
   SparseMatrix K_;
