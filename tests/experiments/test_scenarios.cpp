@@ -127,9 +127,13 @@ TEST(Scenario, BallInCupReachesTheGoalWithCvodeOnKlu) {
 }
 
 TEST(Scenario, BallInCupReachesTheGoalWithGlobalVolumePreservation) {
+  // Held within 1% of its volume the ball must stretch its skin more to pass the rim than the gas
+  // lets it (local_pressure gives 5% and a peak strain of 0.3): the peak, when it snaps through,
+  // falls between 0.44 and 0.55 depending on perturbations of 1e-3 in its approach, so the strain
+  // limit is raised to 0.6 here rather than leave the test to chance.
   const fs::path out = scratch("bic_global");
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
-                        " --set volume.method=global_nlopt --set volume.tolerance=0.01"),
+                        " --set volume.method=global_nlopt --set volume.tolerance=0.01 --set robot.limits.max_strain=0.6"),
             0);
   checkBallInCup(out);
   const nlohmann::json r = readJson(out / "result.json");
