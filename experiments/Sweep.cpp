@@ -849,6 +849,17 @@ int writeSweepTables(const SweepPlan& plan, const std::string& out_dir, const st
   return static_cast<int>(rows.size());
 }
 
+SweepRunState sweepRunState(const SweepPlan& plan, const SweepRun& run, const std::string& out_dir) {
+  const fs::path dir = fs::path(out_dir) / "runs" / run.id;
+  SweepRunState s;
+  std::error_code ec;
+  s.started = fs::is_regular_file(dir / "sweep_run.json", ec);
+  if (const auto done = readDone(dir)) s.exit_code = done->exit_code;
+  s.complete = isComplete(plan, run, dir);
+  s.log_tail = lastLogLine(dir / "run.log");
+  return s;
+}
+
 // ------------------------------------------------------------------------------------ running
 SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   if (options.jobs < 1) throw InputError("--jobs " + std::to_string(options.jobs) + ": must be at least 1");

@@ -66,4 +66,13 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options);
 // order of its own runs. Returns the number of rows.
 int writeSweepTables(const SweepPlan& plan, const std::string& out_dir, const std::string& started_at);
 
+// How a rerun into out_dir would judge one run of the plan (shard merging, docs/cluster.md).
+struct SweepRunState {
+  bool started = false;    // its directory holds sweep_run.json
+  bool complete = false;   // a rerun skips it: done with exit code 0 or 1, result.json, same overrides
+  int exit_code = -1;      // from its `done` marker; -1 without one (not run, running, stopped early)
+  std::string log_tail;    // the last line of its run.log
+};
+SweepRunState sweepRunState(const SweepPlan& plan, const SweepRun& run, const std::string& out_dir);
+
 }  // namespace softpath::experiments

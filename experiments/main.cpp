@@ -13,6 +13,7 @@
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
 #include "experiments/Experiment.h"
+#include "experiments/SlurmArray.h"
 #include "experiments/Sweep.h"
 #include "geometry/ExactVolume.h"
 
@@ -161,6 +162,14 @@ int main(int argc, char** argv) {
   sweep->add_option("--shard", shard, "run only shard K of N: the runs i with i % N == K-1 (e.g. 2/4)");
   sweep->add_option("--jobs", jobs, "runs at once (default 1)");
   sweep->add_flag("--quiet", quiet, "no progress line");
+  experiments::SlurmOptions slurm;  // docs/cluster.md
+  sweep->add_flag("--slurm", slurm.submit, "submit the sweep to Slurm as a job array, one task per shard");
+  sweep->add_flag("--merge", slurm.merge, "merge the shards' runs in --out into one table, report missing ones");
+  sweep->add_option("--shards", slurm.shards, "array tasks for --slurm (default one per run, at most 1000)");
+  sweep->add_option("--partition", slurm.partition, "Slurm partition for --slurm");
+  sweep->add_option("--time", slurm.time, "Slurm time limit per array task for --slurm (e.g. 2:00:00)");
+  sweep->add_option("--array-parallel", slurm.array_parallel, "at most M array tasks at once for --slurm");
+  sweep->add_flag("--dry-run", slurm.dry_run, "print the --slurm job script, submit nothing");
 
   app.add_subcommand("scenes", "list the built-in experiment configs");
 
@@ -173,6 +182,8 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) return cmdRun(config_path, out, seed, sets, quiet);
     if (validate->parsed()) return cmdValidate(config_path);
+    if (sweep->parsed() && slurm.any())
+      return experiments::slurmSweep({config_path, out, shard, jobs, "", slurm});
     if (sweep->parsed()) return cmdSweep(config_path, out, shard, jobs, quiet);
     return cmdScenes();
   } catch (const core::InputError& e) {

@@ -30,3 +30,10 @@ if(bench_sources)
   target_compile_definitions(softpath_bench PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(softpath_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
+
+# `softpath sweep --slurm` on a real single-node Slurm started by scripts/slurm-local.sh (Debian's
+# slurm-wlm and munge, scripts/install-deps.sh). Its own watchdog stops it after 150 s and shuts
+# the cluster down; the ctest timeout is the backstop.
+add_test(NAME cluster_slurm_sweep
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_sweep.sh $<TARGET_FILE:softpath> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cluster_slurm_sweep PROPERTIES LABELS cluster TIMEOUT 240 RESOURCE_LOCK slurm_ports)
