@@ -11,3 +11,6 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libcgal-dev libgmp-dev libmpfr-dev libompl-dev libboost-filesystem-dev libboost-serialization-dev \
   libboost-system-dev libboost-program-options-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib ompl-demos
+# Slurm and munge for `softpath sweep --slurm` and its cluster test (scripts/slurm-local.sh,
+# tests/cluster/): without recommends, about 13 MB; no service is started.
+$SUDO apt-get install -y -qq --no-install-recommends slurm-wlm munge
