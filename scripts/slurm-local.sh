@@ -29,7 +29,14 @@ SLURMD_PORT=6818
 START_TIMEOUT=${SLURM_LOCAL_START_TIMEOUT:-30}
 
 alive() { [ -n "${1:-}" ] && kill -0 "$1" 2>/dev/null; }
-pidof_file() { [ -s "$1" ] && cat "$1" || true; }
+# The pid recorded in DIR/run/NAME.pid while a process named NAME runs under it, else nothing:
+# a pid file left by an earlier cluster may name a pid that another program got since.
+daemon_pid() {
+  local pid
+  pid=$(cat "$dir/run/$1.pid" 2>/dev/null || true)
+  case "$pid" in '' | *[!0-9]*) return 0 ;; esac
+  [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$1" ] && echo "$pid" || true
+}
 
 port_in_use() {
   # Any socket listening on the port, on any address (ss lists them as *:PORT or ADDR:PORT).
@@ -48,12 +55,12 @@ show_logs() {
   done
 }
 
-# Waits up to $2 tenths of a second for pid $1 to end; 0 when it did.
+# Waits up to $2 seconds for pid $1 to end; 0 when it did. By the clock, not by a count of
+# sleeps: on a loaded machine each round takes far longer than its sleep.
 wait_gone() {
-  local pid=$1 n=$2
-  while alive "$pid" && [ "$n" -gt 0 ]; do
+  local pid=$1 deadline=$((SECONDS + $2))
+  while alive "$pid" && [ $SECONDS -le "$deadline" ]; do
     sleep 0.1
-    n=$((n - 1))
   done
   ! alive "$pid"
 }
@@ -61,23 +68,27 @@ wait_gone() {
 stop_cluster() {
   export SLURM_CONF="$dir/slurm.conf"
   local ctld slurmd munged
-  ctld=$(pidof_file "$dir/run/slurmctld.pid")
-  slurmd=$(pidof_file "$dir/run/slurmd.pid")
-  munged=$(pidof_file "$dir/run/munged.pid")
+  ctld=$(daemon_pid slurmctld)
+  slurmd=$(daemon_pid slurmd)
+  munged=$(daemon_pid munged)
   if alive "$ctld"; then
     # Jobs first, so that no slurmstepd or job process outlives the daemons.
     # Each client command is bounded: against a controller that is going down they would
     # retry for MessageTimeout (10 s) each.
     timeout 5 scancel --quiet --full -u "$(id -un)" 2>/dev/null || true
-    local n=50
-    while [ "$n" -gt 0 ] && alive "$ctld" && [ -n "$(timeout 2 squeue -h -o %i 2>/dev/null)" ]; do
+    local deadline=$((SECONDS + 5))
+    while [ $SECONDS -le $deadline ] && alive "$ctld" && [ -n "$(timeout 2 squeue -h -o %i 2>/dev/null)" ]; do
       sleep 0.1
-      n=$((n - 1))
     done
     alive "$ctld" && timeout 5 scontrol shutdown >/dev/null 2>&1 || true
+    wait_gone "$ctld" 10 || true
   fi
+  # slurmd ends with the controller's shutdown; without a controller it is told directly.
   for pid in $ctld $slurmd; do
-    wait_gone "$pid" 100 || kill -KILL "$pid" 2>/dev/null || true
+    if alive "$pid"; then
+      kill -TERM "$pid" 2>/dev/null || true
+      wait_gone "$pid" 5 || kill -KILL "$pid" 2>/dev/null || true
+    fi
   done
   # Job steps and job processes whose slurmd is gone (only after a failed shutdown): they carry
   # this cluster's SLURM_CONF in their environment (slurmstepd from slurmd, jobs from sbatch).
@@ -87,19 +98,19 @@ stop_cluster() {
     spare="$spare$p "
     p=$(awk '/^PPid:/ {print $2}' "/proc/$p/status" 2>/dev/null || true)
   done
-  for env in /proc/[0-9]*/environ; do
+  # One grep over every environment: a tr and a grep per process take seconds on a busy host.
+  local env pid
+  for env in $(grep -lzxF "SLURM_CONF=$dir/slurm.conf" /proc/[0-9]*/environ 2>/dev/null); do
     pid=${env#/proc/}
     pid=${pid%/environ}
     case "$spare" in *" $pid "*) continue ;; esac
-    if tr "\\0" "\\n" 2>/dev/null <"$env" | grep -qxF "SLURM_CONF=$dir/slurm.conf"; then
-      if tr "\\0" "\\n" 2>/dev/null <"$env" | grep -q '^SLURM_JOB_ID=' || [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = slurmstepd ]; then
-        kill -KILL "$pid" 2>/dev/null || true
-      fi
+    if grep -qz '^SLURM_JOB_ID=' "$env" 2>/dev/null || [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = slurmstepd ]; then
+      kill -KILL "$pid" 2>/dev/null || true
     fi
   done
   if alive "$munged"; then
     kill -TERM "$munged" 2>/dev/null || true
-    wait_gone "$munged" 50 || kill -KILL "$munged" 2>/dev/null || true
+    wait_gone "$munged" 5 || kill -KILL "$munged" 2>/dev/null || true
   fi
   local left=""
   for pid in $ctld $slurmd $munged; do
@@ -129,11 +140,12 @@ PATH=$PATH:/usr/sbin
 for port in $CTLD_PORT $SLURMD_PORT; do
   if port_in_use "$port"; then
     echo "slurm-local: port $port is in use (another Slurm on this host?): slurmctld needs $CTLD_PORT and slurmd $SLURMD_PORT; stop it first" >&2
+    command -v ss >/dev/null && ss -Hltnp "sport = :$port" 2>/dev/null | sed 's/^/  held by: /' >&2
     exit 3
   fi
 done
-if alive "$(pidof_file "$dir/run/slurmctld.pid")"; then
-  echo "slurm-local: a cluster from $dir runs already: $0 stop $dir" >&2
+if [ -n "$(daemon_pid slurmctld)$(daemon_pid slurmd)$(daemon_pid munged)" ]; then
+  echo "slurm-local: a cluster from $dir runs already (or part of one): $0 stop $dir" >&2
   exit 2
 fi
 
@@ -215,16 +227,17 @@ echo $! >"$dir/run/slurmd.pid"
 deadline=$((SECONDS + START_TIMEOUT))
 state=""
 while [ $SECONDS -lt $deadline ]; do
-  state=$(sinfo -h -n "$host" -o %T 2>/dev/null || true)
-  [ "$state" = idle ] && break
   for name in slurmctld slurmd; do
-    if ! alive "$(cat "$dir/run/$name.pid")"; then
+    if [ -z "$(daemon_pid $name)" ]; then
       echo "slurm-local: $name exited during start" >&2
       show_logs
       stop_cluster || true
       exit 1
     fi
   done
+  # Bounded: against a controller that died meanwhile sinfo would retry for 10 s.
+  state=$(timeout 5 sinfo -h -n "$host" -o %T 2>/dev/null || true)
+  [ "$state" = idle ] && break
   sleep 0.2
 done
 if [ "$state" != idle ]; then
