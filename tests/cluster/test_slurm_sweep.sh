@@ -20,6 +20,19 @@ if [ "${1:-}" != --body ]; then
   t0=$(date +%s.%N)
   work=$(mktemp -d "${TMPDIR:-/tmp}/softpath_cluster.XXXXXX")
   chmod 755 "$work"
+  echo $$ >"$work/driver.pid"
+  # A run that was killed outright (SIGKILL, a ctest timeout) could not shut its cluster down:
+  # its daemons would hold the ports. Stop the clusters whose test is no longer running.
+  for old in "${TMPDIR:-/tmp}"/softpath_cluster.*/; do
+    old=${old%/}
+    [ "$old" != "$work" ] && [ -d "$old/cluster/run" ] || continue
+    driver=$(cat "$old/driver.pid" 2>/dev/null || true)
+    [ -n "$driver" ] && kill -0 "$driver" 2>/dev/null && continue
+    if ls "$old"/cluster/run/*.pid >/dev/null 2>&1; then
+      echo "stopping what is left of an earlier run's cluster in $old"
+      timeout -k 5 60 bash "$src/scripts/slurm-local.sh" stop "$old/cluster" || echo "WARNING: $old/cluster did not stop" >&2
+    fi
+  done
   slurm_procs() {
     for name in slurmctld slurmd slurmstepd munged; do pgrep -x "$name" || true; done | sort
   }
@@ -29,7 +42,11 @@ if [ "${1:-}" != --body ]; then
     trap - EXIT INT TERM
     # Stop the cluster even when the body failed or the watchdog ended it.
     if [ -d "$work/cluster" ]; then
-      if ! timeout -k 5 60 bash "$src/scripts/slurm-local.sh" stop "$work/cluster"; then
+      local t
+      t=$(date +%s.%N)
+      if timeout -k 5 60 bash "$src/scripts/slurm-local.sh" stop "$work/cluster"; then
+        echo "cluster stopped in $(awk -v a="$t" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}') s"
+      else
         echo "FAIL: the cluster did not stop cleanly" >&2
         rc=1
       fi
@@ -154,7 +171,9 @@ merge=$("$bin" sweep "$work/sweep.yaml" --merge --out "$out" 2>&1)
 echo "$merge"
 grep -q '8 runs in 4 shards: 8 complete' <<<"$merge" || fail "--merge: $merge"
 
+t=$(now)
 "$bin" sweep "$work/sweep.yaml" --jobs 2 --out "$local_out" --quiet || fail "the local sweep failed"
+echo "local sweep with --jobs 2 ran in $(since "$t") s"
 
 # results.csv of the array equals the local one, timing columns aside.
 same_table() {
