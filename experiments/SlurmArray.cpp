@@ -181,6 +181,19 @@ std::vector<std::string> activeTasks(const std::string& job_id) {
   return tasks;
 }
 
+// "1 running, 2 pending, 3 pending": squeue's "%K %T" lines in task order.
+std::string describeTasks(std::vector<std::string> active) {
+  const auto task = [](const std::string& line) { return std::atol(line.c_str()); };
+  std::stable_sort(active.begin(), active.end(),
+                   [&](const std::string& a, const std::string& b) { return task(a) < task(b); });
+  std::string list;
+  for (std::string t : active) {
+    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    list += (list.empty() ? "" : ", ") + t;
+  }
+  return list;
+}
+
 std::string joinInts(const std::vector<int>& v, const std::string& sep) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? sep : "") + std::to_string(v[i]);
@@ -243,17 +256,17 @@ int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::
     if (const std::string last = lastLine(task_log); !last.empty())
       std::fprintf(stderr, "  array task log %s: %s\n", task_log.string().c_str(), last.c_str());
   }
+  std::vector<std::string> active;
   if (record) {
     const std::string job = record->value("job_id", "");
-    const std::vector<std::string> active = activeTasks(job);
-    if (!active.empty()) {
-      std::string list;
-      for (const auto& t : active) list += (list.empty() ? "" : ", ") + t;
-      std::fprintf(stderr, "job %s still has %zu array task%s queued or running (%s): merge again when they ended\n",
-                   job.c_str(), active.size(), active.size() == 1 ? "" : "s", list.c_str());
-    }
+    active = activeTasks(job);
+    if (!active.empty())
+      std::fprintf(stderr, "job %s still has %zu array task%s queued or running (%s): merge again when %s ended\n",
+                   job.c_str(), active.size(), active.size() == 1 ? "" : "s", describeTasks(active).c_str(),
+                   active.size() == 1 ? "it has" : "they have");
   }
-  if (!incomplete.empty()) {
+  // Resubmitting is refused while tasks of the job are still queued or running: no hint then.
+  if (!incomplete.empty() && active.empty()) {
     const std::string abs_sweep = fs::absolute(sweep_file).string();
     std::fprintf(stderr,
                  "rerun the incomplete shards (only their missing runs run): softpath sweep %s --slurm --shards %d "
@@ -413,9 +426,10 @@ int slurmSweep(const SlurmSweepRequest& req) {
     const std::string job = record->value("job_id", "");
     const std::vector<std::string> active = activeTasks(job);
     if (!active.empty())
-      throw InputError(out.string() + ": job " + job + " still has " + std::to_string(active.size()) +
-                       " array tasks queued or running there; wait for them (squeue -j " + job + ") or cancel them (scancel " +
-                       job + "), then submit again: only the missing runs will run");
+      throw InputError(out.string() + ": job " + job + " still has " + std::to_string(active.size()) + " array task" +
+                       (active.size() == 1 ? "" : "s") + " queued or running there (" + describeTasks(active) +
+                       "); wait for " + (active.size() == 1 ? "it" : "them") + " (squeue -j " + job +
+                       ") or cancel the job (scancel " + job + "), then submit again: only the missing runs will run");
   }
 
   // A rerun submits only the shards that still have runs to do; a finished sweep is merged.

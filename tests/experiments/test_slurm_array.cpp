@@ -208,7 +208,16 @@ TEST(SlurmArray, SubmitsWithSbatchAndResubmitsOnlyIncompleteShards) {
   writeFile(bin / "active", "2 RUNNING\n");
   const Output busy = runSoftpath("sweep " + sweep + " --slurm --out " + out, withPath(bin));
   EXPECT_EQ(busy.code, 2) << busy.text;
-  EXPECT_TRUE(contains(busy.text, "job 4242 still has 1 array tasks queued or running")) << busy.text;
+  EXPECT_TRUE(contains(busy.text, "job 4242 still has 1 array task queued or running there (2 running)")) << busy.text;
+  EXPECT_EQ(lines(readFile(bin / "sbatch.log")), 1) << "submitted while tasks of the job still run";
+
+  // A merge meanwhile reports the tasks, in task order, and gives no rerun hint: a rerun would be refused.
+  writeFile(bin / "active", "10 PENDING\n2 RUNNING\n");
+  const Output early = runSoftpath("sweep " + sweep + " --merge --out " + out, withPath(bin));
+  EXPECT_EQ(early.code, 1) << early.text;
+  EXPECT_TRUE(contains(early.text, "job 4242 still has 2 array tasks queued or running (2 running, 10 pending)"))
+      << early.text;
+  EXPECT_FALSE(contains(early.text, "rerun")) << early.text;
   fs::remove(bin / "active");
 
   // Shard 1 ran, shard 2 did not: the merge names shard 2, a resubmission runs shard 2 alone.
