@@ -32,7 +32,7 @@ if(bench_sources)
 endif()
 
 # `softpath sweep --slurm` on a real single-node Slurm started by scripts/slurm-local.sh (Debian's
-# slurm-wlm and munge, scripts/install-deps.sh). Its own watchdog stops it after 150 s and shuts
+# slurm-wlm and munge, scripts/install-deps.sh). Its own watchdog stops it after 120 s and shuts
 # the cluster down; the ctest timeout is the backstop.
 add_test(NAME cluster_slurm_sweep
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_sweep.sh $<TARGET_FILE:softpath> ${PROJECT_SOURCE_DIR})

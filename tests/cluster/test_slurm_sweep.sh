@@ -7,7 +7,7 @@
 #
 #   tests/cluster/test_slurm_sweep.sh SOFTPATH_BINARY SOURCE_DIR
 #
-# A watchdog bounds the whole test (SOFTPATH_CLUSTER_TEST_LIMIT seconds, default 150): the body
+# A watchdog bounds the whole test (SOFTPATH_CLUSTER_TEST_LIMIT seconds, default 120): the body
 # runs under `timeout`, which ends it and everything it started; the cleanup runs after it.
 set -uo pipefail
 
@@ -16,7 +16,7 @@ if [ "${1:-}" != --body ]; then
   [ $# -eq 2 ] || { echo "usage: $0 SOFTPATH_BINARY SOURCE_DIR" >&2; exit 2; }
   bin=$1
   src=$2
-  limit=${SOFTPATH_CLUSTER_TEST_LIMIT:-150}
+  limit=${SOFTPATH_CLUSTER_TEST_LIMIT:-120}
   t0=$(date +%s.%N)
   work=$(mktemp -d "${TMPDIR:-/tmp}/softpath_cluster.XXXXXX")
   chmod 755 "$work"
@@ -34,7 +34,7 @@ if [ "${1:-}" != --body ]; then
     fi
   done
   slurm_procs() {
-    for name in slurmctld slurmd slurmstepd munged; do pgrep -x "$name" || true; done | sort
+    for name in slurmctld slurmd slurmstepd slurmscriptd munged; do pgrep -x "$name" || true; done | sort
   }
   before=$(slurm_procs)
   rc=1
@@ -56,6 +56,14 @@ if [ "${1:-}" != --body ]; then
     leaked=$(comm -13 <(echo "$before") <(echo "$after") | grep . || true)
     if [ -n "$leaked" ]; then
       echo "FAIL: slurm or munge processes left behind:" >&2
+      ps -o pid,ppid,etimes,args -p "$(echo "$leaked" | paste -sd,)" >&2 || true
+      rc=1
+    fi
+    # Nor any job process: they carry this cluster's SLURM_CONF (the body that set it has ended).
+    leaked=$(grep -lzxF "SLURM_CONF=$work/cluster/slurm.conf" /proc/[0-9]*/environ 2>/dev/null |
+      sed 's|^/proc/\([0-9]*\)/environ$|\1|' | grep -vx "$$" || true)
+    if [ -n "$leaked" ]; then
+      echo "FAIL: job processes of the cluster left behind:" >&2
       ps -o pid,ppid,etimes,args -p "$(echo "$leaked" | paste -sd,)" >&2 || true
       rc=1
     fi
