@@ -12,5 +12,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libboost-system-dev libboost-program-options-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib ompl-demos
 # Slurm and munge for `softpath sweep --slurm` and its cluster test (scripts/slurm-local.sh,
-# tests/cluster/): without recommends, about 13 MB; no service is started.
+# tests/cluster/): without recommends, about 13 MB. The packages' slurmctld and slurmd services
+# start only with an /etc/slurm/slurm.conf, which nothing here writes; a munge service the
+# package may start (with systemd) is not used: slurm-local.sh runs munged of its own.
 $SUDO apt-get install -y -qq --no-install-recommends slurm-wlm munge
