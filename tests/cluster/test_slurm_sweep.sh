@@ -118,6 +118,18 @@ esac
 . "$work/cluster.env"
 echo "cluster started in $(since "$t") s ($SLURM_CONF)"
 sinfo
+# On loopback only, when the host name resolves there (slurm-local.sh then binds the daemons to it).
+if command -v ss >/dev/null; then
+  listening=$(ss -Hltn '( sport = :6817 or sport = :6818 )' | awk '{print $4}' | sort -u | paste -sd' ')
+  echo "listening on: $listening"
+  case "$(getent ahostsv4 "$(hostname -s)" | awk 'NR == 1 {print $1}')" in
+    127.*)
+      for a in $listening; do
+        case "$a" in 127.*:*) ;; *) fail "slurmctld or slurmd listens on $a, not on loopback only" ;; esac
+      done
+      ;;
+  esac
+fi
 
 cat >"$work/sweep.yaml" <<EOF
 # 8 short Ball in Cup runs for the cluster test
