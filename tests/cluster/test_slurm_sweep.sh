@@ -22,12 +22,17 @@ if [ "${1:-}" != --body ]; then
   chmod 755 "$work"
   echo $$ >"$work/driver.pid"
   # A run that was killed outright (SIGKILL, a ctest timeout) could not shut its cluster down:
-  # its daemons would hold the ports. Stop the clusters whose test is no longer running.
+  # its daemons would hold the ports. Stop the clusters whose test is no longer running: its
+  # driver's pid is gone, a zombie not yet reaped, or taken by another program since.
+  test_running() {
+    [ -n "$1" ] && [ -r "/proc/$1/cmdline" ] || return 1
+    [ "$(awk '/^State:/ {print $2}' "/proc/$1/status" 2>/dev/null)" != Z ] || return 1
+    tr '\0' ' ' <"/proc/$1/cmdline" 2>/dev/null | grep -q 'test_slurm_sweep\.sh'
+  }
   for old in "${TMPDIR:-/tmp}"/softpath_cluster.*/; do
     old=${old%/}
     [ "$old" != "$work" ] && [ -d "$old/cluster/run" ] || continue
-    driver=$(cat "$old/driver.pid" 2>/dev/null || true)
-    [ -n "$driver" ] && kill -0 "$driver" 2>/dev/null && continue
+    test_running "$(cat "$old/driver.pid" 2>/dev/null || true)" && continue
     if ls "$old"/cluster/run/*.pid >/dev/null 2>&1; then
       echo "stopping what is left of an earlier run's cluster in $old"
       timeout -k 5 60 bash "$src/scripts/slurm-local.sh" stop "$old/cluster" || echo "WARNING: $old/cluster did not stop" >&2
