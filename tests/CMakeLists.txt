@@ -33,7 +33,13 @@ endif()
 
 # `softpath sweep --slurm` on a real single-node Slurm started by scripts/slurm-local.sh (Debian's
 # slurm-wlm and munge, scripts/install-deps.sh). Its own watchdog stops it after 120 s and shuts
-# the cluster down; the ctest timeout is the backstop.
-add_test(NAME cluster_slurm_sweep
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_sweep.sh $<TARGET_FILE:softpath> ${PROJECT_SOURCE_DIR})
-set_tests_properties(cluster_slurm_sweep PROPERTIES LABELS cluster TIMEOUT 240 RESOURCE_LOCK slurm_ports)
+# the cluster down; the ctest timeout is the backstop. Not in a sanitizer build: it tests the
+# job array and the cluster's life cycle, in the Release tree; under ASan it would only be slower
+# (test_slurm_array.cpp covers --slurm and --merge there with a stand-in sbatch).
+if(SOFTPATH_SANITIZE)
+  message(STATUS "cluster test: not registered in a sanitizer build (SOFTPATH_SANITIZE=ON)")
+else()
+  add_test(NAME cluster_slurm_sweep
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_sweep.sh $<TARGET_FILE:softpath> ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cluster_slurm_sweep PROPERTIES LABELS cluster TIMEOUT 240 RESOURCE_LOCK slurm_ports)
+endif()
