@@ -25,3 +25,8 @@ node_major=$(node -e 'console.log(process.versions.node.split(".")[0])')
 if [ "$node_major" -lt 20 ]; then
   echo "install-deps.sh: Node.js $(node --version) is older than 20: softpath figures and the browser tests need Node.js 20 or later" >&2
 fi
+# Slurm and munge for `softpath sweep --slurm` and its cluster test (scripts/slurm-local.sh,
+# tests/cluster/): without recommends, about 13 MB. The packages' slurmctld and slurmd services
+# start only with an /etc/slurm/slurm.conf, which nothing here writes; a munge service the
+# package may start (with systemd) is not used: slurm-local.sh runs munged of its own.
+$SUDO apt-get install -y -qq --no-install-recommends slurm-wlm munge
