@@ -506,6 +506,19 @@ def write_markdown(path, summaries, meta):
                            "means other processes competed for them, and the timings above are longer "
                            "than on an idle machine."))
         L.append("")
+    # Figures of the scenarios, where docs/figures holds them (experiments/plot_run.py).
+    figures_dir = os.path.join(os.path.dirname(os.path.abspath(path)), "figures")
+    shown = [s for s in summaries if os.path.exists(os.path.join(figures_dir, s["scenario"] + ".png"))]
+    if shown:
+        L.append("## Figures")
+        L.append("")
+        for s in shown:
+            stem = s["scenario"]
+            L.append(f"![{title(s)}: the robot along its path, coloured by strain](figures/{stem}.png)")
+            L.append("")
+            if os.path.exists(os.path.join(figures_dir, stem + "_timeseries.png")):
+                L.append(f"{title(s)} over time: [figures/{stem}_timeseries.png](figures/{stem}_timeseries.png)")
+                L.append("")
     with open(path, "w") as f:
         f.write("\n".join(L))
 
