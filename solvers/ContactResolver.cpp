@@ -33,6 +33,15 @@ struct ContactResolver::Impl {
   // Static obstacle feature points (sharp vertices and samples along sharp edges), hashed by cell.
   std::vector<Eigen::Vector3d> features;
   std::unordered_map<std::int64_t, std::vector<int>> feature_grid;
+  // Convex sharp obstacle edges, each with the outward normals of its two faces, for the rounded
+  // contact normal near them (filletNormal).
+  struct ConvexEdge {
+    Eigen::Vector3d p0, p1, n0, n1;
+    Eigen::AlignedBox3d box;  // the segment grown by the fillet radius
+  };
+  std::vector<ConvexEdge> convex_edges;
+  std::unordered_map<std::int64_t, std::vector<int>> edge_grid;
+  double fillet = 0;
   // Robot topology: faces incident to each node (CSR).
   std::vector<int> node_face_begin, node_faces;
   // Per-step scratch.
@@ -49,7 +58,9 @@ struct ContactResolver::Impl {
     inv_cell = 1.0 / cell;
     push = 0.1 * tol;       // projected nodes land this far outside, clear of round-off
     margin = std::max(2.0 * tol, cell);  // nodes this close look for obstacle features
+    fillet = 0.25 * cell;
     buildFeatures();
+    buildConvexEdges();
     buildTopology();
     feature_stamp.assign(features.size(), -1);
     face_stamp.assign(r.faces().rows(), -1);
@@ -72,6 +83,96 @@ struct ContactResolver::Impl {
     }
     for (int i = 0; i < static_cast<int>(features.size()); ++i)
       feature_grid[CellKey::of(features[i], inv_cell)].push_back(i);
+  }
+
+  // The convex sharp edges with their two faces' normals (faces matched by vertex position, so
+  // that parts welded or split by the obstacle set do not matter); edges with other than two
+  // faces, or concave ones, are left out.
+  void buildConvexEdges() {
+    if (obstacles.empty()) return;
+    const auto& mesh = obstacles.merged();
+    std::vector<int> verts;
+    std::vector<std::pair<int, int>> edges;
+    obstacles.sharpFeaturesIn(obstacles.bounds(), verts, edges);
+    std::unordered_map<std::int64_t, std::vector<int>> faces_at;  // faces by the cell of each vertex
+    const double inv = inv_cell;
+    for (int f = 0; f < mesh.numFaces(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        auto& list = faces_at[CellKey::of(mesh.vertex(mesh.F(f, k)), inv)];
+        if (list.empty() || list.back() != f) list.push_back(f);
+      }
+    const double eps = 1e-9 * (1.0 + obstacles.bounds().diagonal().norm());
+    for (const auto& [a, b] : edges) {
+      const Eigen::Vector3d pa = mesh.vertex(a), pb = mesh.vertex(b);
+      std::vector<int> incident;
+      for (int f : faces_at[CellKey::of(pa, inv)]) {
+        int hits = 0;
+        for (int k = 0; k < 3; ++k) {
+          const Eigen::Vector3d v = mesh.vertex(mesh.F(f, k));
+          if ((v - pa).norm() <= eps || (v - pb).norm() <= eps) ++hits;
+        }
+        if (hits == 2 && std::find(incident.begin(), incident.end(), f) == incident.end()) incident.push_back(f);
+      }
+      if (incident.size() != 2) continue;
+      Eigen::Vector3d n[2], far[2];
+      for (int s = 0; s < 2; ++s) {
+        const int f = incident[s];
+        const Eigen::Vector3d v0 = mesh.vertex(mesh.F(f, 0)), v1 = mesh.vertex(mesh.F(f, 1)), v2 = mesh.vertex(mesh.F(f, 2));
+        n[s] = (v1 - v0).cross(v2 - v0).normalized();
+        far[s] = (v0 + v1 + v2) / 3.0;
+      }
+      // Convex: the second face lies behind the first one's plane.
+      if (n[0].dot(far[1] - pa) >= -eps || n[0].dot(n[1]) > 0.99) continue;
+      ConvexEdge e{pa, pb, n[0], n[1], Eigen::AlignedBox3d(pa.cwiseMin(pb), pa.cwiseMax(pb))};
+      e.box.min().array() -= fillet;
+      e.box.max().array() += fillet;
+      const int id = static_cast<int>(convex_edges.size());
+      convex_edges.push_back(e);
+      const double spacing = 0.5 * cell;
+      const int pieces = std::max(1, static_cast<int>(std::ceil((pb - pa).norm() / spacing)));
+      std::vector<std::int64_t> keys;
+      for (int k = 0; k <= pieces; ++k) keys.push_back(CellKey::of(pa + (pb - pa) * (double(k) / pieces), inv));
+      std::sort(keys.begin(), keys.end());
+      keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+      for (auto key : keys) edge_grid[key].push_back(id);
+    }
+  }
+
+  // Contact normal at the obstacle surface point c whose face has outward normal n, with the
+  // convex sharp edges rounded: within `fillet` of such an edge the normal turns toward the
+  // other face's, up to their bisector at the edge itself, as on an edge rounded by a fillet.
+  // A skin node caught just beside a sharp edge (e.g. under a wall at the rim of a hole) has
+  // only the flat face's normal with the sharp edge: the drive into that face is lost and the
+  // node stays hooked while the body is pulled through; on a rounded edge the same push slides
+  // it round the edge, as the frictionless skin of a continuous membrane would.
+  Eigen::Vector3d filletNormal(const Eigen::Vector3d& c, const Eigen::Vector3d& n) const {
+    if (convex_edges.empty()) return n;
+    const std::int64_t key = CellKey::of(c, inv_cell);
+    double best = fillet;
+    Eigen::Vector3d out = n;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = edge_grid.find(CellKey::offset(key, dx, dy, dz));
+          if (it == edge_grid.end()) continue;
+          for (int id : it->second) {
+            const ConvexEdge& e = convex_edges[id];
+            if (!e.box.contains(c)) continue;
+            const Eigen::Vector3d ab = e.p1 - e.p0;
+            const double t = std::clamp((c - e.p0).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+            const double d = (c - (e.p0 + t * ab)).norm();
+            if (d >= best) continue;
+            Eigen::Vector3d other;
+            if (n.dot(e.n0) > 0.999) other = e.n1;
+            else if (n.dot(e.n1) > 0.999) other = e.n0;
+            else continue;
+            const Eigen::Vector3d tangent = (other - other.dot(n) * n).normalized();
+            const double phi = 0.5 * std::acos(std::clamp(n.dot(other), -1.0, 1.0)) * (1.0 - d / fillet);
+            best = d;
+            out = std::cos(phi) * n + std::sin(phi) * tangent;
+          }
+        }
+    return out;
   }
 
   void buildTopology() {
@@ -215,6 +316,13 @@ struct ContactResolver::Impl {
       const FaceHit hit = closestFace(X, q, feature_nodes[fp]);
       if (hit.face < 0) continue;
       if (hit.signed_distance >= 0) continue;
+      // The side is decided locally, on the faces of the few nearest nodes; where the robot's
+      // surface folds near the feature (the skin hugging the corner of an opening) the closest
+      // of those faces can be the wrong one, and a feature outside the robot then looks deep
+      // inside it: pushing that face by the false depth throws its nodes across a whole edge
+      // length in one step. Beyond the contact tolerance the winding number, the exact inside
+      // test, confirms it first.
+      if (hit.distance > 10 * push && !insideRobot(X, q)) continue;
       pushed_features.push_back(fp);
       const double depth = hit.distance + push;
       const double w2 = hit.bary.squaredNorm();
@@ -257,9 +365,10 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
       if (!hit) break;
       ++stats.swept_entries;
       const Eigen::Vector3d rest = x - hit->point;
+      const Eigen::Vector3d slide = m.filletNormal(hit->point, hit->normal);
       from = hit->point + m.push * hit->normal;
-      x = from + rest - rest.dot(hit->normal) * hit->normal;
-      m.removeInwardVelocity(v, hit->normal);
+      x = from + rest - std::min(0.0, rest.dot(slide)) * slide;
+      m.removeInwardVelocity(v, slide);
     }
     // 2. Discrete test of where the node ended up.
     const auto prox = m.obstacles.proximity(x, m.margin);
@@ -271,7 +380,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
       ++stats.projections;
     }
     if (prox->inside || prox->distance <= tolerance_) {
-      m.removeInwardVelocity(v, prox->normal);
+      m.removeInwardVelocity(v, m.filletNormal(prox->point, prox->normal));
       ++stats.nodes_in_contact;
       m.contacts.push_back({i, prox->point, prox->normal});
     }

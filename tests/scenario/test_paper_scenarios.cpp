@@ -61,6 +61,21 @@ TEST(PaperScenario, ManySpheresBallSqueezesAcrossTheScreenOfSpheres) {
   }
 }
 
+// The 720-triangle capsule, 1.2 across, through four walls whose 1 x 1 openings it cannot pass
+// rigidly (tests/planning/test_parasol_envs.cpp proves that): it has to squeeze through each one.
+TEST(PaperScenario, WallsWithHolesCylinderSqueezesThroughEveryWall) {
+  for (int seed : {1, 3}) {
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    const fs::path out = scratch("walls_with_holes_" + std::to_string(seed));
+    ASSERT_EQ(runSoftpath("run " + config("walls_with_holes") + " --seed " + std::to_string(seed) + " --out " +
+                          out.string() + " --set output.frames_every=100"),
+              0);
+    const nlohmann::json r = checkReachedGoal(out, 720, 216);
+    EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
+    fs::remove_all(out);
+  }
+}
+
 // Without the path's shortcuts and centring the point-robot path enters the cup over the rim at
 // a slant; centring brings it through the middle. Off-axis starts need the path centred too.
 TEST(PaperScenario, BallInCupFromOffAxisStartsAndUnshortenedPaths) {
