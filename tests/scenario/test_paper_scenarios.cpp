@@ -76,6 +76,16 @@ TEST(PaperScenario, WallsWithHolesCylinderSqueezesThroughEveryWall) {
   }
 }
 
+// The same capsule down the Z Tunnel's first shaft, along the slab and down the second shaft: the
+// passage is 1 x 1, so it has to squeeze and bend round both corners.
+TEST(PaperScenario, TunnelCylinderBendsRoundBothCorners) {
+  const fs::path out = scratch("tunnel_1");
+  ASSERT_EQ(runSoftpath("run " + config("tunnel") + " --seed 1 --out " + out.string() + " --set output.frames_every=200"), 0);
+  const nlohmann::json r = checkReachedGoal(out, 720, 108);
+  EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
+  fs::remove_all(out);
+}
+
 // Without the path's shortcuts and centring the point-robot path enters the cup over the rim at
 // a slant; centring brings it through the middle. Off-axis starts need the path centred too.
 TEST(PaperScenario, BallInCupFromOffAxisStartsAndUnshortenedPaths) {
