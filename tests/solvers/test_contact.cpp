@@ -99,3 +99,35 @@ TEST(ContactResolver, SharpEdgeDoesNotCutBetweenNodes) {
   }
   EXPECT_GT(pushes, 0);
 }
+
+TEST(ContactResolver, NodeBesideTheRimOfAnOpeningSlidesRoundItInsteadOfHooking) {
+  // The ball's top node rises into the underside of a wall just beside the rim of the opening
+  // (the free side y > rim): on the sharp edge it would only lose its upward velocity and stay
+  // hooked under the wall; the rounded edge turns that push into a slide toward the opening.
+  // Far from the rim the face is flat and nothing turns.
+  Scene probe({});
+  int top = 0;
+  const Eigen::VectorXd rest = probe.net.restPositions();
+  for (int i = 0; i < probe.net.numNodes(); ++i)
+    if (rest[3 * i + 2] > rest[3 * top + 2]) top = i;
+  const Eigen::Vector3d p = rest.segment<3>(3 * top);
+  auto slideAfterHit = [&](double rim_offset) {
+    const double underside = p.z() + 0.002;
+    Scene s({geometry::box({p.x() - 2, p.y() - 3, underside}, {p.x() + 2, p.y() + rim_offset, underside + 0.25})});
+    solvers::ContactResolver contact(s.obstacles, s.net, 0.01);
+    Eigen::VectorXd X = rest, V = Eigen::VectorXd::Zero(X.size());
+    for (int i = 0; i < s.net.numNodes(); ++i) X[3 * i + 2] += 0.01, V[3 * i + 2] = 4.0;
+    const auto stats = contact.resolve(rest, X, V);
+    EXPECT_GE(stats.swept_entries, 1);
+    EXPECT_EQ(nodesInside(s.obstacles, X), 0);
+    // Above the underside only in the opening: the slide goes round the rim, not into the wall.
+    if (X[3 * top + 2] > underside) EXPECT_GT(X[3 * top + 1], p.y() + rim_offset);
+    return V.segment<3>(3 * top);
+  };
+  const Eigen::Vector3d beside = slideAfterHit(0.001);
+  EXPECT_GT(beside.y(), 1.0);   // toward the opening, a good part of the 4 it rose with
+  EXPECT_GT(beside.z(), 0.0);   // and up round the rim
+  const Eigen::Vector3d far = slideAfterHit(0.5);
+  EXPECT_NEAR(far.y(), 0.0, 1e-9);
+  EXPECT_NEAR(far.z(), 0.0, 1e-9);
+}
