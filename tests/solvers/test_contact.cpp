@@ -121,7 +121,9 @@ TEST(ContactResolver, NodeBesideTheRimOfAnOpeningSlidesRoundItInsteadOfHooking) 
     EXPECT_GE(stats.swept_entries, 1);
     EXPECT_EQ(nodesInside(s.obstacles, X), 0);
     // Above the underside only in the opening: the slide goes round the rim, not into the wall.
-    if (X[3 * top + 2] > underside) EXPECT_GT(X[3 * top + 1], p.y() + rim_offset);
+    if (X[3 * top + 2] > underside) {
+      EXPECT_GT(X[3 * top + 1], p.y() + rim_offset);
+    }
     return V.segment<3>(3 * top);
   };
   const Eigen::Vector3d beside = slideAfterHit(0.001);
