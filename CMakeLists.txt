@@ -10,6 +10,7 @@ endif()
 
 option(SOFTPATH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(SOFTPATH_BUILD_TESTS "Build the tests and benchmarks" ON)
+option(SOFTPATH_FUZZ "Build only the libFuzzer targets of tests/fuzz (requires clang)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
@@ -27,6 +28,19 @@ endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(cmake/Dependencies.cmake)
+
+if(SOFTPATH_FUZZ)
+  # The fuzz build holds the input readers and nothing else, under ASan and UBSan.
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SOFTPATH_FUZZ=ON needs clang: -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(core)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 add_subdirectory(core)
 add_subdirectory(geometry)

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -160,6 +161,16 @@ struct ExperimentConfig {
   ContactConfig contact;
   OutputConfig output;
   std::string base_dir;  // folder of the config file; mesh paths are relative to it
+  // Where keys came from, for messages about them after loading (meshes, obstacles, stability):
+  // dotted key -> "file:line", or "file: --set key=value" for overridden ones.
+  std::string source;  // the config file as named by the user
+  std::map<std::string, std::string> locations;
+  // "file:line: key" for `key`, falling back to the file alone.
+  std::string where(const std::string& key) const {
+    auto it = locations.find(key);
+    const std::string at = it != locations.end() ? it->second : source.empty() ? std::string("<config>") : source;
+    return at + ": " + key;
+  }
 };
 
 }  // namespace softpath::core

@@ -555,6 +555,35 @@ void checkName(const Ctx& ctx, const Section& top, const std::string& name) {
                "and '-'");
 }
 
+// The locations of the keys checked after loading (experiments/Scene.cpp, Experiment.cpp).
+void recordLocations(const Ctx& ctx, const YAML::Node& root, core::ExperimentConfig& cfg) {
+  cfg.source = ctx.source;
+  auto node = [&](std::initializer_list<std::string> keys) {
+    YAML::Node n = root;  // reset(), not assignment: assigning a yaml-cpp node writes through
+    for (const auto& k : keys) {
+      const YAML::Node& cur = n;
+      if (!cur.IsMap() || !cur[k].IsDefined()) return YAML::Node();
+      n.reset(cur[k]);
+    }
+    return n;
+  };
+  auto record = [&](const std::string& key, const YAML::Node& n) { cfg.locations[key] = location(ctx, {key}, n); };
+  record("workspace", node({"workspace"}));
+  record("robot.start", node({"robot", "start"}));
+  record("robot.goal", node({"robot", "goal"}));
+  record("robot.shape", node({"robot", "shape"}));
+  record("robot.shape.mesh", node({"robot", "shape", "mesh"}));
+  record("simulation.dt", node({"simulation", "dt"}));
+  record("simulation.integrator", node({"simulation", "integrator"}));
+  const YAML::Node obstacles = node({"obstacles"});
+  for (std::size_t i = 0; i < cfg.obstacles.size(); ++i) {
+    const std::string key = "obstacles[" + std::to_string(i) + "]";
+    const YAML::Node item = obstacles.IsSequence() && i < obstacles.size() ? obstacles[i] : YAML::Node();
+    record(key, item);
+    record(key + ".mesh", item.IsMap() && item["mesh"].IsDefined() ? item["mesh"] : item);
+  }
+}
+
 core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   core::ExperimentConfig cfg;
   cfg.base_dir = ctx.base_dir.string();
@@ -1099,7 +1128,9 @@ core::ExperimentConfig parseConfig(const std::string& yaml_text, const std::stri
                        ": the config is empty; required keys: name, workspace, robot.start, "
                        "robot.goal");
     checkKeys(ctx, root, schema(), "");
-    return parseTree(ctx, root);
+    core::ExperimentConfig cfg = parseTree(ctx, root);
+    recordLocations(ctx, root, cfg);
+    return cfg;
   } catch (const YAML::Exception& e) {
     // Only reachable through a yaml-cpp corner not covered above; still bad input, not a crash.
     throw InputError(ctx.source + ": " + e.what());

@@ -1,5 +1,6 @@
 #include "experiments/Experiment.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -29,6 +30,45 @@ std::string vec(const Eigen::Vector3d& p) {
   return b;
 }
 nlohmann::json toJson(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; }
+// Symplectic Euler with the damping C = c M is stable for a mode of frequency w only when
+// (h w)^2 < 4 - 2 h c. Two bounds on the highest frequency w_max of M^-1 K at rest, where the
+// gas adds only a positive semi-definite term: from above, Gershgorin's 4 sum(k_i) / m_i (the
+// resolved explicit_dt_limit, conservative by about a factor of two); from below, the Rayleigh
+// quotient of one node moved alone along its stiffest direction, lambda_max(sum_j k_ij n n^T) / m_i.
+// A dt beyond the first is a warning (the run may still hold); a dt that the second proves
+// unstable cannot give a result, so it is an error.
+void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig& cfg) {
+  const core::SpringNetwork& net = *e.robot;
+  const Eigen::VectorXd& X = net.restPositions();
+  std::vector<Eigen::Matrix3d> block(net.numNodes(), Eigen::Matrix3d::Zero());
+  for (const auto& sp : net.springs()) {
+    const Eigen::Vector3d d = (X.segment<3>(3 * sp.j) - X.segment<3>(3 * sp.i)).normalized();
+    block[sp.i] += sp.stiffness * d * d.transpose();
+    block[sp.j] += sp.stiffness * d * d.transpose();
+  }
+  double w2_low = 0;
+  for (int i = 0; i < net.numNodes(); ++i)
+    w2_low = std::max(w2_low, block[i].selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff() / net.masses()[i]);
+  const double h = cfg.simulation.dt, c = cfg.robot.springs.damping;
+  const double bound = 4.0 - 2.0 * h * c;
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  if (bound <= 0 || h * h * w2_low >= bound)
+    throw core::InputError(cfg.where("simulation.dt") + ": " + num(h) +
+                           " is beyond the explicit integrator's stability limit for this robot: its stiffest node "
+                           "oscillates at " + num(std::sqrt(w2_low)) + " rad/s or faster, so the run cannot be stable "
+                           "above dt = " + num(bound > 0 ? std::sqrt(bound / w2_low) : 0.0) + "; use dt <= " +
+                           num(e.resolved.explicit_dt_limit) + " or simulation.integrator: implicit_euler");
+  if (h > e.resolved.explicit_dt_limit)
+    e.warnings.push_back(cfg.where("simulation.dt") + ": " + num(h) +
+                         " is above the explicit integrator's stability estimate of " +
+                         num(e.resolved.explicit_dt_limit) +
+                         " for this robot; expect divergence (use implicit_euler or a smaller dt)");
+}
+
 }  // namespace
 
 nlohmann::json ResolvedParameters::toJson() const {
@@ -97,9 +137,7 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   double w2 = 0;
   for (int i = 0; i < e.robot->numNodes(); ++i) w2 = std::max(w2, 4.0 * ksum[i] / e.robot->masses()[i]);
   e.resolved.explicit_dt_limit = 2.0 / std::sqrt(w2);
-  if (s.integrator == "explicit" && s.dt > e.resolved.explicit_dt_limit)
-    e.warnings.push_back("simulation.dt: " + std::to_string(s.dt) + " is above the explicit integrator's stability limit of about " +
-                         std::to_string(e.resolved.explicit_dt_limit) + " for this robot; expect divergence (use implicit_euler or a smaller dt)");
+  if (s.integrator == "explicit") checkExplicitStability(e, cfg);
 
   for (std::size_t i = 0; i < e.scene.obstacles.size(); ++i) e.obstacles.add(e.scene.obstacles[i]);
   const double margin = std::max(2.0 * e.robot->longestRestEdge(), 4.0 * e.resolved.contact_tolerance);
@@ -107,13 +145,18 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   if (!e.obstacles.empty() && !e.obstacles.closed())
     e.warnings.push_back("obstacles are not all closed: inside tests fall back to surface distance");
 
-  if (e.obstacles.isInside(rc.start)) throw core::InputError("robot.start: " + vec(rc.start) + " is inside an obstacle");
-  if (e.obstacles.isInside(rc.goal)) throw core::InputError("robot.goal: " + vec(rc.goal) + " is inside an obstacle");
+  if (e.obstacles.isInside(rc.start))
+    throw core::InputError(cfg.where("robot.start") + ": " + vec(rc.start) +
+                           " is inside an obstacle; move the start into free space");
+  if (e.obstacles.isInside(rc.goal))
+    throw core::InputError(cfg.where("robot.goal") + ": " + vec(rc.goal) +
+                           " is inside an obstacle; move the goal into free space");
   const Eigen::VectorXd& X0 = e.robot->restPositions();
   for (int i = 0; i < e.robot->numNodes(); ++i)
     if (e.obstacles.isInside(X0.segment<3>(3 * i)))
-      throw core::InputError("robot.start: the robot placed at " + vec(rc.start) + " overlaps an obstacle (node " +
-                             std::to_string(i) + " is inside)");
+      throw core::InputError(cfg.where("robot.start") + ": the robot placed at " + vec(rc.start) +
+                             " overlaps an obstacle (node " + std::to_string(i) +
+                             " is inside); move the start farther from the obstacles or make the robot smaller");
   const Eigen::AlignedBox3d ws(cfg.workspace.min, cfg.workspace.max);
   if (!ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().minCoeff()) ||
       !ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().maxCoeff()))
@@ -237,6 +280,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   j["name"] = cfg.name;
   j["success"] = r.success;
   j["stopped"] = r.stopped;
+  j["stop_reason"] = r.stop_reason;
   j["seed"] = cfg.seed;
   j["obstacle_triangles"] = e.obstacles.numTriangles();
   j["robot_triangles"] = robot.faces().rows();
@@ -291,6 +335,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                 1e3 * (r.steps > 0 ? r.simulation_s / r.steps : 0.0), roadmap_s, total_s, r.replans, r.max_volume_error,
                 r.max_strain, r.max_penetration, r.final_goal_distance, options.out_dir.c_str());
   s.line = line;
+  if (!r.stop_reason.empty()) s.line += "\n" + cfg.name + ": " + r.stopped + " at " + r.stop_reason;
   return s;
 }
 

@@ -41,7 +41,12 @@ OutputWriter::OutputWriter(std::string out_dir) : dir_(std::move(out_dir)) {
   if (ec) throw core::InputError("--out " + dir_ + ": cannot create the output directory: " + ec.message());
   // Frames of an earlier run in the same directory would mix with this run's.
   for (const auto& entry : fs::directory_iterator(fs::path(dir_) / "frames")) fs::remove(entry.path());
-  log_.open(fs::path(dir_) / "log.csv");
+  // So do an earlier run's result and log: the directory never pairs one run's result with
+  // another's frames, even when this run is killed before it ends.
+  fs::remove(fs::path(dir_) / "result.json", ec);
+  fs::remove(fs::path(dir_) / "log.csv", ec);
+  // The log grows under a temporary name and gets its own when the run ends (flush()).
+  log_.open(fs::path(dir_) / "log.csv.tmp");
   if (!log_) throw core::InputError("--out " + dir_ + ": cannot write log.csv");
   log_ << "step,t,cx,cy,cz,volume,energy,max_strain,min_clearance,target_milestone\n";
 }
@@ -61,6 +66,12 @@ void OutputWriter::logStep(const planning::StepRecord& r) {
   std::snprintf(buf, sizeof buf, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", r.step, r.t, r.centroid.x(),
                 r.centroid.y(), r.centroid.z(), r.volume, r.energy, r.max_strain, r.min_clearance, r.target_milestone);
   log_ << buf;
+}
+
+void OutputWriter::flush() {
+  log_.close();
+  if (!log_) throw std::runtime_error("cannot write " + dir_ + "/log.csv.tmp");
+  fs::rename(fs::path(dir_) / "log.csv.tmp", fs::path(dir_) / "log.csv");
 }
 
 void OutputWriter::writeRoadmap(const planning::Roadmap& roadmap, int start, int goal,

@@ -25,10 +25,11 @@ class OutputWriter {
   const std::string& dir() const { return dir_; }
   void writeMesh(const std::string& name, const core::TriangleMesh& mesh) const;  // rest.obj, scene.obj
   void writeFrame(int step, const core::TriangleMesh& surface) const;
-  void logStep(const planning::StepRecord& r);  // appends one row to log.csv
+  void logStep(const planning::StepRecord& r);  // appends one row to log.csv (log.csv.tmp until flush())
   void writeRoadmap(const planning::Roadmap& roadmap, int start, int goal, const std::vector<std::vector<int>>& paths) const;
   void writeResult(const nlohmann::json& result) const;
-  void flush() { log_.flush(); }
+  // Ends the log: log.csv.tmp becomes log.csv. Call once, after the last logStep().
+  void flush();
 
  private:
   std::string dir_;

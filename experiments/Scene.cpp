@@ -51,7 +51,8 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
           break;
       }
     } catch (const core::InputError& e) {
-      throw core::InputError(key + ": " + e.what());
+      throw core::InputError(cfg.where(o.kind == core::ObstacleConfig::Kind::Mesh ? key + ".mesh" : key) + ": " +
+                             e.what());
     }
   }
 
@@ -72,7 +73,8 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
       }
     }
   } catch (const core::InputError& e) {
-    throw core::InputError(std::string("robot.shape: ") + e.what());
+    throw core::InputError(cfg.where(shape.kind == core::RobotShapeConfig::Kind::Mesh ? "robot.shape.mesh" : "robot.shape") +
+                           ": " + e.what());
   }
   return s;
 }

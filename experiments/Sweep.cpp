@@ -829,7 +829,9 @@ Shard parseShard(const std::string& text) {
   Shard s{number(text.substr(0, slash)), number(text.substr(slash + 1))};
   if (s.count < 1) throw InputError("--shard '" + text + "': N must be at least 1");
   if (s.index < 1) throw InputError("--shard '" + text + "': K counts from 1");
-  if (s.index > s.count) throw InputError("--shard '" + text + "': K must not exceed N");
+  if (s.index > s.count)
+    throw InputError("--shard '" + text + "': K must not exceed N (expected K/N with 1 <= K <= N, e.g. --shard " +
+                     std::to_string(s.count) + "/" + std::to_string(s.count) + ")");
   return s;
 }
 

@@ -45,6 +45,49 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
+// 1-based line of a stream position, for messages.
+long lineOf(const std::string& path, std::streamoff pos) {
+  std::ifstream in(path, std::ios::binary);
+  long line = 1;
+  for (std::streamoff i = 0; i < pos && in; ++i)
+    if (in.get() == '\n') ++line;
+  return line;
+}
+
+// CGAL's ASCII OFF reader takes the colour, normal and texture entries of a vertex line (COFF,
+// NOFF, STOFF, 4OFF) from the numbers it found on the line without checking that they are there:
+// a short or garbled line reads past the end of its array. `in` stands after the header counts.
+void checkOffVertexLines(const std::string& path, std::ifstream& in, const std::string& magic, long long nv) {
+  const std::string prefix = magic.substr(0, magic.size() - 3);
+  const bool colors = prefix.find('C') != std::string::npos, normals = prefix.find('N') != std::string::npos,
+             textures = prefix.find("ST") != std::string::npos;
+  const std::size_t h = prefix.find('4') != std::string::npos ? 1 : 0;
+  if (!colors && !normals && !textures && h == 0) return;
+  const std::size_t need = 3 + h + (normals ? 3 + h : 0) + (textures ? 2 + h : 0);
+  std::string line;
+  std::getline(in, line);  // the rest of the counts line
+  for (long long v = 0; v < nv; ++v) {
+    std::streamoff at = 0;
+    do {
+      at = in.tellg();
+      if (!std::getline(in, line)) return;  // truncated: CGAL reports it
+      const std::size_t hash = line.find('#');
+      if (hash != std::string::npos) line.resize(hash);
+    } while (line.find_first_not_of(" \t\r") == std::string::npos);
+    std::istringstream ls(line);
+    std::size_t count = 0;
+    for (double x; ls >> x;) ++count;
+    const std::string where = path + ":" + std::to_string(lineOf(path, at)) + ": vertex " + std::to_string(v + 1);
+    if (count < need)
+      throw InputError(where + " has " + std::to_string(count) + " numbers, a " + magic + " vertex needs at least " +
+                       std::to_string(need) + " (malformed or truncated)");
+    const std::size_t extra = count - need;
+    if (colors && extra != 0 && extra != 1 && extra != 3 && extra != 4)
+      throw InputError(where + " has " + std::to_string(extra) +
+                       " colour entries; a " + magic + " colour is 1 (colour map index), 3 or 4 numbers");
+  }
+}
+
 // CGAL's OFF reader resizes its arrays to the counts in the header before reading anything, and
 // the PLY reader loops over the declared counts: a corrupt header would allocate gigabytes.
 // Every element needs at least a couple of bytes, so counts beyond the file size are refused.
@@ -66,8 +109,9 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     };
     std::string tok;
     if (!next(tok) || tok.size() < 3 || tok.compare(tok.size() - 3, 3, "OFF") != 0) return;
+    const std::string magic = tok;
     if (tok.find("nOFF") != std::string::npos && !next(tok)) return;  // dimension
-    std::string sv, sf;
+    std::string sv, sf, se;
     if (!next(sv) || sv == "BINARY" || !next(sf)) return;
     char* end = nullptr;
     const long long nv = std::strtoll(sv.c_str(), &end, 10);
@@ -78,12 +122,15 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     // Smallest ASCII vertex is "0 0 0\n", smallest face "0\n".
     if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 > static_cast<long double>(fileSize))
       tooLarge(std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
+    if (magic.find('n') != std::string::npos || !next(se)) return;  // nOFF: other dimensions
+    checkOffVertexLines(path, in, magic, nv);
   } else if (ext == ".ply") {
     std::string line;
     if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;
     long double minBytes = 0;
     long long count = 0, total = 0;
     int props = 0;
+    bool element = false;
     auto closeElement = [&] {
       minBytes += static_cast<long double>(count) * std::max(props, 1);
       total += count;
@@ -99,7 +146,11 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
         props = 0;
         if (!(ls >> name >> count)) return;
         if (count < 0 || count > (1LL << 40)) throw InputError(path + ": invalid element count in PLY header");
+        element = true;
       } else if (kw == "property") {
+        // CGAL's reader adds the property to the last element without checking there is one.
+        if (!element)
+          throw InputError(path + ":" + std::to_string(n + 2) + ": PLY header has a property before any element");
         ++props;
       } else if (kw == "end_header") {
         closeElement();

@@ -13,6 +13,31 @@ namespace softpath::planning {
 namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Why the state after a step is numerical garbage, or "" when it is not: a NaN or inf anywhere,
+// a node farther outside the workspace than the workspace's own diagonal, or a mechanical energy
+// (kinetic + deformation) above that of the whole robot crossing that diagonal within one step,
+// which no path force supplies: only an unstable integration grows the energy so far.
+std::string divergence(const solvers::RobotDynamics& dyn, const Eigen::AlignedBox3d& workspace, double dt,
+                       const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
+  if (!X.allFinite() || !V.allFinite()) return "non-finite node position or velocity";
+  const double diagonal = workspace.diagonal().norm();
+  const core::SpringNetwork& net = dyn.network();
+  for (int i = 0; i < net.numNodes(); ++i) {
+    const double out = workspace.exteriorDistance(Eigen::Vector3d(X.segment<3>(3 * i)));
+    if (out > diagonal)
+      return "node " + std::to_string(i) + " is " + std::to_string(out) + " outside the workspace (diagonal " +
+             std::to_string(diagonal) + ")";
+  }
+  double kinetic = 0;
+  for (int i = 0; i < net.numNodes(); ++i) kinetic += 0.5 * net.masses()[i] * V.segment<3>(3 * i).squaredNorm();
+  const double energy = kinetic + dyn.potentialEnergy(X);
+  const double ceiling = 0.5 * net.totalMass() * (diagonal / dt) * (diagonal / dt);
+  if (!(energy <= ceiling))
+    return "energy " + std::to_string(energy) + " beyond the bound " + std::to_string(ceiling) +
+           " of the robot crossing the workspace in one step";
+  return "";
+}
 }  // namespace
 
 PathQuery::PathQuery(Roadmap& roadmap, RoadmapQuery query, const solvers::RobotDynamics& dynamics,
@@ -99,7 +124,10 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     out.integrator_s += std::chrono::duration<double>(t_contact - t_integrate).count();
     out.factorizations += ss.refactored;
     out.solver_iterations += ss.solver_iterations;
-    if (!ss.ok) {
+    if (!ss.ok || !X.allFinite() || !V.allFinite()) {
+      const bool finite = X.allFinite() && V.allFinite();
+      out.stop_reason = "step " + std::to_string(step) + ": " +
+                        (finite ? "the integrator's solve failed" : "non-finite node position or velocity after the integration");
       X = X_prev;
       V = V_prev;
       return finish("diverged");
@@ -121,7 +149,13 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     const bool blown_up = !X.allFinite() || !V.allFinite() ||
                           params_.workspace.exteriorDistance(c_new) > workspace_slack ||
                           check.max_strain > 10 * params_.limits.max_strain || (free_flight && !check.ok());
-    if (blown_up) {
+    std::string garbage = divergence(dynamics_, params_.workspace, params_.dt, X, V);
+    if (blown_up || !garbage.empty()) {
+      if (garbage.empty())
+        garbage = check.max_strain > 10 * params_.limits.max_strain
+                      ? "strain " + std::to_string(check.max_strain) + " beyond 10 times robot.limits.max_strain"
+                      : "limit " + core::toString(check.violation) + " broken in free flight";
+      out.stop_reason = "step " + std::to_string(step) + ": " + garbage;
       X = X_prev;
       V = V_prev;
       return finish("diverged");

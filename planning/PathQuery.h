@@ -47,6 +47,7 @@ struct StepRecord {
 
 struct PathQueryOutcome {
   std::string stopped;  // goal | no_path | max_steps | diverged | interrupted | max_wall
+  std::string stop_reason;  // for diverged: the step and what was wrong with its state
   bool success = false;
   int steps = 0;
   double simulated_time = 0;

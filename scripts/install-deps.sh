@@ -10,4 +10,5 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libeigen3-dev libsuitesparse-dev libopenblas-dev libsundials-dev libfcl-dev libnlopt-cxx-dev \
   libcgal-dev libgmp-dev libmpfr-dev libompl-dev libboost-filesystem-dev libboost-serialization-dev \
   libboost-system-dev libboost-program-options-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
-  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib ompl-demos
+  libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib ompl-demos \
+  clang libclang-rt-14-dev

@@ -21,6 +21,8 @@ softpath_layer_tests(geometry softpath_geometry)
 softpath_layer_tests(solvers softpath_solvers softpath_geometry)
 softpath_layer_tests(planning softpath_planning)
 softpath_layer_tests(experiments softpath_experiments)
+# The fuzz targets' seed corpora and crash regressions (tests/fuzz/regressions/), replayed.
+softpath_layer_tests(fuzz softpath_experiments)
 
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)

@@ -267,12 +267,15 @@ TEST(Scenario, BadInputExitsWithTwoAndNamesTheKey) {
   fs::remove(out.string() + ".log");
 }
 
-TEST(Scenario, ExplicitDivergesAtTenTimesTheStiffnessWhileImplicitReachesTheGoal) {
-  // k = 2000 per unit mass at dt = 0.0025: k dt^2 / m = 2 per edge, four times the explicit
-  // scheme's limit. The instability is reported as such, with the output up to the last good step.
-  const std::string stiff = " --set robot.springs.stiffness=2000 --set output.frames_every=5";
+TEST(Scenario, ExplicitDivergesAtFiveTimesTheStiffnessWhileImplicitReachesTheGoal) {
+  // k = 1000 per unit mass at dt = 0.0025 is 2.5 times the explicit scheme's stability estimate
+  // but below the bound beyond which the run is refused as bad input (at 2000 it is: exit 2).
+  // The instability is reported as such, with the output up to the last good step.
+  const std::string frames = " --set output.frames_every=5";
   const fs::path out = scratch("stiff_explicit");
-  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() + " --set simulation.integrator=explicit" + stiff), 1);
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
+                        " --set simulation.integrator=explicit --set robot.springs.stiffness=1000" + frames),
+            1);
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_EQ(r["stopped"], "diverged");
   const int steps = r["timing"]["steps"];
@@ -282,10 +285,19 @@ TEST(Scenario, ExplicitDivergesAtTenTimesTheStiffnessWhileImplicitReachesTheGoal
   const Mesh frame = readObj(out / "frames" / last);
   for (const auto& v : frame.v)
     for (double x : v) ASSERT_TRUE(std::isfinite(x));
+  EXPECT_NE(r["stop_reason"].get<std::string>().find("step " + std::to_string(steps + 1) + ":"), std::string::npos)
+      << r["stop_reason"];
+  // log.csv: row 0 (the start) and one row per good step.
+  std::ifstream log(out / "log.csv");
+  int lines = 0;
+  for (std::string line; std::getline(log, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 1 + steps) << "header, start row and one row per step";
   fs::remove_all(out);
 
   const fs::path implicit = scratch("stiff_implicit");
-  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + implicit.string() + stiff), 0);
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + implicit.string() + frames +
+                        " --set robot.springs.stiffness=2000"),
+            0);
   EXPECT_EQ(readJson(implicit / "result.json")["stopped"], "goal");
   fs::remove_all(implicit);
 }

@@ -1,0 +1,205 @@
+// Reliability of the real binary: determinism (the same config and seed give the same
+// result.json apart from timings and the same frames, across runs and across --jobs in a sweep),
+// and a sweep interrupted by SIGTERM in the middle: children stopped cleanly, tables complete,
+// resumed on the rerun.
+#include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+extern char** environ;
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kBallInCup = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml";
+
+struct Scratch {
+  fs::path path;
+  explicit Scratch(const std::string& name)
+      : path(fs::temp_directory_path() / ("softpath_reliab_" + name + "_" + std::to_string(getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~Scratch() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(path);
+  }
+};
+
+std::string readFile(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int runSoftpath(const std::string& args, const fs::path& log) {
+  const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > " + log.string() + " 2>&1 < /dev/null";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// result.json with its timing section removed, as text.
+std::string withoutTiming(const fs::path& result) {
+  nlohmann::json j = nlohmann::json::parse(readFile(result));
+  j.erase("timing");
+  return j.dump(1);
+}
+
+// Every file under dir/frames by name.
+std::vector<std::pair<std::string, std::string>> frames(const fs::path& dir) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& e : fs::directory_iterator(dir / "frames")) out.emplace_back(e.path().filename().string(), readFile(e.path()));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void expectSameRun(const fs::path& a, const fs::path& b) {
+  EXPECT_EQ(withoutTiming(a / "result.json"), withoutTiming(b / "result.json")) << a << " vs " << b;
+  EXPECT_EQ(readFile(a / "log.csv"), readFile(b / "log.csv")) << a << " vs " << b;
+  const auto fa = frames(a), fb = frames(b);
+  EXPECT_GE(fa.size(), 3u);
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t i = 0; i < fa.size(); ++i) {
+    EXPECT_EQ(fa[i].first, fb[i].first);
+    EXPECT_TRUE(fa[i].second == fb[i].second) << fa[i].first << " differs between " << a << " and " << b;
+  }
+}
+
+// Processes whose command line mentions `part` (children a sweep left behind).
+int processesMentioning(const std::string& part) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos || name == std::to_string(getpid())) continue;
+    std::string cmd = readFile(e.path() / "cmdline");
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    if (cmd.find(part) != std::string::npos && cmd.find(SOFTPATH_BINARY) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(Determinism, SameConfigAndSeedGiveTheSameResultAndFrames) {
+  const Scratch s("det_run");
+  const std::string args = "run " + kBallInCup + " --seed 4 --set output.frames_every=20 --quiet --out ";
+  ASSERT_EQ(runSoftpath(args + (s.path / "a").string(), s.path / "a.log"), 0) << readFile(s.path / "a.log");
+  ASSERT_EQ(runSoftpath(args + (s.path / "b").string(), s.path / "b.log"), 0) << readFile(s.path / "b.log");
+  expectSameRun(s.path / "a", s.path / "b");
+}
+
+TEST(Determinism, SweepGivesTheSameRunsWithOneJobAndWithTwo) {
+  const Scratch s("det_sweep");
+  std::ofstream(s.path / "sweep.yaml") << "name: det\nbase: " << kBallInCup
+                                       << "\nseeds: [1, 2, 3]\nset: {output.frames_every: 25}\n";
+  const std::string sweep = "sweep " + (s.path / "sweep.yaml").string() + " --quiet --out ";
+  ASSERT_EQ(runSoftpath(sweep + (s.path / "one").string() + " --jobs 1", s.path / "one.log"), 0)
+      << readFile(s.path / "one.log");
+  ASSERT_EQ(runSoftpath(sweep + (s.path / "two").string() + " --jobs 2", s.path / "two.log"), 0)
+      << readFile(s.path / "two.log");
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(s.path / "one" / "runs")) {
+    SCOPED_TRACE(e.path().filename().string());
+    expectSameRun(e.path(), s.path / "two" / "runs" / e.path().filename());
+    ++runs;
+  }
+  EXPECT_EQ(runs, 3);
+}
+
+TEST(Interruption, SigtermStopsASweepCleanlyAndTheRerunResumesIt) {
+  const Scratch s("sweep_term");
+  // Six runs of about a second each (a tenth of Ball in Cup's step), two at a time.
+  std::ofstream(s.path / "sweep.yaml") << "name: term\nbase: " << kBallInCup
+                                       << "\nseeds: [1, 2, 3, 4, 5, 6]\n"
+                                          "set: {output.frames_every: 0, simulation.dt: 0.00025, simulation.max_steps: 40000}\n";
+  const fs::path out = s.path / "out";
+  const std::string bin = SOFTPATH_BINARY, sweep = (s.path / "sweep.yaml").string(), out_s = out.string(),
+                    log = (s.path / "first.log").string();
+  std::vector<std::string> args = {bin, "sweep", sweep, "--out", out_s, "--jobs", "2", "--quiet"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  pid_t pid = -1;
+  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), &fa, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&fa);
+
+  // Wait for the first complete run, then interrupt the sweep in the middle.
+  auto doneRuns = [&] {
+    int n = 0;
+    if (fs::is_directory(out / "runs"))
+      for (const auto& e : fs::directory_iterator(out / "runs")) n += fs::exists(e.path() / "done");
+    return n;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  while (doneRuns() == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(300))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_GT(doneRuns(), 0) << readFile(log);
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  const auto t1 = std::chrono::steady_clock::now();
+  pid_t w = 0;
+  while ((w = waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t1 < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (w == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    FAIL() << "the sweep did not end within 60 s of SIGTERM";
+  }
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  const std::string text = readFile(log);
+  EXPECT_NE(text.find("left by the interrupt"), std::string::npos) << text;
+  EXPECT_EQ(processesMentioning(out_s), 0) << "children still running after the sweep ended";
+
+  // The output is complete: no temporary files, tables and every result.json parse.
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  const int done = doneRuns();
+  EXPECT_LT(done, 6) << "interrupted in the middle";
+  const std::string csv = readFile(out / "results.csv");
+  EXPECT_EQ(csv.rfind("run_id,base,", 0), 0u) << csv;
+  int run_dirs = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(out / "runs")) ++run_dirs;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), run_dirs + 1) << "a header and one whole row per run:\n" << csv;
+  EXPECT_FALSE(readFile(out / "results.ompl.log").empty());
+  int interrupted = 0;
+  for (const auto& e : fs::directory_iterator(out / "runs")) {
+    if (!fs::exists(e.path() / "result.json")) continue;
+    const nlohmann::json r = nlohmann::json::parse(readFile(e.path() / "result.json"));  // throws if half-written
+    if (!fs::exists(e.path() / "done")) {
+      EXPECT_EQ(r["stopped"], "interrupted") << e.path();
+      interrupted += r["stopped"] == "interrupted";
+    }
+  }
+  EXPECT_GE(interrupted, 1) << "a run in flight ends at a step boundary with what it has";
+
+  // The rerun skips the complete runs and does the rest.
+  ASSERT_EQ(runSoftpath("sweep " + sweep + " --out " + out_s + " --jobs 2 --quiet", s.path / "second.log"), 0)
+      << readFile(s.path / "second.log");
+  const std::string second = readFile(s.path / "second.log");
+  EXPECT_NE(second.find(std::to_string(6 - done) + " executed, " + std::to_string(done) + " skipped as complete"),
+            std::string::npos)
+      << second;
+  EXPECT_EQ(doneRuns(), 6);
+  for (const auto& e : fs::directory_iterator(out / "runs"))
+    EXPECT_EQ(nlohmann::json::parse(readFile(e.path() / "result.json"))["stopped"], "goal") << e.path();
+}

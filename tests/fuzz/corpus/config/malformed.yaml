@@ -1,0 +1,5 @@
+name: bad
+simulation:
+  dt: .nan
+  integrater: explicit
+robot: [1, 2

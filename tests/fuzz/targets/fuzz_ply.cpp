@@ -1,0 +1,7 @@
+// libFuzzer target: the bytes as a .ply file through geometry::loadMesh (docs/usage.md).
+#include "FuzzTargets.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  softpath::fuzz::loadMeshBytes(data, size, ".ply");
+  return 0;
+}

@@ -1,0 +1,78 @@
+// Every seed input (tests/fuzz/corpus/<target>/) and every input a fuzzer once crashed on
+// (tests/fuzz/regressions/<target>/) through the fuzz targets' entry points: each must be
+// accepted or rejected with core::InputError, never crash. Runs in every build, the sanitizer
+// build included.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "FuzzTargets.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kFuzzDir = fs::path(SOFTPATH_SOURCE_DIR) / "tests" / "fuzz";
+
+std::vector<std::uint8_t> readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+// file name -> accepted, over the corpus and the regressions of one target.
+std::map<std::string, bool> replay(const std::string& target) {
+  std::map<std::string, bool> accepted;
+  for (const char* kind : {"corpus", "regressions"}) {
+    const fs::path dir = kFuzzDir / kind / target;
+    if (!fs::is_directory(dir)) continue;
+    for (const auto& entry : fs::directory_iterator(dir)) {
+      if (!entry.is_regular_file()) continue;
+      const std::vector<std::uint8_t> bytes = readBytes(entry.path());
+      SCOPED_TRACE(entry.path().string());
+      const bool ok = target == "config" ? softpath::fuzz::loadConfigBytes(bytes.data(), bytes.size())
+                                         : softpath::fuzz::loadMeshBytes(bytes.data(), bytes.size(), "." + target);
+      accepted[std::string(kind) + "/" + entry.path().filename().string()] = ok;
+    }
+  }
+  return accepted;
+}
+
+}  // namespace
+
+TEST(FuzzRegressions, ConfigInputsLoadOrFailCleanly) {
+  const auto r = replay("config");
+  ASSERT_GE(r.size(), 4u);
+  EXPECT_TRUE(r.at("corpus/ball_in_cup.yaml"));
+  EXPECT_TRUE(r.at("corpus/sealed_goal.yaml"));
+  EXPECT_FALSE(r.at("corpus/malformed.yaml"));
+}
+
+TEST(FuzzRegressions, ObjInputsLoadOrFailCleanly) {
+  const auto r = replay("obj");
+  EXPECT_TRUE(r.at("corpus/tetra.obj"));
+  EXPECT_TRUE(r.at("corpus/cube_quads.obj"));
+  EXPECT_FALSE(r.at("corpus/open_negative_indices.obj"));  // open: no robot
+}
+
+TEST(FuzzRegressions, OffInputsLoadOrFailCleanly) {
+  const auto r = replay("off");
+  EXPECT_TRUE(r.at("corpus/tetra.off"));
+  EXPECT_TRUE(r.at("corpus/cube.off"));
+}
+
+TEST(FuzzRegressions, StlInputsLoadOrFailCleanly) {
+  const auto r = replay("stl");
+  EXPECT_TRUE(r.at("corpus/tetra_ascii.stl"));
+  EXPECT_TRUE(r.at("corpus/tetra_binary.stl"));
+}
+
+TEST(FuzzRegressions, PlyInputsLoadOrFailCleanly) {
+  const auto r = replay("ply");
+  EXPECT_TRUE(r.at("corpus/tetra_ascii.ply"));
+  EXPECT_TRUE(r.at("corpus/tetra_binary.ply"));
+}
