@@ -1,5 +1,6 @@
 #include "experiments/ConfigLoader.h"
 
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -553,6 +554,47 @@ void checkName(const Ctx& ctx, const Section& top, const std::string& name) {
            "'" + name +
                "' is not usable as a folder name; use only letters, digits, '_', '.' "
                "and '-'");
+}
+
+// yaml-cpp 0.7's LoadAll loops forever, allocating, when a ',' stands where a document's node
+// should start (",", "[a]\n,", "!tag ,": found by fuzzing, tests/fuzz/regressions/config/): the
+// parser reports an empty document and leaves the ',' unread, so every next document starts at
+// the same place. Walking the documents with the parser alone finds that place without building
+// anything; two documents starting at one position is that loop. The cap guards against any
+// other input that yields documents without end.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+void checkDocumentStarts(const Ctx& ctx, const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  constexpr std::size_t kMaxDocuments = 1000;
+  while (parser.HandleNextDocument(starts)) {
+    const std::size_t n = starts.marks.size();
+    if (n >= 2 && starts.marks[n - 1].pos == starts.marks[n - 2].pos) {
+      const YAML::Mark& m = starts.marks[n - 1];
+      const char ch = m.pos >= 0 && static_cast<std::size_t>(m.pos) < text.size() ? text[m.pos] : ' ';
+      const std::string what = std::isgraph(static_cast<unsigned char>(ch)) ? std::string("'") + ch + "'" : "text";
+      throw InputError(ctx.source + ":" + std::to_string(m.line + 1) + ": malformed YAML: unexpected " + what +
+                       " at column " + std::to_string(m.column + 1) +
+                       (ch == ',' ? " (a ',' separates items only inside [...] or {...})" : ""));
+    }
+    if (n > kMaxDocuments)
+      throw InputError(ctx.source + ": more than " + std::to_string(kMaxDocuments) +
+                       " YAML documents; a config is a single document");
+  }
 }
 
 // The locations of the keys checked after loading (experiments/Scene.cpp, Experiment.cpp).
@@ -1109,6 +1151,7 @@ core::ExperimentConfig parseConfig(const std::string& yaml_text, const std::stri
 
   YAML::Node root;
   try {
+    checkDocumentStarts(ctx, yaml_text);
     const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
     if (docs.size() > 1)
       throw InputError(ctx.source + ": contains " + std::to_string(docs.size()) +

@@ -75,6 +75,9 @@ std::vector<Case> cases() {
        {"config.yaml:", "YAML"}},
       {"MalformedYamlBadIndentation", {{"config.yaml", with("  max_steps: 50", "    max_steps: 50")}}, run,
        {"config.yaml:", "YAML"}},
+      // yaml-cpp alone would loop forever here, allocating (tests/fuzz/regressions/config/).
+      {"MalformedYamlStrayComma", {{"config.yaml", "# a list, not a config\n- a\n,\n"}}, run,
+       {"config.yaml:3", "malformed YAML", "','", "inside [...] or {...}"}},
       {"UnknownKeyWithSuggestion", {{"config.yaml", with("  dt: 0.0025", "  dtt: 0.0025")}}, run,
        {"config.yaml:14", "simulation.dtt", "did you mean", "dt"}},
       {"UnknownSectionWithSuggestion", {{"config.yaml", with("output: {frames_every: 0}", "ouptut: {frames_every: 0}")}},
@@ -179,7 +182,8 @@ struct Output {
 
 Output runBinary(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
-  const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " +
+  // A hang is a failure too: 124 from timeout(1), not 2.
+  const std::string cmd = "timeout -k 5 120 " + std::string(SOFTPATH_BINARY) + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " +
                           err.string() + " < /dev/null";
   const int status = std::system(cmd.c_str());
   Output out;

@@ -1,0 +1,5 @@
+name: x
+workspace: {min: [0, 0, 0], max: [1, 1, 1]}
+---
+[a]
+,
