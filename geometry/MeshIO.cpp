@@ -23,6 +23,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -55,36 +57,70 @@ long lineOf(const std::string& path, std::streamoff pos) {
 }
 
 // CGAL's ASCII OFF reader takes the colour, normal and texture entries of a vertex line (COFF,
-// NOFF, STOFF, 4OFF) from the numbers it found on the line without checking that they are there:
-// a short or garbled line reads past the end of its array. `in` stands after the header counts.
-void checkOffVertexLines(const std::string& path, std::ifstream& in, const std::string& magic, long long nv) {
+// NOFF, STOFF, 4OFF) and the indices and colour of a face line from the numbers it found on the
+// line without checking that they are there: a short, garbled or missing line reads past the end
+// of its array. Colours, once one vertex (face) has them, are read for every later vertex (face)
+// too. A face's size and indices are cast from double to size_t unchecked (undefined for a
+// negative one; a huge size allocates that much). The lines are found and the numbers counted as
+// CGAL does (File_scanner_OFF::scan_vertex, scan_facet): after the header's three counts, skip
+// blanks and '#' lines; the rest of that line, up to a '#', is the element, its numbers read with
+// CGAL's own parser. `in` stands right after the header's last count.
+void checkOffBody(const std::string& path, std::ifstream& in, const std::string& magic, long long nv, long long nf) {
   const std::string prefix = magic.substr(0, magic.size() - 3);
   const bool colors = prefix.find('C') != std::string::npos, normals = prefix.find('N') != std::string::npos,
              textures = prefix.find("ST") != std::string::npos;
   const std::size_t h = prefix.find('4') != std::string::npos ? 1 : 0;
-  if (!colors && !normals && !textures && h == 0) return;
   const std::size_t need = 3 + h + (normals ? 3 + h : 0) + (textures ? 2 + h : 0);
   std::string line;
-  std::getline(in, line);  // the rest of the counts line
-  for (long long v = 0; v < nv; ++v) {
-    std::streamoff at = 0;
-    do {
-      at = in.tellg();
-      if (!std::getline(in, line)) return;  // truncated: CGAL reports it
-      const std::size_t hash = line.find('#');
-      if (hash != std::string::npos) line.resize(hash);
-    } while (line.find_first_not_of(" \t\r") == std::string::npos);
+  std::vector<double> entries;
+  // Reads the next element line into `entries`; returns "file:line: <what> k of n".
+  auto next = [&](const char* what, long long k, long long n) {
+    for (in >> std::ws; in.peek() == '#'; in >> std::ws) std::getline(in, line);
+    const std::streamoff at = in.tellg();
+    if (!std::getline(in, line))
+      throw InputError(path + ": " + what + " " + std::to_string(k + 1) + " of the " + std::to_string(n) + " the " +
+                       magic + " header declares is missing (truncated file, or a wrong count in the header)");
+    const std::size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
     std::istringstream ls(line);
-    std::size_t count = 0;
-    for (double x; ls >> x;) ++count;
-    const std::string where = path + ":" + std::to_string(lineOf(path, at)) + ": vertex " + std::to_string(v + 1);
-    if (count < need)
-      throw InputError(where + " has " + std::to_string(count) + " numbers, a " + magic + " vertex needs at least " +
-                       std::to_string(need) + " (malformed or truncated)");
-    const std::size_t extra = count - need;
-    if (colors && extra != 0 && extra != 1 && extra != 3 && extra != 4)
-      throw InputError(where + " has " + std::to_string(extra) +
-                       " colour entries; a " + magic + " colour is 1 (colour map index), 3 or 4 numbers");
+    entries.clear();
+    for (double x; ls >> CGAL::IO::iformat(x);) entries.push_back(x);
+    return path + ":" + std::to_string(at >= 0 ? lineOf(path, at) : 0) + ": " + what + " " + std::to_string(k + 1) +
+           " of " + std::to_string(n);
+  };
+  // The colour entries after the `used` numbers of an element of a COFF file.
+  auto checkColour = [&](const std::string& where, std::size_t extra, bool& coloured) {
+    if (!colors) return;
+    if (extra != 0 && extra != 1 && extra != 3 && extra != 4)
+      throw InputError(where + " has " + std::to_string(extra) + " colour entries; a " + magic +
+                       " colour is 1 (colour map index), 3 or 4 numbers");
+    if (extra == 0 && coloured)
+      throw InputError(where + " has no colour while earlier ones have one; give every one a colour, or none");
+    coloured = coloured || extra != 0;
+  };
+  bool coloured = false;
+  for (long long v = 0; v < nv; ++v) {
+    const std::string where = next("vertex", v, nv);
+    if (entries.size() < need)
+      throw InputError(where + " has " + std::to_string(entries.size()) + " numbers, a " + magic +
+                       " vertex needs at least " + std::to_string(need) + " (malformed or truncated)");
+    checkColour(where, entries.size() - need, coloured);
+  }
+  coloured = false;
+  for (long long f = 0; f < nf; ++f) {
+    const std::string where = next("face", f, nf);
+    const double size = entries.empty() ? -1 : entries[0];
+    if (!(size >= 0) || size != std::floor(size) || size > static_cast<double>(entries.size()) - 1)
+      throw InputError(where + (entries.empty() ? std::string(" is empty")
+                                                : " declares " + std::to_string(entries[0]) + " vertices but lists " +
+                                                      std::to_string(entries.size() - 1) + " numbers") +
+                       "; a face is its vertex count, then that many vertex indices");
+    const std::size_t n = static_cast<std::size_t>(size);
+    for (std::size_t j = 1; j <= n; ++j)
+      if (!(entries[j] >= 0) || entries[j] != std::floor(entries[j]) || entries[j] >= static_cast<double>(nv))
+        throw InputError(where + ": vertex index " + std::to_string(entries[j]) + " is not one of 0.." +
+                         std::to_string(nv - 1));
+    checkColour(where, entries.size() - 1 - n, coloured);
   }
 }
 
@@ -108,22 +144,41 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
       return false;
     };
     std::string tok;
-    if (!next(tok) || tok.size() < 3 || tok.compare(tok.size() - 3, 3, "OFF") != 0) return;
+    if (!next(tok) || tok.find("OFF") == std::string::npos) return;  // no keyword: plain vertices
+    // CGAL reads the keyword's flags from its first characters and ignores what follows, so
+    // "COFF<garbage>" would still turn on vertex colours: only the exact keywords pass.
+    static const std::regex keyword("(ST)?C?N?4?n?OFF");
+    if (!std::regex_match(tok, keyword)) {
+      std::string shown;
+      for (char ch : tok.substr(0, 16)) shown += std::isprint(static_cast<unsigned char>(ch)) ? ch : '?';
+      throw InputError(path + ":1: '" + shown + "' is not an OFF keyword (OFF, COFF, NOFF, STOFF, 4OFF, nOFF, ...)");
+    }
     const std::string magic = tok;
     if (tok.find("nOFF") != std::string::npos && !next(tok)) return;  // dimension
     std::string sv, sf, se;
     if (!next(sv) || sv == "BINARY" || !next(sf)) return;
+    // With flags, CGAL reads the vertex lines by them: the counts must be plain numbers.
+    const bool flagged = magic != "OFF";
     char* end = nullptr;
+    // The whole token, an embedded NUL included, must be the number: CGAL stops reading there.
+    auto whole = [&end](const std::string& tok) { return end == tok.c_str() + tok.size(); };
     const long long nv = std::strtoll(sv.c_str(), &end, 10);
-    if (*end != '\0') return;
+    if (!whole(sv) && flagged) throw InputError(path + ": malformed vertex count '" + sv + "' in the OFF header");
+    if (!whole(sv)) return;
     const long long nf = std::strtoll(sf.c_str(), &end, 10);
-    if (*end != '\0') return;
+    if (!whole(sf) && flagged) throw InputError(path + ": malformed face count '" + sf + "' in the OFF header");
+    if (!whole(sf)) return;
     if (nv < 0 || nf < 0) throw InputError(path + ": negative vertex or face count in OFF header");
     // Smallest ASCII vertex is "0 0 0\n", smallest face "0\n".
     if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 > static_cast<long double>(fileSize))
       tooLarge(std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
     if (magic.find('n') != std::string::npos || !next(se)) return;  // nOFF: other dimensions
-    checkOffVertexLines(path, in, magic, nv);
+    std::strtoll(se.c_str(), &end, 10);
+    if (!whole(se)) {  // CGAL would read the first vertex from what follows the number
+      if (flagged) throw InputError(path + ": malformed edge count '" + se + "' in the OFF header");
+      return;
+    }
+    checkOffBody(path, in, magic, nv, nf);
   } else if (ext == ".ply") {
     std::string line;
     if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;
@@ -131,6 +186,13 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     long long count = 0, total = 0;
     int props = 0;
     bool element = false;
+    std::string element_name;
+    std::set<std::string> color_types;  // declared types of the current element's colour channels
+    auto checkColors = [&](int n) {
+      if (color_types.count("uchar") && color_types.size() > 1)
+        throw InputError(path + ":" + std::to_string(n + 1) + ": PLY element '" + element_name +
+                         "' mixes colour channel types; declare red, green and blue all uchar (or none)");
+    };
     auto closeElement = [&] {
       minBytes += static_cast<long double>(count) * std::max(props, 1);
       total += count;
@@ -147,12 +209,30 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
         if (!(ls >> name >> count)) return;
         if (count < 0 || count > (1LL << 40)) throw InputError(path + ": invalid element count in PLY header");
         element = true;
+        element_name = name;
+        checkColors(n);
+        color_types.clear();
       } else if (kw == "property") {
         // CGAL's reader adds the property to the last element without checking there is one.
         if (!element)
           throw InputError(path + ":" + std::to_string(n + 2) + ": PLY header has a property before any element");
         ++props;
+        // CGAL reads vertex coordinates as float or double without checking the declared type
+        // (a null dereference otherwise), and a colour channel as uint8 once one of them is.
+        std::string type, name;
+        ls >> type;
+        if (type == "list") ls >> name >> name;
+        ls >> name;
+        if (element_name == "vertex" || element_name == "vertices") {
+          if ((name == "x" || name == "y" || name == "z") && type != "float" && type != "float32" &&
+              type != "double" && type != "float64")
+            throw InputError(path + ":" + std::to_string(n + 2) + ": PLY vertex coordinate '" + name + "' is declared " +
+                             type + "; it must be float or double");
+        }
+        static const std::set<std::string> channels = {"red", "green", "blue", "r", "g", "b"};
+        if (channels.count(name)) color_types.insert(type == "uint8" ? "uchar" : type);
       } else if (kw == "end_header") {
+        checkColors(n + 1);
         closeElement();
         // Each property takes at least one byte (binary uchar) or two (ASCII digit + space).
         if (minBytes > static_cast<long double>(fileSize)) tooLarge(std::to_string(total) + " elements");

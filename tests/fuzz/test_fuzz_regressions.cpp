@@ -76,3 +76,26 @@ TEST(FuzzRegressions, PlyInputsLoadOrFailCleanly) {
   EXPECT_TRUE(r.at("corpus/tetra_ascii.ply"));
   EXPECT_TRUE(r.at("corpus/tetra_binary.ply"));
 }
+
+// Every input under regressions/ once crashed or hung a reader; all of them are bad input, so
+// each must now be refused with a clean error (a hang would stop this test: ctest's timeout).
+TEST(FuzzRegressions, EveryFormerCrashIsRefusedAsBadInput) {
+  const std::map<std::string, std::vector<std::string>> expected = {
+      {"config", {"comma_as_document.yaml", "comma_after_flow_sequence.yaml", "comma_after_tag.yaml"}},
+      {"off",
+       {"coff_vertex_line_without_colour.off", "coff_keyword_with_trailing_garbage.off", "garbled_vertex_count.off",
+        "coff_vertex_on_the_counts_line_and_missing.off", "coff_colour_then_none.off", "coff_truncated_vertices.off",
+        "negative_face_index.off", "nul_after_the_edge_count.off"}},
+      {"ply", {"property_before_element.ply", "integer_vertex_coordinates.ply", "mixed_colour_channel_types.ply"}},
+      {"obj", {}},
+      {"stl", {}}};
+  for (const auto& [target, names] : expected) {
+    const auto r = replay(target);
+    for (const std::string& name : names) EXPECT_EQ(r.count("regressions/" + name), 1u) << target << ": " << name;
+    for (const auto& [name, ok] : r) {
+      if (name.rfind("regressions/", 0) == 0) {
+        EXPECT_FALSE(ok) << target << ": " << name << " was accepted";
+      }
+    }
+  }
+}

@@ -357,6 +357,57 @@ TEST_F(MeshIO, BadFilesThrowInputErrorNamingThePath) {
   expectInputError(write("garbage_header.off", "OFF\n100000000 1 0\n" + garbage), MeshRole::Obstacle);
 }
 
+// CGAL's OFF and PLY readers read past their arrays on these (found by fuzzing,
+// tests/fuzz/regressions/): each is refused before CGAL sees it, naming the line where there is
+// one; the well-formed variants still load.
+TEST_F(MeshIO, OffAndPlyHeadersCgalMisreadsAreRefused) {
+  const std::string faces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string coff = write("tet_coff.off", "COFF\n4 4 0\n# colours: rgb, rgba, index, rgb\n0 0 0 255 0 0\n"
+                                                 "1 0 0 0 1 0 0.5\n\n0 1 0 7\n0 0 1 0 0 255\n" + faces);
+  const std::string noff = write("tet_noff.off", "NOFF\n4 4 0\n0 0 0 0 0 -1\n1 0 0 1 0 0\n0 1 0 0 1 0\n0 0 1 0 0 1\n" + faces);
+  for (const std::string& p : {coff, noff}) {
+    TriangleMesh m;
+    ASSERT_NO_THROW(m = loadMesh(p, MeshRole::Robot)) << p;
+    EXPECT_EQ(m.numFaces(), 4) << p;
+  }
+  expectInputError(write("keyword.off", "COFF-\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
+                   "keyword.off:1: 'COFF-' is not an OFF keyword");
+  expectInputError(write("short.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0\n0 1 0 1 1 1\n3 0 1 2\n"), MeshRole::Obstacle,
+                   "short.off:4: vertex 2 of 3 has 2 numbers");
+  expectInputError(write("two.off", "COFF\n3 1 0\n0 0 0 1 1\n1 0 0 1 1\n0 1 0 1 1\n3 0 1 2\n"), MeshRole::Obstacle,
+                   "two.off:3: vertex 1 of 3 has 2 colour entries");
+  expectInputError(write("then_none.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0 0\n0 1 0 1 1 1\n3 0 1 2\n"),
+                   MeshRole::Obstacle, "then_none.off:4: vertex 2 of 3 has no colour while earlier ones have one");
+  expectInputError(write("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), MeshRole::Obstacle,
+                   "negative.off:6: face 1 of 1: vertex index -1");
+  expectInputError(write("huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1e18 0 1 2\n"), MeshRole::Obstacle,
+                   "huge_face.off:6: face 1 of 1 declares");
+  expectInputError(write("face_colour.off", "COFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 1 1 1\n3 0 2 1\n"),
+                   MeshRole::Obstacle, "face_colour.off:7: face 2 of 2 has no colour");
+  // CGAL reads the first vertex from what follows the counts on their line.
+  expectInputError(write("counts_line.off", "COFF\n3 1 0 1 0 1 255 0 0\n0 1 0\n0 0 1\n3 0 1 2\n"), MeshRole::Obstacle,
+                   "counts_line.off:3: vertex 2 of 3 has no colour");
+  expectInputError(write("truncated.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0 0 1 1 1\n"), MeshRole::Obstacle,
+                   "vertex 3 of the 3 the COFF header declares is missing");
+  expectInputError(write("count.off", "COFF\n3x 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
+                   "malformed vertex count '3x'");
+  const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 4\n";
+  const std::string ply_tail = "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  expectInputError(write("int.ply", ply_head + "property int x\nproperty int y\nproperty int z\n" + ply_tail +
+                                        "0 0 0\n1 0 0\n0 1 0\n0 0 1\n" + faces),
+                   MeshRole::Obstacle, "int.ply:4: PLY vertex coordinate 'x' is declared int");
+  expectInputError(write("mixed.ply", ply_head + "property float x\nproperty float y\nproperty float z\n"
+                                                 "property uchar red\nproperty float green\nproperty uchar blue\n" +
+                                          ply_tail),
+                   MeshRole::Obstacle, "mixes colour channel types");
+  expectInputError(write("orphan.ply", "ply\nformat ascii 1.0\nproperty float x\n" + ply_tail), MeshRole::Obstacle,
+                   "orphan.ply:3: PLY header has a property before any element");
+  const std::string rgb = write("rgb.ply", ply_head + "property float x\nproperty float y\nproperty float z\n"
+                                                      "property uchar red\nproperty uchar green\nproperty uchar blue\n" +
+                                               ply_tail + "0 0 0 1 2 3\n1 0 0 1 2 3\n0 1 0 1 2 3\n0 0 1 1 2 3\n" + faces);
+  EXPECT_NO_THROW(loadMesh(rgb, MeshRole::Robot));
+}
+
 TEST_F(MeshIO, NonFiniteBinaryStlIsRefused) {
   // Binary STL stores raw floats, so a NaN reaches the soup and must be caught after reading.
   std::string data(80, ' ');
