@@ -568,8 +568,20 @@ pid_t spawnRun(const std::string& exe, const SweepPlan& plan, const SweepRun& ru
   posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  // The run starts with SIGINT and SIGTERM blocked and unblocks them once it catches them
+  // (experiments/main.cpp): a SIGTERM from an interrupted sweep that comes while the run is still
+  // starting stays pending and ends the run with its output, instead of killing it.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  posix_spawnattr_setsigmask(&attr, &stop);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) {
     std::ofstream(log, std::ios::app) << "cannot start " << exe << ": " << std::strerror(rc) << "\n";

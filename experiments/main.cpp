@@ -39,9 +39,7 @@ int cmdRun(const std::string& config_path, const std::string& out, int seed, con
   experiments::RunOptions opt;
   opt.out_dir = out.empty() ? (fs::path("out") / cfg.name).string() : out;
   opt.progress = !quiet && isatty(STDOUT_FILENO);
-  opt.interrupt = &g_interrupted;
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  opt.interrupt = &g_interrupted;  // caught since main() started (catchStopSignals)
   const experiments::RunSummary s = experiments::runExperiment(e, opt);
   std::printf("%s\n", s.line.c_str());
   return s.exit_code;
@@ -116,6 +114,36 @@ int cmdScenes() {
   return 0;
 }
 
+// SIGINT and SIGTERM end a run at its next step (CONTRACT.md). They are caught from the start of
+// main(), so that one arriving while the config loads or the roadmap grows still ends the run
+// with its output. They stay blocked across the thread-pinning restart below, and a sweep starts
+// its runs with them blocked (Sweep.cpp): one arriving before the handler exists stays pending
+// and is delivered here, instead of killing the process before it has written anything.
+sigset_t stopSignals() {
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGINT);
+  sigaddset(&s, SIGTERM);
+  return s;
+}
+void catchStopSignals() {
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;  // file writes of the run go on undisturbed
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const sigset_t s = stopSignals();
+  sigprocmask(SIG_UNBLOCK, &s, nullptr);
+}
+// The commands that do not stop at a step boundary: the default action again, and a signal that
+// came while parsing ends the process as it would have.
+void defaultStopSignals() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+  if (g_interrupted.load()) std::raise(SIGTERM);
+}
+
 // OpenBLAS and OpenMP size their thread pools when the libraries load, before main: with two
 // threads on small systems their spinning workers cost more than they give (PERF-NOTES.md).
 // Restart once with one thread each unless the user chose otherwise.
@@ -135,7 +163,10 @@ void pinLibraryThreads(char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const sigset_t stop = stopSignals();
+  sigprocmask(SIG_BLOCK, &stop, nullptr);
   pinLibraryThreads(argv);
+  catchStopSignals();
   CLI::App app{"softpath: constraint-based motion planning of deformable robots"};
   app.require_subcommand(1);
   std::string config_path, out;
@@ -171,6 +202,7 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : 2;
   }
   try {
+    if (!run->parsed() && !sweep->parsed()) defaultStopSignals();
     if (run->parsed()) return cmdRun(config_path, out, seed, sets, quiet);
     if (validate->parsed()) return cmdValidate(config_path);
     if (sweep->parsed()) return cmdSweep(config_path, out, shard, jobs, quiet);

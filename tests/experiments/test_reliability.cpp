@@ -1,7 +1,8 @@
 // Reliability of the real binary: determinism (the same config and seed give the same
-// result.json apart from timings and the same frames, across runs and across --jobs in a sweep),
-// and a sweep interrupted by SIGTERM in the middle: children stopped cleanly, tables complete,
-// resumed on the rerun.
+// result.json apart from timings and the same frames, across runs and across --jobs in a sweep);
+// a run ended by SIGINT or SIGTERM, or by its wall-clock budget, at a step boundary with complete
+// output; and a sweep interrupted by SIGTERM in the middle: children stopped cleanly, tables
+// complete, resumed on the rerun.
 #include <gtest/gtest.h>
 #include <fcntl.h>
 #include <signal.h>
@@ -79,6 +80,100 @@ void expectSameRun(const fs::path& a, const fs::path& b) {
     EXPECT_TRUE(fa[i].second == fb[i].second) << fa[i].first << " differs between " << a << " and " << b;
   }
 }
+
+// Starts `softpath ARGS...` with stdout and stderr into `log`; returns its pid.
+// With `blocked`, SIGINT and SIGTERM start blocked, as a sweep starts its runs (Sweep.cpp).
+pid_t spawnSoftpath(std::vector<std::string> args, const fs::path& log, bool blocked = false) {
+  args.insert(args.begin(), SOFTPATH_BINARY);
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  if (blocked) {
+    sigset_t stop;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    posix_spawnattr_setsigmask(&attr, &stop);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+  }
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, SOFTPATH_BINARY, &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+// Waits up to `limit` for `pid` to end; kills it and returns -1 if it does not, else its status.
+int waitOrKill(pid_t pid, std::chrono::seconds limit) {
+  int status = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  pid_t w = 0;
+  while ((w = waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t0 < limit)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  if (w == 0) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+  }
+  return status;
+}
+
+int lineCount(const fs::path& p) {
+  const std::string text = readFile(p);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// The vertex rows of an OBJ file, as text.
+int objVertices(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += line.rfind("v ", 0) == 0;
+  return n;
+}
+
+// A run that ended early (interrupted or out of wall clock) left a complete output directory:
+// no temporary file, a result.json that parses and says `stopped`, log.csv with the start row and
+// one row per step taken, the first and the last frame, every frame with the rest shape's nodes.
+nlohmann::json expectCompleteOutput(const fs::path& out, const std::string& stopped) {
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  nlohmann::json r;
+  try {
+    r = nlohmann::json::parse(readFile(out / "result.json"));
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << out / "result.json" << " does not parse: " << e.what();
+    return r;
+  }
+  EXPECT_EQ(r["stopped"], stopped);
+  EXPECT_EQ(r["success"], false);
+  const int steps = r["timing"]["steps"];
+  EXPECT_GT(steps, 0) << "ended during the simulation, not before it";
+  EXPECT_EQ(lineCount(out / "log.csv"), 1 + 1 + steps) << "header, start row and one row per step";
+  const std::string log = readFile(out / "log.csv");
+  const std::size_t last = log.rfind('\n', log.size() - 2);
+  EXPECT_EQ(log.substr(last + 1, log.find(',', last) - last - 1), std::to_string(steps)) << "the last row is the last step";
+  EXPECT_NO_THROW(nlohmann::json::parse(readFile(out / "roadmap.json")));
+  const int nodes = objVertices(out / "rest.obj");
+  EXPECT_EQ(nodes, r["robot_nodes"].get<int>());
+  EXPECT_GT(objVertices(out / "scene.obj"), 0);
+  char last_frame[32];
+  std::snprintf(last_frame, sizeof last_frame, "frame_%06d.obj", steps);
+  EXPECT_TRUE(fs::exists(out / "frames" / "frame_000000.obj"));
+  EXPECT_TRUE(fs::exists(out / "frames" / last_frame)) << last_frame;
+  for (const auto& e : fs::directory_iterator(out / "frames")) EXPECT_EQ(objVertices(e.path()), nodes) << e.path();
+  return r;
+}
+
+// Ball in Cup at a fiftieth of its step: a simulation of many seconds, to be cut short.
+const std::vector<std::string> kLongRun = {"--set", "simulation.dt=0.00005", "--set", "simulation.max_steps=4000000",
+                                           "--set", "output.frames_every=500", "--quiet"};
 
 // Processes whose command line mentions `part` (children a sweep left behind).
 int processesMentioning(const std::string& part) {
@@ -202,4 +297,83 @@ TEST(Interruption, SigtermStopsASweepCleanlyAndTheRerunResumesIt) {
   EXPECT_EQ(doneRuns(), 6);
   for (const auto& e : fs::directory_iterator(out / "runs"))
     EXPECT_EQ(nlohmann::json::parse(readFile(e.path() / "result.json"))["stopped"], "goal") << e.path();
+}
+
+class RunSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(RunSignal, EndsTheRunAtAStepBoundaryWithCompleteOutput) {
+  const int sig = GetParam();
+  const Scratch s(std::string("run_") + (sig == SIGINT ? "int" : "term"));
+  const fs::path out = s.path / "out", log = s.path / "run.log";
+  std::vector<std::string> args = {"run", kBallInCup, "--out", out.string()};
+  args.insert(args.end(), kLongRun.begin(), kLongRun.end());
+  const pid_t pid = spawnSoftpath(args, log);
+  ASSERT_GT(pid, 0);
+  // The log reaches the disk in buffer-sized pieces once the simulation runs: then interrupt it.
+  const auto t0 = std::chrono::steady_clock::now();
+  std::error_code ec;
+  int early = 0;
+  pid_t ended = 0;
+  while (!(fs::file_size(out / "log.csv.tmp", ec) > 0 && !ec) &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(300) &&
+         (ended = waitpid(pid, &early, WNOHANG)) == 0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(ended, 0) << "the run ended before the signal, status " << early << ": " << readFile(log);
+  ASSERT_EQ(kill(pid, sig), 0) << readFile(log);
+  const int status = waitOrKill(pid, std::chrono::seconds(60));
+  ASSERT_NE(status, -1) << "the run did not end within 60 s of the signal";
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  const nlohmann::json r = expectCompleteOutput(out, "interrupted");
+  EXPECT_LT(r["timing"]["steps"].get<int>(), 4000000);
+  EXPECT_NE(readFile(log).find("interrupted"), std::string::npos) << "the summary line says how the run ended";
+}
+
+INSTANTIATE_TEST_SUITE_P(Interruption, RunSignal, ::testing::Values(SIGINT, SIGTERM),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGINT ? "Sigint" : "Sigterm");
+                         });
+
+// A sweep's SIGTERM can reach a run before it has caught the signal: the run starts with it
+// blocked, so it stays pending until softpath catches it, and the run still ends as interrupted
+// with a result, instead of dying without one.
+TEST(Interruption, SigtermWhileARunStartsStillEndsItWithAResult) {
+  const Scratch s("run_term_start");
+  const fs::path out = s.path / "out", log = s.path / "run.log";
+  std::vector<std::string> args = {"run", kBallInCup, "--out", out.string()};
+  args.insert(args.end(), kLongRun.begin(), kLongRun.end());
+  const pid_t pid = spawnSoftpath(args, log, /*blocked=*/true);
+  ASSERT_GT(pid, 0);
+  ASSERT_EQ(kill(pid, SIGTERM), 0);  // at once: before main() has run
+  const int status = waitOrKill(pid, std::chrono::seconds(120));
+  ASSERT_NE(status, -1) << "the run did not end within 120 s of the signal";
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  const nlohmann::json r = nlohmann::json::parse(readFile(out / "result.json"));
+  EXPECT_EQ(r["stopped"], "interrupted");
+  EXPECT_EQ(r["success"], false);
+  EXPECT_LT(r["timing"]["steps"].get<int>(), 1000) << "ended at the first step boundary";
+  EXPECT_EQ(lineCount(out / "log.csv"), 2 + r["timing"]["steps"].get<int>());
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+}
+
+TEST(MaxWall, TheWallClockBudgetEndsARunHonestly) {
+  const Scratch s("max_wall");
+  const fs::path out = s.path / "out", log = s.path / "run.log";
+  std::vector<std::string> args = {"run", kBallInCup, "--out", out.string(), "--set", "simulation.max_wall_s=1.5"};
+  args.insert(args.end(), kLongRun.begin(), kLongRun.end());
+  const pid_t pid = spawnSoftpath(args, log);
+  ASSERT_GT(pid, 0);
+  const int status = waitOrKill(pid, std::chrono::seconds(300));
+  ASSERT_NE(status, -1) << "a 1.5 s budget did not end the run within 300 s";
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  const nlohmann::json r = expectCompleteOutput(out, "max_wall");
+  EXPECT_EQ(r["config"]["simulation"]["max_wall_s"], 1.5);
+  // The budget holds the simulation phase; the check comes before every step.
+  const double sim = r["timing"]["simulation_s"].get<double>() + r["timing"]["path_estimation_s"].get<double>();
+  EXPECT_GE(sim, 1.5);
+  EXPECT_LT(sim, 1.5 + 5.0) << "stopped at the first step past the budget";
+  EXPECT_NE(readFile(log).find("max_wall"), std::string::npos) << "the summary line says how the run ended";
 }
