@@ -154,7 +154,7 @@ std::vector<Case> cases() {
         {"nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"}},
        run, {"config.yaml:8", "nan.obj", "robot.shape.mesh", "non-finite"}},
       {"RobotMeshBinaryRenamedObj",
-       {{"config.yaml", robotMeshConfig("model.obj")}, {"model.obj", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe\x10", 16)}},
+       {{"config.yaml", robotMeshConfig("model.obj")}, {"model.obj", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe\x10", 13)}},
        run, {"config.yaml:8", "model.obj", "robot.shape.mesh", "not OBJ text"}},
       {"ObstacleMeshWithoutTriangles",
        {{"config.yaml", with("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}", "  - mesh: points.off")},
