@@ -568,8 +568,20 @@ pid_t spawnRun(const std::string& exe, const SweepPlan& plan, const SweepRun& ru
   posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
+  // The run starts with SIGINT and SIGTERM blocked and unblocks them once it catches them
+  // (experiments/main.cpp): a SIGTERM from an interrupted sweep that comes while the run is still
+  // starting stays pending and ends the run with its output, instead of killing it.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t stop;
+  sigemptyset(&stop);
+  sigaddset(&stop, SIGINT);
+  sigaddset(&stop, SIGTERM);
+  posix_spawnattr_setsigmask(&attr, &stop);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = -1;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawnattr_destroy(&attr);
   posix_spawn_file_actions_destroy(&fa);
   if (rc != 0) {
     std::ofstream(log, std::ios::app) << "cannot start " << exe << ": " << std::strerror(rc) << "\n";
@@ -829,7 +841,9 @@ Shard parseShard(const std::string& text) {
   Shard s{number(text.substr(0, slash)), number(text.substr(slash + 1))};
   if (s.count < 1) throw InputError("--shard '" + text + "': N must be at least 1");
   if (s.index < 1) throw InputError("--shard '" + text + "': K counts from 1");
-  if (s.index > s.count) throw InputError("--shard '" + text + "': K must not exceed N");
+  if (s.index > s.count)
+    throw InputError("--shard '" + text + "': K must not exceed N (expected K/N with 1 <= K <= N, e.g. --shard " +
+                     std::to_string(s.count) + "/" + std::to_string(s.count) + ")");
   return s;
 }
 
