@@ -86,10 +86,12 @@ TEST(PaperScenario, TunnelCylinderBendsRoundBothCorners) {
   fs::remove_all(out);
 }
 
-// Without the path's shortcuts and centring the point-robot path enters the cup over the rim at
-// a slant; centring brings it through the middle. Off-axis starts need the path centred too.
-TEST(PaperScenario, BallInCupFromOffAxisStartsAndUnshortenedPaths) {
+// Ball in Cup under its config, then variants: without the path's shortcuts and centring the
+// point-robot path enters the cup over the rim at a slant, and centring brings it through the
+// middle; off-axis starts need the path centred too.
+TEST(PaperScenario, BallInCupUnderItsConfigFromOffAxisStartsAndWithUnshortenedPaths) {
   const std::vector<std::string> variants = {
+      "",
       "--set roadmap.shortcut=false",
       "--set robot.start=[2.5,1,5.5]",
       "--set robot.start=[3,-3,1]",
