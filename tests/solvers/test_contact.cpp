@@ -111,7 +111,7 @@ TEST(ContactResolver, NodeBesideTheRimOfAnOpeningSlidesRoundItInsteadOfHooking) 
   for (int i = 0; i < probe.net.numNodes(); ++i)
     if (rest[3 * i + 2] > rest[3 * top + 2]) top = i;
   const Eigen::Vector3d p = rest.segment<3>(3 * top);
-  auto slideAfterHit = [&](double rim_offset) {
+  auto slideAfterHit = [&](double rim_offset) -> Eigen::Vector3d {  // a copy: V is local
     const double underside = p.z() + 0.002;
     Scene s({geometry::box({p.x() - 2, p.y() - 3, underside}, {p.x() + 2, p.y() + rim_offset, underside + 0.25})});
     solvers::ContactResolver contact(s.obstacles, s.net, 0.01);
