@@ -97,6 +97,20 @@ void checkOffBody(const std::string& path, std::ifstream& in, const std::string&
     if (extra == 0 && coloured)
       throw InputError(where + " has no colour while earlier ones have one; give every one a colour, or none");
     coloured = coloured || extra != 0;
+    // CGAL casts a colour-map index to int and indexes its map with it (clamped above only), and
+    // r, g, b to unsigned char (times 255 unless all three are integers): out of range, the
+    // cast is undefined (found by fuzzing).
+    const double* c = entries.data() + (entries.size() - extra);
+    if (extra == 1 && !(c[0] >= 0 && c[0] < 2147483648.0))
+      throw InputError(where + ": colour map index " + std::to_string(c[0]) + " is not a number >= 0");
+    if (extra >= 3) {
+      const bool integers = c[0] == std::floor(c[0]) && c[1] == std::floor(c[1]) && c[2] == std::floor(c[2]);
+      for (int k = 0; k < 3; ++k) {
+        const double byte = integers ? c[k] : 255.0 * c[k];
+        if (!(byte > -1 && byte < 256))
+          throw InputError(where + ": colour " + std::to_string(c[k]) + (integers ? " is not in 0..255" : " is not in 0..1"));
+      }
+    }
   };
   bool coloured = false;
   for (long long v = 0; v < nv; ++v) {
@@ -157,27 +171,24 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     if (tok.find("nOFF") != std::string::npos && !next(tok)) return;  // dimension
     std::string sv, sf, se;
     if (!next(sv) || sv == "BINARY" || !next(sf)) return;
-    // With flags, CGAL reads the vertex lines by them: the counts must be plain numbers.
-    const bool flagged = magic != "OFF";
+    // CGAL reads the counts as numbers from wherever the stream stands, so a token such as "6-1"
+    // gives it two counts and shifts every line after it past the checks below (a face size of
+    // -1 then reaches its unchecked cast: found by fuzzing). The counts must be whole tokens.
     char* end = nullptr;
     // The whole token, an embedded NUL included, must be the number: CGAL stops reading there.
     auto whole = [&end](const std::string& tok) { return end == tok.c_str() + tok.size(); };
     const long long nv = std::strtoll(sv.c_str(), &end, 10);
-    if (!whole(sv) && flagged) throw InputError(path + ": malformed vertex count '" + sv + "' in the OFF header");
-    if (!whole(sv)) return;
+    if (!whole(sv)) throw InputError(path + ": malformed vertex count '" + sv + "' in the OFF header");
     const long long nf = std::strtoll(sf.c_str(), &end, 10);
-    if (!whole(sf) && flagged) throw InputError(path + ": malformed face count '" + sf + "' in the OFF header");
-    if (!whole(sf)) return;
+    if (!whole(sf)) throw InputError(path + ": malformed face count '" + sf + "' in the OFF header");
     if (nv < 0 || nf < 0) throw InputError(path + ": negative vertex or face count in OFF header");
     // Smallest ASCII vertex is "0 0 0\n", smallest face "0\n".
     if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 > static_cast<long double>(fileSize))
       tooLarge(std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
     if (magic.find('n') != std::string::npos || !next(se)) return;  // nOFF: other dimensions
     std::strtoll(se.c_str(), &end, 10);
-    if (!whole(se)) {  // CGAL would read the first vertex from what follows the number
-      if (flagged) throw InputError(path + ": malformed edge count '" + se + "' in the OFF header");
-      return;
-    }
+    // CGAL would read the first vertex from what follows the number.
+    if (!whole(se)) throw InputError(path + ": malformed edge count '" + se + "' in the OFF header");
     checkOffBody(path, in, magic, nv, nf);
   } else if (ext == ".ply") {
     std::string line;
