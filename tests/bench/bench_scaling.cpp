@@ -56,10 +56,6 @@ solvers::IntegratorOptions options(const char* solver, const char* refactor) {
   return {.linear_solver = solver, .refactor = refactor, .rtol = 1e-4, .atol = 1e-4};
 }
 
-double energy(const solvers::RobotDynamics& d, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
-  return d.potentialEnergy(X) + 0.5 * V.dot(d.massDiagonal().cwiseProduct(V));
-}
-
 // Stable at dt: over max(20 steps, 0.2 s) of the damped free oscillation every step succeeds, the
 // energy never exceeds 1.5 times the initial one and ends below it, the strain stays below 0.5
 // and the volume within 10% of rest.
@@ -67,15 +63,15 @@ bool stableAt(Ball& b, const char* integrator, const char* solver, const char* r
   auto integ = solvers::Integrator::create(integrator, options(solver, refactor));
   const solvers::RobotDynamics& dyn = b.robot.dyn;
   Eigen::VectorXd X = b.X0, V = Eigen::VectorXd::Zero(X.size());
-  const double E0 = energy(dyn, X, V);
+  const double E0 = test_support::totalEnergy(dyn, X, V);
   const int steps = std::max(20, static_cast<int>(std::ceil(0.2 / dt)));
   for (int k = 0; k < steps; ++k) {
     if (!integ->step(dyn, Eigen::VectorXd(), dt, X, V).ok) return false;
-    const double E = energy(dyn, X, V);
+    const double E = test_support::totalEnergy(dyn, X, V);
     if (!(E <= 1.5 * E0)) return false;
   }
   const double volume = core::prismVolume(X, b.robot.net.faces()) / b.robot.net.restVolume();
-  return energy(dyn, X, V) < E0 && b.robot.net.maxEdgeStrain(X) < 0.5 && std::abs(volume - 1) < 0.1;
+  return test_support::totalEnergy(dyn, X, V) < E0 && b.robot.net.maxEdgeStrain(X) < 0.5 && std::abs(volume - 1) < 0.1;
 }
 
 // On the grid kMaxDt 2^(-j/4), j = 0, 1, ...: the first (largest) stable dt, 0 if none is.

@@ -223,19 +223,10 @@ TEST(Interruption, SigtermStopsASweepCleanlyAndTheRerunResumesIt) {
                                        << "\nseeds: [1, 2, 3, 4, 5, 6]\n"
                                           "set: {output.frames_every: 0, simulation.dt: 0.00025, simulation.max_steps: 40000}\n";
   const fs::path out = s.path / "out";
-  const std::string bin = SOFTPATH_BINARY, sweep = (s.path / "sweep.yaml").string(), out_s = out.string(),
-                    log = (s.path / "first.log").string();
-  std::vector<std::string> args = {bin, "sweep", sweep, "--out", out_s, "--jobs", "2", "--quiet"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = -1;
-  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), &fa, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&fa);
+  const std::string sweep = (s.path / "sweep.yaml").string(), out_s = out.string();
+  const fs::path log = s.path / "first.log";
+  const pid_t pid = spawnSoftpath({"sweep", sweep, "--out", out_s, "--jobs", "2", "--quiet"}, log);
+  ASSERT_GT(pid, 0);
 
   // Wait for the first complete run, then interrupt the sweep in the middle.
   auto doneRuns = [&] {
@@ -249,16 +240,8 @@ TEST(Interruption, SigtermStopsASweepCleanlyAndTheRerunResumesIt) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   ASSERT_GT(doneRuns(), 0) << readFile(log);
   ASSERT_EQ(kill(pid, SIGTERM), 0);
-  int status = 0;
-  const auto t1 = std::chrono::steady_clock::now();
-  pid_t w = 0;
-  while ((w = waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t1 < std::chrono::seconds(60))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  if (w == 0) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    FAIL() << "the sweep did not end within 60 s of SIGTERM";
-  }
+  const int status = waitOrKill(pid, std::chrono::seconds(60));
+  ASSERT_NE(status, -1) << "the sweep did not end within 60 s of SIGTERM";
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
   const std::string text = readFile(log);

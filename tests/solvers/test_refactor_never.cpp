@@ -20,10 +20,7 @@ namespace {
 
 using Ball = test_support::PressureBall;
 using test_support::deformed;
-
-double totalEnergy(const solvers::RobotDynamics& d, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
-  return d.potentialEnergy(X) + 0.5 * V.dot(d.massDiagonal().cwiseProduct(V));
-}
+using test_support::totalEnergy;
 
 Eigen::VectorXd rotated(const Eigen::VectorXd& X, const Eigen::Matrix3d& R) {
   Eigen::VectorXd out(X.size());

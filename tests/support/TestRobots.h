@@ -58,6 +58,11 @@ struct TwoNodeSpring {
   }
 };
 
+// Kinetic plus potential energy of the robot at (X, V).
+inline double totalEnergy(const solvers::RobotDynamics& d, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
+  return d.potentialEnergy(X) + 0.5 * V.dot(d.massDiagonal().cwiseProduct(V));
+}
+
 // Stretched along x by `stretch` at constant volume, and sheared: a deformation with every kind
 // of mode in it.
 inline Eigen::VectorXd deformed(const core::SpringNetwork& net, double stretch) {
