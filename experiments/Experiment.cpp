@@ -225,9 +225,14 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   const auto t_roadmap = Clock::now();
   planning::Roadmap roadmap;
   auto builder = planning::RoadmapBuilder::create(cfg.roadmap.planner);
+  // An interrupt or the wall-clock budget ends a long roadmap build too; the path query below
+  // then stops before its first step and reports which.
+  auto stop = [&] {
+    return (options.interrupt && options.interrupt->load()) || secondsSince(t_total) > cfg.simulation.max_wall_s;
+  };
   const planning::RoadmapQuery query =
       builder->build(e.obstacles, cfg.workspace, cfg.roadmap, cfg.robot.start, cfg.robot.goal,
-                     static_cast<std::uint32_t>(cfg.seed), roadmap);
+                     static_cast<std::uint32_t>(cfg.seed), roadmap, stop);
   const double roadmap_s = secondsSince(t_roadmap);
 
   // 2-3. Path estimate and path query (the constraint-based simulation).
@@ -239,7 +244,9 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   auto validate = [&](int a, int b) {
     return !e.obstacles.segmentCollides(roadmap.milestone(a).position, roadmap.milestone(b).position);
   };
-  planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, e.pathQueryParams(), validate);
+  planning::PathQueryParams query_params = e.pathQueryParams();
+  query_params.max_wall_s -= secondsSince(t_total);  // the budget is the whole run's
+  planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, query_params, validate);
   path_query.setObstacles(&e.obstacles);
   // Clearance along a link, sampled at a quarter of the robot's radius (exact distances).
   const double clearance_step = 0.25 * e.resolved.radius;

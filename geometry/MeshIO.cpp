@@ -3,6 +3,7 @@
 // CGAL stays inside this translation unit: it is slow to compile and none of its types appear in
 // the public interface.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/IO/PLY/PLY_reader.h>
 #include <CGAL/IO/polygon_soup_io.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
@@ -138,6 +139,82 @@ void checkOffBody(const std::string& path, std::ifstream& in, const std::string&
   }
 }
 
+struct PlyProperty {
+  std::string type, size_type, name;  // size_type is set for a list
+};
+struct PlyElement {
+  std::string name;
+  long long count;
+  std::vector<PlyProperty> properties;
+};
+
+// Calls f with a value of the C++ type CGAL's PLY reader uses for a declared type name; returns
+// false for names CGAL does not know (it skips such properties without reading them).
+template <class F>
+bool withPlyType(const std::string& t, F&& f) {
+  if (t == "char" || t == "int8") return f(std::int8_t{}), true;
+  if (t == "uchar" || t == "uint8") return f(std::uint8_t{}), true;
+  if (t == "short" || t == "int16") return f(std::int16_t{}), true;
+  if (t == "ushort" || t == "uint16") return f(std::uint16_t{}), true;
+  if (t == "int" || t == "int32") return f(std::int32_t{}), true;
+  if (t == "uint" || t == "uint32") return f(std::uint32_t{}), true;
+  if (t == "float" || t == "float32") return f(float{}), true;
+  if (t == "double" || t == "float64") return f(double{}), true;
+  return false;
+}
+
+// CGAL's PLY reader sizes each list from the count read in front of it before checking that the
+// read worked: a huge or negative count, or one read past the end of the file (an uninitialised
+// value), allocates without bound (found by fuzzing: 4.7 GB). Walk the body with CGAL's own value
+// reader and bound every list by the bytes left in the file.
+void checkPlyBody(const std::string& path, std::istream& in, int format, const std::vector<PlyElement>& elements,
+                  std::uintmax_t fileSize) {
+  const CGAL::IO::internal::PLY_read_typed_number<std::uint8_t> reader("", static_cast<std::size_t>(format));
+  for (const PlyElement& e : elements) {
+    for (long long j = 0; j < e.count; ++j) {
+      // Built only for a message: the walk runs over every element of the file.
+      auto where = [&](const PlyProperty& p) {
+        return path + ": PLY element '" + e.name + "' " + std::to_string(j + 1) + " of " + std::to_string(e.count) +
+               ", property '" + p.name + "': ";
+      };
+      for (const PlyProperty& p : e.properties) {
+        auto readValue = [&](auto v) {
+          const auto value = reader.template read<decltype(v)>(in);
+          if (in.fail()) {
+            // CGAL's ASCII reader replaces the failed state by badbit alone, dropping eofbit.
+            bool atEnd = in.eof();
+            if (format == 0) {
+              in.clear();
+              in >> std::ws;
+              atEnd = in.peek() == std::char_traits<char>::eof();
+            }
+            throw InputError(where(p) + (atEnd ? "file ends here (truncated)" : "malformed value"));
+          }
+          return static_cast<long double>(value);
+        };
+        if (p.size_type.empty()) {
+          withPlyType(p.type, readValue);
+          continue;
+        }
+        // CGAL reads a list only when it knows its item type and an integer size type.
+        const bool known = p.size_type != "float" && p.size_type != "float32" && p.size_type != "double" &&
+                           p.size_type != "float64" && withPlyType(p.size_type, [](auto) {}) &&
+                           withPlyType(p.type, [](auto) {});
+        if (!known) continue;
+        long double size = 0;
+        withPlyType(p.size_type, [&](auto v) { size = readValue(v); });
+        const std::streamoff at = in.tellg();
+        const long double left = at < 0 ? 0 : static_cast<long double>(fileSize) - at;
+        if (size < 0 || size > left)
+          throw InputError(where(p) + "list of " + std::to_string(static_cast<long long>(size)) +
+                           " entries, more than the " + std::to_string(static_cast<long long>(left)) +
+                           " bytes left in the file hold (truncated or corrupt)");
+        for (long long i = 0; i < static_cast<long long>(size); ++i) withPlyType(p.type, readValue);
+      }
+    }
+  }
+}
+
 // CGAL's OFF reader resizes its arrays to the counts in the header before reading anything, and
 // the PLY reader loops over the declared counts: a corrupt header would allocate gigabytes.
 // Every element needs at least a couple of bytes, so counts beyond the file size are refused.
@@ -196,60 +273,75 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     long double minBytes = 0;
     long long count = 0, total = 0;
     int props = 0;
-    bool element = false;
-    std::string element_name;
+    std::vector<PlyElement> elements;
+    int format = -1;  // CGAL's codes: 0 ASCII, 1 binary little endian, 2 binary big endian
     std::set<std::string> color_types;  // declared types of the current element's colour channels
     auto checkColors = [&](int n) {
       if (color_types.count("uchar") && color_types.size() > 1)
-        throw InputError(path + ":" + std::to_string(n + 1) + ": PLY element '" + element_name +
+        throw InputError(path + ":" + std::to_string(n + 1) + ": PLY element '" + elements.back().name +
                          "' mixes colour channel types; declare red, green and blue all uchar (or none)");
     };
     auto closeElement = [&] {
       minBytes += static_cast<long double>(count) * std::max(props, 1);
       total += count;
     };
-    for (int n = 0; n < 10000 && std::getline(in, line); ++n) {
+    // CGAL reads header lines up to end_header or the end of the file, whichever comes first, and
+    // then the declared elements from a failed stream, sizing a list from an uninitialised count.
+    bool ended = false;
+    int n = 0;
+    for (; std::getline(in, line); ++n) {
       std::istringstream ls(line);
       std::string kw;
       ls >> kw;
-      if (kw == "element") {
+      if (n == 0) {  // CGAL takes the format from the second word of the second line
+        std::string fmt;
+        ls >> fmt;
+        format = fmt == "ascii" ? 0 : fmt == "binary_little_endian" ? 1 : fmt == "binary_big_endian" ? 2 : -1;
+        if (format < 0) return;  // CGAL refuses it
+      } else if (kw == "element") {
         closeElement();
         std::string name;
         count = 0;
         props = 0;
         if (!(ls >> name >> count)) return;
         if (count < 0 || count > (1LL << 40)) throw InputError(path + ": invalid element count in PLY header");
-        element = true;
-        element_name = name;
+        elements.push_back({name, count, {}});
         checkColors(n);
         color_types.clear();
       } else if (kw == "property") {
         // CGAL's reader adds the property to the last element without checking there is one.
-        if (!element)
+        if (elements.empty())
           throw InputError(path + ":" + std::to_string(n + 2) + ": PLY header has a property before any element");
         ++props;
+        PlyProperty p;
+        ls >> p.type;
+        if (p.type == "list") ls >> p.size_type >> p.type;
+        ls >> p.name;
+        elements.back().properties.push_back(p);
         // CGAL reads vertex coordinates as float or double without checking the declared type
         // (a null dereference otherwise), and a colour channel as uint8 once one of them is.
-        std::string type, name;
-        ls >> type;
-        if (type == "list") ls >> name >> name;
-        ls >> name;
-        if (element_name == "vertex" || element_name == "vertices") {
-          if ((name == "x" || name == "y" || name == "z") && type != "float" && type != "float32" &&
-              type != "double" && type != "float64")
+        const std::string& name = p.name;
+        const std::string& type = p.type;
+        if (elements.back().name == "vertex" || elements.back().name == "vertices") {
+          if ((name == "x" || name == "y" || name == "z") &&
+              (!p.size_type.empty() || (type != "float" && type != "float32" && type != "double" && type != "float64")))
             throw InputError(path + ":" + std::to_string(n + 2) + ": PLY vertex coordinate '" + name + "' is declared " +
-                             type + "; it must be float or double");
+                             (p.size_type.empty() ? type : "a list") + "; it must be float or double");
         }
         static const std::set<std::string> channels = {"red", "green", "blue", "r", "g", "b"};
         if (channels.count(name)) color_types.insert(type == "uint8" ? "uchar" : type);
       } else if (kw == "end_header") {
-        checkColors(n + 1);
-        closeElement();
-        // Each property takes at least one byte (binary uchar) or two (ASCII digit + space).
-        if (minBytes > static_cast<long double>(fileSize)) tooLarge(std::to_string(total) + " elements");
-        return;
+        ended = true;
+        break;
       }
     }
+    if (!ended) throw InputError(path + ": PLY header has no end_header line (truncated or corrupt)");
+    checkColors(n + 1);
+    closeElement();
+    // Each property takes at least one byte (binary uchar) or two (ASCII digit + space), and an
+    // element without properties is still one vertex or face per count.
+    if (minBytes > static_cast<long double>(fileSize)) tooLarge(std::to_string(total) + " elements");
+    checkPlyBody(path, in, format, elements, fileSize);
   }
 }
 

@@ -190,7 +190,7 @@ class OmplRoadmapBuilder final : public RoadmapBuilder {
   RoadmapQuery doBuild(const geometry::ObstacleSet& obstacles,
                        const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
                        const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                       std::uint32_t seed, Roadmap& out) override;
+                       std::uint32_t seed, Roadmap& out, const StopRequest& stop) override;
 
  private:
   void exportRoadmap(const OmplPlanner& planner, const geometry::ObstacleSet& obstacles,
@@ -205,7 +205,7 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
                                          const core::WorkspaceConfig& workspace,
                                          const core::RoadmapConfig& cfg,
                                          const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                                         std::uint32_t seed, Roadmap& out) {
+                                         std::uint32_t seed, Roadmap& out, const StopRequest& stop) {
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   for (int i = 0; i < 3; ++i) {
@@ -228,19 +228,23 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
   const auto deadline = std::chrono::steady_clock::now() + kWallTimeSafety;
   const auto cap = static_cast<unsigned long>(cfg.max_milestones);
   auto target = static_cast<unsigned long>(cfg.milestones);
+  bool stopped = false;
+  auto stopRequested = [&] { return stopped = stopped || (stop && stop()); };
   for (;;) {
     planner.grow(ob::PlannerTerminationCondition([&] {
-      return planner.milestones() >= target || std::chrono::steady_clock::now() > deadline;
+      return planner.milestones() >= target || std::chrono::steady_clock::now() > deadline || stopRequested();
     }));
-    if (planner.milestones() < target)
+    if (planner.milestones() < target && !stopped)
       throw core::InputError("roadmap: sampled only " + std::to_string(planner.milestones()) +
                              " of " + std::to_string(target) + " free milestones in " +
                              std::to_string(kWallTimeSafety.count()) +
                              " s; is the free part of the workspace empty?");
     out = Roadmap();
-    exportRoadmap(planner, obstacles, workspace, cfg, out);
-    const RoadmapQuery q = addQueryMilestones(obstacles, workspace, cfg, start, goal, out);
-    if (q.connected || target >= cap) return q;
+    // Stopped: exporting (exact clearances of every milestone) could take long; keep the query.
+    if (!stopped) exportRoadmap(planner, obstacles, workspace, cfg, out);
+    RoadmapQuery q = addQueryMilestones(obstacles, workspace, cfg, start, goal, out);
+    q.stopped = stopped;
+    if (q.connected || target >= cap || stopped) return q;
     // Not connected yet: grow by half again (the samples so far are kept), then re-export.
     target = std::min(cap, target + std::max(1ul, target / 2));
   }

@@ -123,6 +123,9 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
   // The roadmap link being followed: index k of (poly_ids[k], poly_ids[k + 1]).
   auto currentLink = [&](const PathFollower& f) { return seg_of[f.target()]; };
 
+  // A stop that came during the roadmap build ends the query before it plans.
+  if (interrupt && interrupt->load()) return finish("interrupted");
+  if (params_.max_wall_s <= 0) return finish("max_wall");
   std::vector<int> poly_ids = plan(query_.start);
   if (poly_ids.empty()) return finish("no_path");
   PathFollower follower = makeFollower(positions(poly_ids), false);

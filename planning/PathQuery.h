@@ -31,7 +31,7 @@ struct PathQueryParams {
   double path_gain = 600, path_damping = 49, lookahead = 1;
   double stall_time = 1.0;
   double stall_distance = 0.02;  // progress that counts, as a length
-  double max_wall_s = 3600;
+  double max_wall_s = 3600;  // what is left of the run's budget when the query starts
   int max_replans = 100;
   bool shortcut = true;  // straighten each path estimate through visible milestones
   bool center = true;    // move each path estimate away from the obstacles (needs setObstacles)

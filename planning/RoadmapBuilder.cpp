@@ -58,7 +58,7 @@ RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
                                    const core::WorkspaceConfig& workspace,
                                    const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
                                    const Eigen::Vector3d& goal, std::uint32_t seed,
-                                   Roadmap& out) {
+                                   Roadmap& out, const StopRequest& stop) {
   if (!workspace.min.allFinite() || !workspace.max.allFinite() ||
       (workspace.min.array() >= workspace.max.array()).any())
     throw core::InputError("workspace: min " + format(workspace.min) +
@@ -78,7 +78,7 @@ RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
   checkQueryPoint(obstacles, workspace, start, "robot.start");
   checkQueryPoint(obstacles, workspace, goal, "robot.goal");
   out = Roadmap();
-  return doBuild(obstacles, workspace, cfg, start, goal, seed, out);
+  return doBuild(obstacles, workspace, cfg, start, goal, seed, out, stop);
 }
 
 std::unique_ptr<RoadmapBuilder> RoadmapBuilder::create(const std::string& name) { return registry().find(name)(); }

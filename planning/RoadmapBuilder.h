@@ -3,6 +3,7 @@
 // registered by config name (roadmap.planner): prm, prm_star, lazy_prm (OMPL inside the .cpp).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,7 +17,11 @@ namespace softpath::planning {
 struct RoadmapQuery {
   int start = -1, goal = -1;  // milestone ids of the start and goal in the roadmap
   bool connected = false;     // a path exists between them (for lazy planners: before lazy checks)
+  bool stopped = false;       // `stop` ended the growth early: the roadmap is what was sampled by then
 };
+
+// Asked between samples whether to stop growing (an interrupt, or the run's wall-clock budget).
+using StopRequest = std::function<bool()>;
 
 class RoadmapBuilder {
  public:
@@ -24,10 +29,12 @@ class RoadmapBuilder {
   // Samples cfg.milestones milestones in the free part of `workspace`, links each to its
   // neighbours with exact segment tests (unless lazy), adds start and goal as milestones linked
   // to their nearest visible milestones, and keeps growing (up to cfg.max_milestones) while
-  // start and goal are not connected. Deterministic for a given seed.
+  // start and goal are not connected. Deterministic for a given seed. When `stop` says so, growth
+  // ends early and start and goal are still added to what was sampled (stopped = true).
   RoadmapQuery build(const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
                      const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
-                     const Eigen::Vector3d& goal, std::uint32_t seed, Roadmap& out);
+                     const Eigen::Vector3d& goal, std::uint32_t seed, Roadmap& out,
+                     const StopRequest& stop = {});
   virtual bool lazy() const { return false; }
 
   static std::unique_ptr<RoadmapBuilder> create(const std::string& name);  // throws InputError
@@ -37,7 +44,7 @@ class RoadmapBuilder {
   virtual RoadmapQuery doBuild(const geometry::ObstacleSet& obstacles,
                                const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
                                const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                               std::uint32_t seed, Roadmap& out) = 0;
+                               std::uint32_t seed, Roadmap& out, const StopRequest& stop) = 0;
 
   // Steps shared by implementations.
   // Milestone::clearance for a new milestone at p: the obstacle distance when

@@ -354,9 +354,65 @@ TEST(MaxWall, TheWallClockBudgetEndsARunHonestly) {
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
   const nlohmann::json r = expectCompleteOutput(out, "max_wall");
   EXPECT_EQ(r["config"]["simulation"]["max_wall_s"], 1.5);
-  // The budget holds the simulation phase; the check comes before every step.
-  const double sim = r["timing"]["simulation_s"].get<double>() + r["timing"]["path_estimation_s"].get<double>();
-  EXPECT_GE(sim, 1.5);
-  EXPECT_LT(sim, 1.5 + 5.0) << "stopped at the first step past the budget";
+  // The budget holds the whole run, roadmap included; the check comes before every step.
+  const double run = r["timing"]["roadmap_s"].get<double>() + r["timing"]["simulation_s"].get<double>() +
+                     r["timing"]["path_estimation_s"].get<double>();
+  EXPECT_GE(run, 1.5 - 0.01);
+  EXPECT_LT(run, 1.5 + 5.0) << "stopped at the first step past the budget";
   EXPECT_NE(readFile(log).find("max_wall"), std::string::npos) << "the summary line says how the run ended";
+}
+
+// A roadmap far too large to build in the budget: the build itself is cut short.
+const std::vector<std::string> kHugeRoadmap = {"--set", "roadmap.milestones=5000000", "--set",
+                                               "roadmap.max_milestones=5000000", "--quiet"};
+
+// An early stop before the first step: result.json says why, with no step taken and no temporary file.
+nlohmann::json expectStoppedBeforeTheSimulation(const fs::path& out, const std::string& stopped) {
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
+  const nlohmann::json r = nlohmann::json::parse(readFile(out / "result.json"));
+  EXPECT_EQ(r["stopped"], stopped);
+  EXPECT_EQ(r["success"], false);
+  EXPECT_EQ(r["timing"]["steps"], 0);
+  EXPECT_EQ(lineCount(out / "log.csv"), 2) << "header and start row";
+  EXPECT_NO_THROW(nlohmann::json::parse(readFile(out / "roadmap.json")));
+  return r;
+}
+
+TEST(MaxWall, TheBudgetAlsoEndsALongRoadmapBuild) {
+  const Scratch s("max_wall_roadmap");
+  const fs::path out = s.path / "out", log = s.path / "run.log";
+  std::vector<std::string> args = {"run", kBallInCup, "--out", out.string(), "--set", "simulation.max_wall_s=1"};
+  args.insert(args.end(), kHugeRoadmap.begin(), kHugeRoadmap.end());
+  const pid_t pid = spawnSoftpath(args, log);
+  ASSERT_GT(pid, 0);
+  const int status = waitOrKill(pid, std::chrono::seconds(120));
+  ASSERT_NE(status, -1) << "a 1 s budget did not end the roadmap build within 120 s";
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  const nlohmann::json r = expectStoppedBeforeTheSimulation(out, "max_wall");
+  EXPECT_GE(r["timing"]["roadmap_s"].get<double>(), 1.0 - 0.01);
+  EXPECT_LT(r["timing"]["roadmap_s"].get<double>(), 1.0 + 5.0) << "the build checks the budget between samples";
+}
+
+TEST(Interruption, SigintDuringTheRoadmapBuildEndsTheRunWithAResult) {
+  const Scratch s("int_roadmap");
+  const fs::path out = s.path / "out", log = s.path / "run.log";
+  std::vector<std::string> args = {"run", kBallInCup, "--out", out.string()};
+  args.insert(args.end(), kHugeRoadmap.begin(), kHugeRoadmap.end());
+  const pid_t pid = spawnSoftpath(args, log);
+  ASSERT_GT(pid, 0);
+  // scene.obj is written just before the roadmap build starts.
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!fs::exists(out / "scene.obj") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(kill(pid, SIGINT), 0) << readFile(log);
+  const int status = waitOrKill(pid, std::chrono::seconds(30));
+  ASSERT_NE(status, -1) << "the roadmap build did not end within 30 s of the signal";
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  const nlohmann::json r = expectStoppedBeforeTheSimulation(out, "interrupted");
+  EXPECT_GT(r["timing"]["roadmap_s"].get<double>(), 0.2);
+  EXPECT_NE(readFile(log).find("interrupted"), std::string::npos) << "the summary line says how the run ended";
 }

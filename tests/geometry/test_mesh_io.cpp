@@ -2,8 +2,10 @@
 // orientation), role checks (robot vs obstacle) and error reporting on bad files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -406,6 +408,55 @@ TEST_F(MeshIO, OffAndPlyHeadersCgalMisreadsAreRefused) {
                                                       "property uchar red\nproperty uchar green\nproperty uchar blue\n" +
                                                ply_tail + "0 0 0 1 2 3\n1 0 0 1 2 3\n0 1 0 1 2 3\n0 0 1 1 2 3\n" + faces);
   EXPECT_NO_THROW(loadMesh(rgb, MeshRole::Robot));
+}
+
+// CGAL's PLY reader sizes a list from the count in front of it before checking the read: a huge
+// count, or one read past the end of the file or of a header without end_header, allocated
+// gigabytes (found by fuzzing). Every list is bounded by the bytes left; valid binary files load.
+TEST_F(MeshIO, PlyListSizesAreBoundedByTheFile) {
+  const std::string head = "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                           "element face 4\nproperty list uint int vertex_indices\nend_header\n";
+  const std::string verts = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
+  expectInputError(write("huge_list.ply", "ply\nformat ascii 1.0\n" + head + verts + "3000000000 0 2 1\n"),
+                   MeshRole::Obstacle, "huge_list.ply: PLY element 'face' 1 of 4, property 'vertex_indices': list of "
+                                      "3000000000 entries, more than the");
+  expectInputError(write("short_ascii.ply", "ply\nformat ascii 1.0\n" + head + verts + "3 0 2 1\n3 0 1\n"),
+                   MeshRole::Obstacle, "PLY element 'face' 2 of 4, property 'vertex_indices': file ends here");
+  expectInputError(write("no_end.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list int int v\n"),
+                   MeshRole::Obstacle, "no_end.ply: PLY header has no end_header line");
+
+  // The same tetrahedron in both binary byte orders.
+  auto binary = [&](bool big, std::uint32_t firstSize, bool truncate) {
+    std::string data = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
+                       " 1.0\n" + head;
+    auto put = [&](auto v) {
+      char b[sizeof v];
+      std::memcpy(b, &v, sizeof v);
+      if (big) std::reverse(b, b + sizeof v);
+      data.append(b, sizeof v);
+    };
+    const float xyz[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+    for (const auto& v : xyz)
+      for (float c : v) put(c);
+    const std::int32_t faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+    for (int f = 0; f < 4; ++f) {
+      put(f == 0 ? firstSize : std::uint32_t{3});
+      for (std::int32_t i : faces[f]) put(i);
+    }
+    if (truncate) data.resize(data.size() - 2);
+    return data;
+  };
+  for (bool big : {false, true}) {
+    const std::string tag = big ? "be" : "le";
+    TriangleMesh m;
+    ASSERT_NO_THROW(m = loadMesh(write("tet_" + tag + ".ply", binary(big, 3, false)), MeshRole::Robot)) << tag;
+    EXPECT_EQ(m.numFaces(), 4) << tag;
+    EXPECT_DOUBLE_EQ(exactVolume(m), 1.0 / 6.0) << tag;
+    expectInputError(write("huge_" + tag + ".ply", binary(big, 0xffffffffu, false)), MeshRole::Obstacle,
+                     "list of 4294967295 entries");
+    expectInputError(write("cut_" + tag + ".ply", binary(big, 3, true)), MeshRole::Obstacle,
+                     "PLY element 'face' 4 of 4, property 'vertex_indices': file ends here (truncated)");
+  }
 }
 
 TEST_F(MeshIO, NonFiniteBinaryStlIsRefused) {
