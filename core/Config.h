@@ -148,6 +148,7 @@ struct VolumeConfig {
 
 struct ContactConfig {
   double tolerance = kAuto;  // length; auto = 0.01 R
+  double penalty = 0;        // implicit integrators: contact plane stiffness as dt^2 k / m (0: off)
 };
 
 struct OutputConfig {

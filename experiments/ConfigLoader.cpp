@@ -116,7 +116,7 @@ const KeySpec& schema() {
                     leaf("lookahead"), leaf("stall_time"), leaf("max_wall_s")}),
            section("volume", {leaf("method"), leaf("tolerance"), leaf("algorithm"), leaf("xtol_rel"),
                                leaf("max_iterations")}),
-           section("contact", {leaf("tolerance")}), section("output", {leaf("frames_every")})});
+           section("contact", {leaf("tolerance"), leaf("penalty")}), section("output", {leaf("frames_every")})});
   return root;
 }
 
@@ -722,7 +722,9 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   vol.number("xtol_rel", cfg.volume.xtol_rel, Bound::OpenUnit);
   vol.integer("max_iterations", cfg.volume.max_iterations, 1);
 
-  top.sub("contact").numberOrAuto("tolerance", cfg.contact.tolerance, Bound::NonNegative);
+  auto contact = top.sub("contact");
+  contact.numberOrAuto("tolerance", cfg.contact.tolerance, Bound::NonNegative);
+  contact.number("penalty", cfg.contact.penalty, Bound::NonNegative);
   top.sub("output").integer("frames_every", cfg.output.frames_every, 0);
   return cfg;
 }
@@ -1100,6 +1102,7 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   j["volume"]["xtol_rel"] = c.volume.xtol_rel;
   j["volume"]["max_iterations"] = c.volume.max_iterations;
   j["contact"]["tolerance"] = orAuto(c.contact.tolerance);
+  j["contact"]["penalty"] = c.contact.penalty;
   j["output"]["frames_every"] = c.output.frames_every;
   return j;
 }

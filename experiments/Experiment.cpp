@@ -96,6 +96,7 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
   p.stall_time = s.stall_time;
   p.stall_distance = 0.02 * resolved.radius;
   p.max_wall_s = s.max_wall_s;
+  p.contact_penalty = config.contact.penalty;
   p.shortcut = config.roadmap.shortcut;
   p.center = config.roadmap.centering;
   p.centering.spacing = 0.5 * resolved.radius;

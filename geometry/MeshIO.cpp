@@ -263,13 +263,20 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 > static_cast<long double>(fileSize))
       tooLarge(std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
     if (magic.find('n') != std::string::npos || !next(se)) return;  // nOFF: other dimensions
-    std::strtoll(se.c_str(), &end, 10);
+    const long long ne = std::strtoll(se.c_str(), &end, 10);
     // CGAL would read the first vertex from what follows the number.
     if (!whole(se)) throw InputError(path + ": malformed edge count '" + se + "' in the OFF header");
+    // CGAL reads the edge count into an int and doubles it (signed overflow: found by fuzzing);
+    // it is unused otherwise, but a file's edges are fewer than its bytes.
+    if (ne < 0 || static_cast<std::uintmax_t>(ne) > fileSize)
+      throw InputError(path + ": edge count " + se + " in the OFF header is negative or more than the file can hold");
     checkOffBody(path, in, magic, nv, nf);
   } else if (ext == ".ply") {
     std::string line;
-    if (!std::getline(in, line) || line.rfind("ply", 0) != 0) return;
+    // CGAL takes the first word of the first line, leading blanks skipped (a tab before "ply"
+    // otherwise let a file past these checks: found by fuzzing).
+    std::string magic;
+    if (!std::getline(in, line) || !(std::istringstream(line) >> magic) || magic != "ply") return;
     long double minBytes = 0;
     long long count = 0, total = 0;
     int props = 0;

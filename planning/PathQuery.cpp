@@ -40,7 +40,7 @@ std::string divergence(const solvers::RobotDynamics& dyn, const Eigen::AlignedBo
 }
 }  // namespace
 
-PathQuery::PathQuery(Roadmap& roadmap, RoadmapQuery query, const solvers::RobotDynamics& dynamics,
+PathQuery::PathQuery(Roadmap& roadmap, RoadmapQuery query, solvers::RobotDynamics& dynamics,
                      solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
                      std::function<bool(int, int)> validate_link)
     : roadmap_(roadmap),
@@ -133,6 +133,13 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
   double best_progress = -std::numeric_limits<double>::infinity(), progress_time = 0, t = 0;
 
   Eigen::VectorXd external(X.size()), X_prev, V_prev;
+  const bool penalize = params_.contact_penalty > 0 && integrator_.caps().implicit;
+  const double penalty = params_.contact_penalty / (params_.dt * params_.dt);
+  // The planes hold for this query only; the dynamics are left without them.
+  struct ClearPlanes {
+    solvers::RobotDynamics& d;
+    ~ClearPlanes() { d.setContactPlanes({}); }
+  } clear_planes{dynamics_};
   core::LimitCheck previous = core::checkLimits(net, gas, X, params_.limits);
   for (int step = 1; step <= params_.max_steps; ++step) {
     if (interrupt && interrupt->load()) return finish("interrupted");
@@ -152,8 +159,15 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
 
     X_prev = X;
     V_prev = V;
+    if (penalize) {
+      std::vector<solvers::ContactPlane> planes;
+      for (const solvers::NodeContact& k : contact_.nearby())
+        planes.push_back({k.node, k.point, k.normal, penalty * masses[k.node]});
+      dynamics_.setContactPlanes(std::move(planes));
+    }
     const auto t_integrate = Clock::now();
     const solvers::StepStats ss = integrator_.step(dynamics_, external, params_.dt, X, V);
+    if (penalize) dynamics_.setContactPlanes({});  // limits, energy and volume see the robot alone
     const auto t_contact = Clock::now();
     out.integrator_s += std::chrono::duration<double>(t_contact - t_integrate).count();
     out.factorizations += ss.refactored;

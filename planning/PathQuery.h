@@ -38,6 +38,11 @@ struct PathQueryParams {
   CenteringParams centering;
   core::LimitsConfig limits;
   Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
+  // Implicit integrators only: each node in contact after a step is held on its contact plane
+  // during the next step by a one-sided penalty of stiffness contact_penalty * m / dt^2, so the
+  // solve spreads the obstacle's push over the robot instead of the projection straining the
+  // springs at the contact (0: projection alone).
+  double contact_penalty = 0;
 };
 
 struct StepRecord {
@@ -78,7 +83,8 @@ class PathQueryObserver {
 
 class PathQuery {
  public:
-  PathQuery(Roadmap& roadmap, RoadmapQuery query, const solvers::RobotDynamics& dynamics,
+  // `dynamics` carries the contact planes of each step (PathQueryParams::contact_penalty).
+  PathQuery(Roadmap& roadmap, RoadmapQuery query, solvers::RobotDynamics& dynamics,
             solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
             std::function<bool(int, int)> validate_link = {});
   // validate_link(a, b): the straight segment between milestones a and b is free (exact test);
@@ -99,7 +105,7 @@ class PathQuery {
  private:
   Roadmap& roadmap_;
   RoadmapQuery query_;
-  const solvers::RobotDynamics& dynamics_;
+  solvers::RobotDynamics& dynamics_;
   solvers::Integrator& integrator_;
   solvers::ContactResolver& contact_;
   PathQueryParams params_;

@@ -48,7 +48,7 @@ struct ContactResolver::Impl {
   std::vector<int> near_nodes, feature_stamp, candidate_features, pushed_features, moved_nodes, node_stamp;
   std::vector<std::vector<int>> feature_nodes;
   int stamp = 0;
-  std::vector<NodeContact> contacts;
+  std::vector<NodeContact> contacts, nearby;
   mutable std::vector<int> face_stamp;
   mutable std::vector<std::pair<int, Eigen::Vector3d>> ties;
   mutable int face_round = 0;
@@ -344,6 +344,7 @@ ContactResolver::ContactResolver(const geometry::ObstacleSet& obstacles, const c
 ContactResolver::~ContactResolver() = default;
 
 const std::vector<NodeContact>& ContactResolver::contacts() const { return impl_->contacts; }
+const std::vector<NodeContact>& ContactResolver::nearby() const { return impl_->nearby; }
 
 int ContactResolver::numFeaturePoints() const { return static_cast<int>(impl_->features.size()); }
 
@@ -353,6 +354,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   stats.min_clearance = kInf;
   m.near_nodes.clear();
   m.contacts.clear();
+  m.nearby.clear();
   if (m.obstacles.empty()) return stats;
   const int n = m.robot.numNodes();
   for (int i = 0; i < n; ++i) {
@@ -384,6 +386,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
       ++stats.nodes_in_contact;
       m.contacts.push_back({i, prox->point, prox->normal});
     }
+    m.nearby.push_back({i, prox->point, prox->normal});
     stats.min_clearance = std::min(stats.min_clearance, prox->inside ? 0.0 : prox->distance);
   }
   // 3. Obstacle features through robot faces; the nodes they moved are checked once more.

@@ -43,6 +43,9 @@ class ContactResolver {
   double tolerance() const { return tolerance_; }
   // The nodes inside or within tolerance of an obstacle in the last resolve().
   const std::vector<NodeContact>& contacts() const;
+  // The nodes within a rest edge length of an obstacle in the last resolve(), each with the
+  // tangent plane at its closest obstacle point: where the next step may make contact.
+  const std::vector<NodeContact>& nearby() const;
   // X_prev: node positions at the start of the step (outside every obstacle); X, V: after the
   // integrator, corrected in place.
   ContactStats resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V);

@@ -24,6 +24,10 @@ void RobotDynamics::evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const E
   out.volume = gas_.addForces(X, net_.faces(), out.force, out.volume_gradient);
   out.force -= damping_ * mass3_.cwiseProduct(V);
   if (external.size() == n) out.force += external;
+  for (const ContactPlane& p : planes_) {
+    const double gap = p.normal.dot(X.segment<3>(3 * p.node) - p.point);
+    if (gap < 0) out.force.segment<3>(3 * p.node) -= p.stiffness * gap * p.normal;
+  }
 }
 
 SparseMatrix RobotDynamics::stiffnessPattern() const {
@@ -56,6 +60,10 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
       if (it == inner + end || *it != r) throw std::logic_error("stiffness pattern misses an entry");
       return static_cast<int>(it - inner);
     };
+    node_slots_.resize(net_.numNodes());
+    for (int i = 0; i < net_.numNodes(); ++i)
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) node_slots_[i][3 * c + r] = slot(3 * i + r, 3 * i + c);
     spring_slots_.resize(net_.springs().size());
     for (std::size_t k = 0; k < net_.springs().size(); ++k) {
       const core::Spring& s = net_.springs()[k];
@@ -83,6 +91,12 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
         values[slots[27 + 3 * c + r]] -= h;
       }
   }
+  for (const ContactPlane& p : planes_) {
+    if (p.normal.dot(X.segment<3>(3 * p.node) - p.point) >= 0) continue;
+    const Eigen::Matrix3d H = p.stiffness * p.normal * p.normal.transpose();
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r) values[node_slots_[p.node][3 * c + r]] += H(r, c);
+  }
 }
 
 SparseMatrix RobotDynamics::springLaplacian() const {
@@ -104,7 +118,12 @@ SparseMatrix RobotDynamics::springLaplacian() const {
 
 double RobotDynamics::potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const {
   const double V = core::prismVolume(X, net_.faces());
-  return net_.elasticEnergy(X) + (V > 0 ? gas_.potential(V) : 0.0);
+  double contact = 0;
+  for (const ContactPlane& p : planes_) {
+    const double gap = std::min(0.0, p.normal.dot(X.segment<3>(3 * p.node) - p.point));
+    contact += 0.5 * p.stiffness * gap * gap;
+  }
+  return net_.elasticEnergy(X) + (V > 0 ? gas_.potential(V) : 0.0) + contact;
 }
 
 bool ImplicitStepMatrix::assemble(const RobotDynamics& dyn, const SparseMatrix& K, double h) {

@@ -4,10 +4,12 @@
 // (path following, gravity) supplied by the caller. Also assembles the stiffness
 //   K = d^2E/dX^2 (SPD-projected per spring) + (nRT / V^2) g g^T,  g = dV/dX,
 // as a sparse matrix with a fixed pattern (values refilled in place each step) plus the
-// rank-one gas term, kept apart because it is dense.
+// rank-one gas term, kept apart because it is dense. Optional contact planes add a one-sided
+// penalty per node, so that an implicit step sees the obstacles it pressed on last step.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
+#include <utility>
 #include <vector>
 
 #include "core/PressureModel.h"
@@ -23,6 +25,14 @@ struct ForceEvaluation {
   double volume = 0;
 };
 
+// A one-sided penalty keeping node `node` on the outer side of the plane through `point` with
+// unit `normal`: energy stiffness/2 * min(0, normal . (x - point))^2.
+struct ContactPlane {
+  int node = -1;
+  Eigen::Vector3d point, normal;
+  double stiffness = 0;
+};
+
 class RobotDynamics {
  public:
   RobotDynamics(const core::SpringNetwork& net, const core::PressureModel& gas, double damping);
@@ -33,11 +43,17 @@ class RobotDynamics {
   int numDofs() const { return net_.numDofs(); }
   const Eigen::VectorXd& massDiagonal() const { return mass3_; }  // 3N: m_i repeated per axis
 
+  // Replaces the contact planes (none by default); they enter evaluate(), the stiffness and the
+  // potential energy alike.
+  void setContactPlanes(std::vector<ContactPlane> planes) { planes_ = std::move(planes); }
+  const std::vector<ContactPlane>& contactPlanes() const { return planes_; }
+
   // F(X, V) + external; external may be empty (zero).
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::Ref<const Eigen::VectorXd>& V,
                 const Eigen::Ref<const Eigen::VectorXd>& external, ForceEvaluation& out) const;
 
-  // Spring stiffness into `K` (pattern set up on first use, then values overwritten).
+  // Spring stiffness, plus n n^T stiffness of each contact plane the node is behind, into `K`
+  // (pattern set up on first use, then values overwritten).
   void assembleSpringStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, SparseMatrix& K) const;
   // Builds the fixed pattern: 3x3 diagonal blocks and one block pair per spring.
   SparseMatrix stiffnessPattern() const;
@@ -48,7 +64,7 @@ class RobotDynamics {
   // stiffness of refactor: never (Liu et al. 2013).
   SparseMatrix springLaplacian() const;
 
-  // Total potential energy: springs plus gas.
+  // Total potential energy: springs, gas and contact planes.
   double potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const;
 
  private:
@@ -56,9 +72,10 @@ class RobotDynamics {
   const core::PressureModel& gas_;
   double damping_;
   Eigen::VectorXd mass3_;
+  std::vector<ContactPlane> planes_;
   // For spring s, the value-array offsets of its blocks (ii, jj, ij, ji), 9 each, column-major.
   mutable std::vector<std::array<int, 36>> spring_slots_;
-  mutable std::vector<int> diagonal_slots_;  // unused slots cleared each assembly
+  mutable std::vector<std::array<int, 9>> node_slots_;  // each node's diagonal block, column-major
   mutable bool slots_ready_ = false;
   mutable const double* slots_for_ = nullptr;
 };

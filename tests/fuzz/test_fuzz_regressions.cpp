@@ -85,10 +85,11 @@ TEST(FuzzRegressions, EveryFormerCrashIsRefusedAsBadInput) {
       {"off",
        {"coff_vertex_line_without_colour.off", "coff_keyword_with_trailing_garbage.off", "garbled_vertex_count.off",
         "coff_vertex_on_the_counts_line_and_missing.off", "coff_colour_then_none.off", "coff_truncated_vertices.off",
-        "negative_face_index.off", "nul_after_the_edge_count.off"}},
+        "negative_face_index.off", "nul_after_the_edge_count.off", "edge_count_overflows_int.off"}},
       {"ply",
        {"property_before_element.ply", "integer_vertex_coordinates.ply", "mixed_colour_channel_types.ply",
-        "list_size_read_past_the_end.ply", "no_end_header_huge_vertex_count.ply"}},
+        "list_size_read_past_the_end.ply", "no_end_header_huge_vertex_count.ply",
+        "tab_before_the_magic_word.ply"}},
       {"obj", {}},
       {"stl", {}}};
   for (const auto& [target, names] : expected) {

@@ -393,6 +393,8 @@ TEST_F(MeshIO, OffAndPlyHeadersCgalMisreadsAreRefused) {
                    "vertex 3 of the 3 the COFF header declares is missing");
   expectInputError(write("count.off", "COFF\n3x 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
                    "malformed vertex count '3x'");
+  expectInputError(write("edges.off", "OFF\n3 1 1420856963\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
+                   "edges.off: edge count 1420856963 in the OFF header is negative or more than the file can hold");
   const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 4\n";
   const std::string ply_tail = "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
   expectInputError(write("int.ply", ply_head + "property int x\nproperty int y\nproperty int z\n" + ply_tail +

@@ -67,6 +67,49 @@ TEST(RobotDynamics, GasRankOneTermMatchesPressureForceJacobianAlongTheGradient) 
   EXPECT_LT((gas_jac_g - predicted).norm(), 1e-4 * predicted.norm());
 }
 
+// Contact planes (contact.penalty): the force is minus the gradient of the energy they add, and
+// the stiffness is the force's Jacobian; a node on the outer side of its plane feels nothing.
+TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
+  Ball b(100.0, 0.0);
+  const Eigen::VectorXd X = 1.05 * b.net.restPositions();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(X.size());
+  auto force = [&](const Eigen::VectorXd& Y) {
+    solvers::ForceEvaluation e;
+    b.dyn.evaluate(Y, zero, Eigen::VectorXd(), e);
+    return e.force;
+  };
+  const Eigen::VectorXd f_free = force(X);
+  const double E_free = b.dyn.potentialEnergy(X);
+  solvers::SparseMatrix K_free;
+  b.dyn.assembleSpringStiffness(X, K_free);
+  // Node 0 is 0.01 behind its plane, node 1 0.01 in front of its.
+  const Eigen::Vector3d n0 = Eigen::Vector3d(1, 2, 2).normalized(), n1 = Eigen::Vector3d(0, 0, 1);
+  const Eigen::Vector3d x0 = X.segment<3>(0), x1 = X.segment<3>(3);
+  const double k = 5e3;
+  b.dyn.setContactPlanes({{0, x0 + 0.01 * n0, n0, k}, {1, x1 - 0.01 * n1, n1, k}});
+  EXPECT_NEAR(b.dyn.potentialEnergy(X) - E_free, 0.5 * k * 1e-4, 1e-9);
+  const Eigen::VectorXd df = force(X) - f_free;
+  EXPECT_LT((df.segment<3>(0) - k * 0.01 * n0).norm(), 1e-9) << "pushes node 0 out along the normal";
+  EXPECT_LT(df.tail(X.size() - 3).norm(), 1e-9) << "node 1 is in front of its plane";
+  const double h = 1e-6;
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd d = Eigen::VectorXd::Random(X.size());
+    const double dE = (b.dyn.potentialEnergy(X + h * d) - b.dyn.potentialEnergy(X - h * d)) / (2 * h);
+    EXPECT_NEAR(dE, -force(X).dot(d), 1e-5 * std::abs(dE) + 1e-8) << "force = -dE/dX";
+  }
+  solvers::SparseMatrix K;
+  b.dyn.assembleSpringStiffness(X, K);
+  const Eigen::MatrixXd dK = Eigen::MatrixXd(K) - Eigen::MatrixXd(K_free);
+  const Eigen::Matrix3d expected = k * n0 * n0.transpose();
+  EXPECT_LT((dK.topLeftCorner(3, 3) - expected).norm(), 1e-9);
+  EXPECT_LT(dK.norm() - dK.topLeftCorner(3, 3).norm(), 1e-9) << "only node 0's diagonal block changes";
+  // The same planes from the other side: no force, no energy, no stiffness.
+  b.dyn.setContactPlanes({{0, x0 - 0.01 * n0, n0, k}});
+  EXPECT_NEAR(b.dyn.potentialEnergy(X), E_free, 1e-12);
+  EXPECT_LT((force(X) - f_free).norm(), 1e-12);
+  b.dyn.setContactPlanes({});
+}
+
 TEST(LinearSolvers, AllAgreeOnTheImplicitSystem) {
   Ball b(200.0, 2.0, 2);
   solvers::SparseMatrix K;

@@ -1,0 +1,57 @@
+#!/usr/bin/python3
+"""Ball in Cup: explicit against the implicit configurations, wall time per simulated second.
+
+Runs every configuration of ROWS --reps times in interleaved order (the machine is shared and
+noisy: only ratios within one run mean something) and prints docs/performance.md's table, medians,
+with explicit's row of the same stiffness as the baseline.
+  experiments/compare_integrators.py --binary build/experiments/softpath [--reps 3] [--out DIR]
+"""
+import argparse, json, os, pathlib, statistics, subprocess, sys
+
+here = pathlib.Path(__file__).resolve().parent
+ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+ap.add_argument('--binary', default=str(here.parent / 'build' / 'experiments' / 'softpath'))
+ap.add_argument('--config', default=str(here / 'ball_in_cup.yaml'))
+ap.add_argument('--reps', type=int, default=3)
+ap.add_argument('--out', default='/tmp/softpath_compare_integrators', help='scratch output directory')
+a = ap.parse_args()
+B, C = a.binary, a.config
+if not os.access(B, os.X_OK):
+    sys.exit(f'error: {B}: no softpath binary (build first, or pass --binary)')
+rows=[
+ (200,'explicit dt 0.002',['simulation.integrator=explicit','simulation.dt=0.002']),
+ (200,'implicit when_needed dt 0.0025 (default)',[]),
+ (200,'implicit never dt 0.0025',['simulation.refactor=never']),
+ (200,'implicit never dt 0.01',['simulation.refactor=never','simulation.dt=0.01']),
+ (200,'implicit never dt 0.01 penalty 10',['simulation.refactor=never','simulation.dt=0.01','contact.penalty=10']),
+ (200,'implicit never dt 0.0125 penalty 10',['simulation.refactor=never','simulation.dt=0.0125','contact.penalty=10']),
+ (200,'cvode dt 0.0025',['simulation.integrator=cvode']),
+ (2000,'explicit dt 0.0005',['simulation.integrator=explicit','simulation.dt=0.0005']),
+ (2000,'implicit when_needed dt 0.0025',[]),
+ (2000,'implicit never dt 0.005',['simulation.refactor=never','simulation.dt=0.005']),
+ (2000,'implicit never dt 0.005 penalty 10',['simulation.refactor=never','simulation.dt=0.005','contact.penalty=10']),
+ (2000,'implicit never dt 0.0075 penalty 10',['simulation.refactor=never','simulation.dt=0.0075','contact.penalty=10']),
+ (2000,'implicit never dt 0.01 penalty 10',['simulation.refactor=never','simulation.dt=0.01','contact.penalty=10']),
+]
+res={i:[] for i in range(len(rows))}
+for rep in range(a.reps):
+  for i,(k,name,sets) in enumerate(rows):
+    args=[B,'run',C,'--out','/tmp/perf/o','--quiet','--set','output.frames_every=0','--set',f'robot.springs.stiffness={k}']
+    for s in sets: args+=['--set',s]
+    subprocess.run(args,stdout=subprocess.DEVNULL,stderr=subprocess.DEVNULL)
+    r=json.load(open(os.path.join(a.out,'result.json'))); t=r['timing']; p=r['physics']
+    res[i].append(dict(ok=r['stopped']=='goal',stopped=r['stopped'],steps=t['steps'],replans=r['path']['replans'],
+      wps=t['simulation_s']/max(p['simulated_time'],1e-12),intms=1e3*t['integrator_s']/max(t['steps'],1),contms=1e3*t['contact_s']/max(t['steps'],1),
+      strain=p['max_strain'],vol=p['max_volume_error'],pen=p['max_penetration']))
+out=[]
+for i,(k,name,sets) in enumerate(rows):
+  rs=res[i]; med=lambda key: statistics.median(x[key] for x in rs)
+  out.append(dict(k=k,name=name,ok=sum(x['ok'] for x in rs),n=len(rs),stopped=rs[0]['stopped'],steps=med('steps'),replans=med('replans'),wps=med('wps'),intms=med('intms'),contms=med('contms'),strain=med('strain'),vol=med('vol'),pen=med('pen')))
+print('| stiffness | configuration | success | steps | replans | integrator ms/step | contact ms/step | wall / simulated s | explicit ÷ this | max strain | max volume error | max penetration |')
+print('|---|---|---|---|---|---|---|---|---|---|---|---|')
+best={}
+for o in out:
+  if o['name'].startswith('explicit') : best[o['k']]=o['wps']
+for o in out:
+  ratio=best[o['k']]/o['wps'] if o['ok']==o['n'] else float('nan')
+  print(f"| {o['k']} | {o['name']} | {o['ok']}/{o['n']}{'' if o['ok']==o['n'] else ' ('+o['stopped']+')'} | {o['steps']:.0f} | {o['replans']:.0f} | {o['intms']:.3f} | {o['contms']:.3f} | {o['wps']:.3f} | {ratio:.2f} | {o['strain']:.2f} | {o['vol']:.3f} | {o['pen']:.4f} |")
