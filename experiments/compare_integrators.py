@@ -14,10 +14,16 @@ ap.add_argument('--binary', default=str(here.parent / 'build' / 'experiments' / 
 ap.add_argument('--config', default=str(here / 'ball_in_cup.yaml'))
 ap.add_argument('--reps', type=int, default=3)
 ap.add_argument('--out', default='/tmp/softpath_compare_integrators', help='scratch output directory')
+ap.add_argument('--match', action='append', default=[],
+                help='run only the configurations whose name contains this (repeatable); explicit always runs')
 a = ap.parse_args()
 B, C = a.binary, a.config
 if not os.access(B, os.X_OK):
-    sys.exit(f'error: {B}: no softpath binary (build first, or pass --binary)')
+    print(f'error: {B}: no softpath binary (build first, or pass --binary)', file=sys.stderr)
+    sys.exit(2)
+if not os.path.isfile(C):
+    print(f'error: {C}: no such config', file=sys.stderr)
+    sys.exit(2)
 rows=[
  (200,'explicit dt 0.002',['simulation.integrator=explicit','simulation.dt=0.002']),
  (200,'implicit when_needed dt 0.0025 (default)',[]),
@@ -25,21 +31,33 @@ rows=[
  (200,'implicit never dt 0.01',['simulation.refactor=never','simulation.dt=0.01']),
  (200,'implicit never dt 0.01 penalty 10',['simulation.refactor=never','simulation.dt=0.01','contact.penalty=10']),
  (200,'implicit never dt 0.0125 penalty 10',['simulation.refactor=never','simulation.dt=0.0125','contact.penalty=10']),
- (200,'cvode dt 0.0025',['simulation.integrator=cvode']),
+ (200,'cvode CHOLMOD dt 0.0025',['simulation.integrator=cvode']),
+ (200,'cvode cg dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=cg']),
+ (200,'cvode KLU dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=klu']),
  (2000,'explicit dt 0.0005',['simulation.integrator=explicit','simulation.dt=0.0005']),
  (2000,'implicit when_needed dt 0.0025',[]),
  (2000,'implicit never dt 0.005',['simulation.refactor=never','simulation.dt=0.005']),
  (2000,'implicit never dt 0.005 penalty 10',['simulation.refactor=never','simulation.dt=0.005','contact.penalty=10']),
  (2000,'implicit never dt 0.0075 penalty 10',['simulation.refactor=never','simulation.dt=0.0075','contact.penalty=10']),
  (2000,'implicit never dt 0.01 penalty 10',['simulation.refactor=never','simulation.dt=0.01','contact.penalty=10']),
+ (2000,'cvode CHOLMOD dt 0.0025',['simulation.integrator=cvode']),
+ (2000,'cvode cg dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=cg']),
 ]
+if a.match:
+    rows=[r for r in rows if r[1].startswith('explicit') or any(m in r[1] for m in a.match)]
 res={i:[] for i in range(len(rows))}
 for rep in range(a.reps):
   for i,(k,name,sets) in enumerate(rows):
-    args=[B,'run',C,'--out','/tmp/perf/o','--quiet','--set','output.frames_every=0','--set',f'robot.springs.stiffness={k}']
+    args=[B,'run',C,'--out',a.out,'--quiet','--set','output.frames_every=0','--set',f'robot.springs.stiffness={k}']
     for s in sets: args+=['--set',s]
-    subprocess.run(args,stdout=subprocess.DEVNULL,stderr=subprocess.DEVNULL)
-    r=json.load(open(os.path.join(a.out,'result.json'))); t=r['timing']; p=r['physics']
+    result=os.path.join(a.out,'result.json')
+    if os.path.exists(result): os.remove(result)
+    proc=subprocess.run(args,stdout=subprocess.DEVNULL,stderr=subprocess.PIPE,text=True)
+    if not os.path.exists(result):
+        print(f'error: {name} (stiffness {k}) wrote no result.json, exit code {proc.returncode}: {proc.stderr.strip()}',
+              file=sys.stderr)
+        sys.exit(1)
+    r=json.load(open(result)); t=r['timing']; p=r['physics']
     res[i].append(dict(ok=r['stopped']=='goal',stopped=r['stopped'],steps=t['steps'],replans=r['path']['replans'],
       wps=t['simulation_s']/max(p['simulated_time'],1e-12),intms=1e3*t['integrator_s']/max(t['steps'],1),contms=1e3*t['contact_s']/max(t['steps'],1),
       strain=p['max_strain'],vol=p['max_volume_error'],pen=p['max_penetration']))

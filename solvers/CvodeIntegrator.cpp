@@ -27,11 +27,19 @@
 //    residual is exact, so the converged steps and the error control are those of the exact J,
 //    and CVODE re-evaluates J or shrinks the step if Newton stalls.
 // Contacts are discontinuities of the state: the contact resolver moves nodes and removes
-// velocity between steps. So every call integrates one planner step h as a CVODE problem of its
-// own: CVodeReInit from the corrected (X, V) at t = 0, then CVode in CV_NORMAL mode to tout = h
-// with the stop time at tout (no internal step reaches past a contact that only the next call
-// can see). The restart costs the order and step history every step; no internal state is
-// carried from one step to the next except the symbolic factorisations.
+// velocity between steps. So a call whose (X, V) differ from what the last call returned
+// integrates its planner step h as a CVODE problem of its own: CVodeReInit from the corrected
+// (X, V) at t = 0, then CVode in CV_NORMAL mode to tout = h; nothing but the symbolic
+// factorisations is carried over, so such a step is that of a new integrator. A call from
+// exactly the state the last one returned (no contact, no volume correction: most of a run away
+// from the obstacles) goes on from where CVODE stands to the next tout, keeping its order, step
+// size and Newton matrix. CVODE returns y(tout) interpolated from internal steps that may end
+// past tout; no stop time is set, because stopping at every tout shortens the step before it
+// and changes gamma enough to refactorise on most planner steps (measured on Ball in Cup: 109
+// factorisations in 185 steps with the stop, 44 without). What that costs: when CVODE goes on,
+// the part of its last internal step past tout was taken with the previous step's external
+// force, so the path force reaches the dynamics up to one internal step late. The internal step
+// is capped at the planner step h, so the lag is at most h, the delay a planner step has anyway.
 // No exception leaves a C callback: each one catches, stores the exception and reports an
 // unrecoverable failure; doStep rethrows it once CVode has returned.
 #include <cvode/cvode.h>
@@ -112,20 +120,33 @@ class CvodeIntegrator final : public Integrator {
     void* mem = cvode_.get();
     const int n = dyn.numDofs();
     double* y = N_VGetArrayPointer(y_.get());
-    Eigen::Map<Eigen::VectorXd>(y, n) = X;
-    Eigen::Map<Eigen::VectorXd>(y + n, n) = V;
+    // Nothing changed the state since the last step (no contact, no volume correction): CVODE
+    // goes on with its order, step size and Newton matrix instead of restarting. Only the
+    // external force is new, held constant over the step like every force here.
+    const bool resume = resumable_ && h == tolerance_h_ && Eigen::Map<const Eigen::VectorXd>(y, n) == X &&
+                        Eigen::Map<const Eigen::VectorXd>(y + n, n) == V;
+    resumable_ = false;
     if (h != tolerance_h_) {
       double* a = N_VGetArrayPointer(abstol_.get());
       std::fill(a, a + n, atol_);
       std::fill(a + n, a + 2 * n, atol_ / h);
       check(CVodeSVtolerances(mem, rtol_, abstol_.get()), "CVodeSVtolerances");
+      // See the top of the file: an internal step spans at most one planner step.
+      check(CVodeSetMaxStep(mem, h), "CVodeSetMaxStep");
       tolerance_h_ = h;
     }
     system_->setExternal(external);
-    check(CVodeReInit(mem, 0.0, y_.get()), "CVodeReInit");
-    check(CVodeSetStopTime(mem, h), "CVodeSetStopTime");
+    if (resume) {
+      t_ += h;
+    } else {
+      Eigen::Map<Eigen::VectorXd>(y, n) = X;
+      Eigen::Map<Eigen::VectorXd>(y + n, n) = V;
+      check(CVodeReInit(mem, 0.0, y_.get()), "CVodeReInit");
+      t_ = h;
+      counted_iterations_ = counted_setups_ = 0;  // CVodeReInit resets CVODE's counters
+    }
     sunrealtype t = 0;
-    const int flag = CVode(mem, h, y_.get(), &t, CV_NORMAL);
+    const int flag = CVode(mem, t_, y_.get(), &t, CV_NORMAL);
     if (pending_) std::rethrow_exception(std::exchange(pending_, nullptr));
     StepStats stats;
     if (flag < 0) {
@@ -135,8 +156,11 @@ class CvodeIntegrator final : public Integrator {
     long iterations = 0, setups = 0;
     CVodeGetNumNonlinSolvIters(mem, &iterations);
     CVodeGetNumLinSolvSetups(mem, &setups);
-    stats.solver_iterations = static_cast<int>(iterations);  // Newton iterations = linear solves
-    stats.refactored = setups > 0;
+    stats.solver_iterations = static_cast<int>(iterations - counted_iterations_);  // = linear solves
+    stats.refactored = setups > counted_setups_;
+    counted_iterations_ = iterations;
+    counted_setups_ = setups;
+    resumable_ = true;
     X = Eigen::Map<const Eigen::VectorXd>(y, n);
     V = Eigen::Map<const Eigen::VectorXd>(y + n, n);
     return stats;
@@ -164,6 +188,7 @@ class CvodeIntegrator final : public Integrator {
     if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_, solver_options_);  // a fresh symbolic analysis
     system_ = std::make_unique<FirstOrderSystem>(dyn);
     tolerance_h_ = std::numeric_limits<double>::quiet_NaN();
+    resumable_ = false;
     const int n = dyn.numDofs(), size = 2 * n;
 
     SUNContext context = nullptr;
@@ -301,6 +326,9 @@ class CvodeIntegrator final : public Integrator {
   bool klu_;
   double rtol_, atol_;
   double tolerance_h_ = std::numeric_limits<double>::quiet_NaN();  // h the abstol vector was set for
+  double t_ = 0;                          // CVODE's time at the end of the current planner step
+  bool resumable_ = false;                // y_ holds the state the last step returned
+  long counted_iterations_ = 0, counted_setups_ = 0;  // CVODE's counters at the last step's end
   std::unique_ptr<FirstOrderSystem> system_;
   std::unique_ptr<ReducedNewtonSolver> newton_;
   ReducedSolverContent reduced_content_;

@@ -354,10 +354,10 @@ TEST(MaxWall, TheWallClockBudgetEndsARunHonestly) {
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
   const nlohmann::json r = expectCompleteOutput(out, "max_wall");
   EXPECT_EQ(r["config"]["simulation"]["max_wall_s"], 1.5);
-  // The budget holds the whole run, roadmap included; the check comes before every step.
-  const double run = r["timing"]["roadmap_s"].get<double>() + r["timing"]["simulation_s"].get<double>() +
-                     r["timing"]["path_estimation_s"].get<double>();
-  EXPECT_GE(run, 1.5 - 0.01);
+  // The budget holds the whole run (total_s: roadmap, setup and simulation); the check comes
+  // before every step.
+  const double run = r["timing"]["total_s"].get<double>();
+  EXPECT_GE(run, 1.5);
   EXPECT_LT(run, 1.5 + 5.0) << "stopped at the first step past the budget";
   EXPECT_NE(readFile(log).find("max_wall"), std::string::npos) << "the summary line says how the run ended";
 }
@@ -391,7 +391,7 @@ TEST(MaxWall, TheBudgetAlsoEndsALongRoadmapBuild) {
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
   const nlohmann::json r = expectStoppedBeforeTheSimulation(out, "max_wall");
-  EXPECT_GE(r["timing"]["roadmap_s"].get<double>(), 1.0 - 0.01);
+  EXPECT_GE(r["timing"]["total_s"].get<double>(), 1.0);
   EXPECT_LT(r["timing"]["roadmap_s"].get<double>(), 1.0 + 5.0) << "the build checks the budget between samples";
 }
 

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Checks experiments/plot_run.py and experiments/run_scenarios.py on a real Ball in Cup run.
+"""Checks experiments/plot_run.py, run_scenarios.py and compare_integrators.py on real Ball in Cup runs.
 
 Usage: test_scripts.py --binary PATH/softpath --source REPO_ROOT
 
@@ -166,6 +166,30 @@ class Scripts(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("no such config", p.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.tmp, "never.md")))
+
+    def test_compare_integrators_tabulates_the_chosen_configurations(self):
+        p = self.script("compare_integrators.py", "--binary", ARGS.binary, "--reps", "1", "--match", "never dt 0.0025",
+                        "--match", "when_needed", "--out", os.path.join(self.tmp, "compare"))
+        self.assertEqual(p.returncode, 0, p.stderr)
+        rows = [line for line in p.stdout.splitlines() if line.startswith("|")]
+        header = [c.strip() for c in rows[0].strip("|").split("|")]
+        self.assertEqual(header[:3], ["stiffness", "configuration", "success"])
+        body = [dict(zip(header, [c.strip() for c in line.strip("|").split("|")])) for line in rows[2:]]
+        self.assertEqual([(r["stiffness"], r["configuration"]) for r in body],
+                         [("200", "explicit dt 0.002"), ("200", "implicit when_needed dt 0.0025 (default)"),
+                          ("200", "implicit never dt 0.0025"), ("2000", "explicit dt 0.0005"),
+                          ("2000", "implicit when_needed dt 0.0025")])
+        for row in body:
+            self.assertEqual(row["success"], "1/1", row)  # these all reach the goal
+            self.assertGreater(float(row["wall / simulated s"]), 0)
+            if row["configuration"].startswith("explicit"):
+                self.assertEqual(row["explicit ÷ this"], "1.00")  # the baseline of its stiffness
+        self.assertEqual({row["stiffness"] for row in body}, {"200", "2000"})
+
+    def test_compare_integrators_rejects_a_missing_binary(self):
+        p = self.script("compare_integrators.py", "--binary", os.path.join(self.tmp, "nope"))
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("no softpath binary", p.stderr)
 
 
 if __name__ == "__main__":

@@ -122,8 +122,8 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
   ASSERT_LT((e.force + w * w * m * a * X0).norm(), 1e-9 * e.force.norm());  // purely radial, linear
 
   const double period = 2 * std::numbers::pi / w, T = 2 * period;
-  auto error = [&](const std::string& solver, double rtol, double h) {
-    auto integ = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
+  auto error = [&](const std::string& solver, double rtol, double h, const std::string& integrator = "cvode") {
+    auto integ = solvers::Integrator::create(integrator, {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
     Eigen::VectorXd X = (1 + a) * X0, V = Eigen::VectorXd::Zero(X0.size());
     double worst = 0;
     const int steps = static_cast<int>(std::lround(T / h));
@@ -135,19 +135,28 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
   };
   for (const std::string solver : {"cholmod", "klu"}) {
     // One call over both periods: CVODE's own error control over the whole interval.
-    // Then planner steps of a twentieth of a period, each one restarted: a velocity tolerance of
+    // Then planner steps of a twentieth of a period. Nothing changes the state between them, so
+    // CVODE goes on across them, its internal steps capped at h; its velocity tolerance of
     // atol / h lets every step move a node by about the tolerance, so the error after K steps is
-    // up to K times larger, and still falls in proportion.
+    // up to K times larger. It falls with the tolerance, if less than in proportion (at least 20
+    // times per factor 1000, against 50 for the single call).
     for (const double h : {T, period / 20}) {
       const double steps = std::lround(T / h);
       double previous = std::numeric_limits<double>::infinity();
       for (const double rtol : {1e-3, 1e-6, 1e-9}) {
         const double err = error(solver, rtol, h);
         EXPECT_LT(err, 50 * steps * rtol) << solver << " h " << h << " rtol " << rtol;
-        EXPECT_LT(err, previous / 50) << solver << " h " << h << " rtol " << rtol;
+        EXPECT_LT(err, previous / (steps > 1 ? 20 : 50)) << solver << " h " << h << " rtol " << rtol;
         previous = err;
       }
     }
+    // The comparison of docs/performance.md: at the same planner step, cvode at its default
+    // tolerance (1e-4) is many times more accurate than implicit Euler (measured: 1.1e-3 against
+    // 7.3e-2 of the amplitude 0.1), so "cvode within 3x of implicit_euler per simulated second"
+    // is at no less accuracy.
+    const double h = period / 20;
+    const double cvode = error(solver, 1e-4, h), implicit = error("cholmod", 1e-4, h, "implicit_euler");
+    EXPECT_LT(4 * cvode, implicit) << solver << ": cvode " << cvode << ", implicit_euler " << implicit;
   }
 }
 
@@ -160,21 +169,34 @@ TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
   const solvers::RobotDynamics dyn(b.net, gas, 2.0);
   const Eigen::VectorXd F = gravity(b.net);
   const int steps = 100;
-  auto run = [&](const std::string& solver, double rtol) {
-    auto integ = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
+  // restart: every planner step from a new integrator, as after a contact (a step from a changed
+  // state is that of a new integrator: EveryStepStartsAfreshFromTheGivenState); otherwise CVODE
+  // goes on across the planner steps.
+  auto run = [&](const std::string& solver, double rtol, bool restart) {
+    const solvers::IntegratorOptions o{.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+    auto integ = solvers::Integrator::create("cvode", o);
     Eigen::VectorXd X = deformed(b.net, 1.02), V = Eigen::VectorXd::Zero(X.size());
-    for (int k = 0; k < steps; ++k) EXPECT_TRUE(integ->step(dyn, F, 0.0025, X, V).ok) << solver;
+    for (int k = 0; k < steps; ++k) {
+      if (restart) integ = solvers::Integrator::create("cvode", o);
+      EXPECT_TRUE(integ->step(dyn, F, 0.0025, X, V).ok) << solver;
+    }
     return X;
   };
-  const Eigen::VectorXd reference = run("cholmod", 1e-9);
-  for (const double rtol : {1e-4, 1e-6}) {
-    const Eigen::VectorXd c = run("cholmod", rtol), k = run("klu", rtol);
-    const double ec = (c - reference).lpNorm<Eigen::Infinity>(), ek = (k - reference).lpNorm<Eigen::Infinity>();
-    // Each within about the tolerance per step of the accurate trajectory, and closer to each
-    // other than to it: the routes differ only in how the Newton systems are solved.
-    EXPECT_LT(ec, 10 * steps * rtol) << rtol;
-    EXPECT_LT(ek, 10 * steps * rtol) << rtol;
-    EXPECT_LT((c - k).lpNorm<Eigen::Infinity>(), 0.5 * std::max(ec, ek)) << rtol;
+  const Eigen::VectorXd reference = run("cholmod", 1e-9, false);
+  for (const bool restart : {true, false}) {
+    for (const double rtol : {1e-4, 1e-6}) {
+      const Eigen::VectorXd c = run("cholmod", rtol, restart), k = run("klu", rtol, restart);
+      const double ec = (c - reference).lpNorm<Eigen::Infinity>(), ek = (k - reference).lpNorm<Eigen::Infinity>();
+      // Each within about the tolerance per step of the accurate trajectory.
+      EXPECT_LT(ec, 10 * steps * rtol) << rtol << " restart " << restart;
+      EXPECT_LT(ek, 10 * steps * rtol) << rtol << " restart " << restart;
+      // Restarted, the two take the same internal steps and are closer to each other than to
+      // it: the routes differ only in how the Newton systems are solved. Going on, each route's
+      // Newton convergence also steers its own step sizes, and they part by the tolerance.
+      if (restart) {
+        EXPECT_LT((c - k).lpNorm<Eigen::Infinity>(), 0.5 * std::max(ec, ek)) << rtol;
+      }
+    }
   }
 }
 
@@ -194,6 +216,41 @@ TEST(Cvode, EveryStepStartsAfreshFromTheGivenState) {
     ASSERT_TRUE(fresh->step(b.dyn, F, 0.0025, X2, V2).ok);
     EXPECT_LT((X - X2).norm(), 1e-10 * X.norm()) << solver;
     EXPECT_LT((V - V2).norm(), 1e-8 * V.norm()) << solver;
+  }
+}
+
+TEST(Cvode, GoesOnAcrossPlannerStepsWhileNothingChangesTheState) {
+  // A falling ball that nothing touches: CVODE keeps its order, step size and Newton matrix from
+  // one planner step to the next, with far fewer factorisations than a restart every step, and
+  // stays as accurate.
+  Ball b(200.0, 2.0, 1, {.nRT = 300.0});
+  const Eigen::VectorXd F = gravity(b.net);
+  const double rtol = 1e-5;
+  const int steps = 40;
+  for (const std::string solver : {"cholmod", "klu"}) {
+    const solvers::IntegratorOptions o{.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+    struct Run {
+      Eigen::VectorXd X;
+      int iterations = 0, factorizations = 0;
+    };
+    auto run = [&](bool restart) {
+      auto integ = solvers::Integrator::create("cvode", o);
+      Run r{deformed(b.net, 1.05)};
+      Eigen::VectorXd V = Eigen::VectorXd::Zero(r.X.size());
+      for (int k = 0; k < steps; ++k) {
+        if (restart) integ = solvers::Integrator::create("cvode", o);
+        const solvers::StepStats ss = integ->step(b.dyn, F, 0.0025, r.X, V);
+        EXPECT_TRUE(ss.ok);
+        r.iterations += ss.solver_iterations;
+        r.factorizations += ss.refactored;
+      }
+      return r;
+    };
+    const Run on = run(false), restarted = run(true);
+    EXPECT_EQ(restarted.factorizations, steps) << solver;
+    EXPECT_LT(on.factorizations, steps / 4) << solver;
+    EXPECT_LT(on.iterations, restarted.iterations) << solver;
+    EXPECT_LT((on.X - restarted.X).lpNorm<Eigen::Infinity>(), 10 * steps * rtol) << solver;
   }
 }
 
