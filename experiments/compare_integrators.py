@@ -31,6 +31,8 @@ rows=[
  (200,'implicit never dt 0.01',['simulation.refactor=never','simulation.dt=0.01']),
  (200,'implicit never dt 0.01 penalty 10',['simulation.refactor=never','simulation.dt=0.01','contact.penalty=10']),
  (200,'implicit never dt 0.0125 penalty 10',['simulation.refactor=never','simulation.dt=0.0125','contact.penalty=10']),
+ (200,'implicit never dt 0.02 penalty 10',['simulation.refactor=never','simulation.dt=0.02','contact.penalty=10']),
+ (200,'implicit never dt 0.025 penalty 10',['simulation.refactor=never','simulation.dt=0.025','contact.penalty=10']),
  (200,'cvode CHOLMOD dt 0.0025',['simulation.integrator=cvode']),
  (200,'cvode cg dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=cg']),
  (200,'cvode KLU dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=klu']),
@@ -40,6 +42,8 @@ rows=[
  (2000,'implicit never dt 0.005 penalty 10',['simulation.refactor=never','simulation.dt=0.005','contact.penalty=10']),
  (2000,'implicit never dt 0.0075 penalty 10',['simulation.refactor=never','simulation.dt=0.0075','contact.penalty=10']),
  (2000,'implicit never dt 0.01 penalty 10',['simulation.refactor=never','simulation.dt=0.01','contact.penalty=10']),
+ (2000,'implicit never dt 0.0125 penalty 10',['simulation.refactor=never','simulation.dt=0.0125','contact.penalty=10']),
+ (2000,'implicit never dt 0.015 penalty 10',['simulation.refactor=never','simulation.dt=0.015','contact.penalty=10']),
  (2000,'cvode CHOLMOD dt 0.0025',['simulation.integrator=cvode']),
  (2000,'cvode cg dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=cg']),
 ]

@@ -245,7 +245,14 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
       throw InputError(path + ":1: '" + shown + "' is not an OFF keyword (OFF, COFF, NOFF, STOFF, 4OFF, nOFF, ...)");
     }
     const std::string magic = tok;
-    if (tok.find("nOFF") != std::string::npos && !next(tok)) return;  // dimension
+    // nOFF gives the dimension first; CGAL reads points of that many coordinates into 3D ones
+    // (an out-of-range access for fewer than 3: found by fuzzing).
+    if (tok.find("nOFF") != std::string::npos) {
+      if (!next(tok)) return;
+      if (tok != "3")
+        throw InputError(path + ": " + magic + " dimension '" + tok.substr(0, 16) +
+                         "': softpath reads three-dimensional meshes only");
+    }
     std::string sv, sf, se;
     if (!next(sv) || sv == "BINARY" || !next(sf)) return;
     // CGAL reads the counts as numbers from wherever the stream stands, so a token such as "6-1"
@@ -262,7 +269,7 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     // Smallest ASCII vertex is "0 0 0\n", smallest face "0\n".
     if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 > static_cast<long double>(fileSize))
       tooLarge(std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
-    if (magic.find('n') != std::string::npos || !next(se)) return;  // nOFF: other dimensions
+    if (!next(se)) return;
     const long long ne = std::strtoll(se.c_str(), &end, 10);
     // CGAL would read the first vertex from what follows the number.
     if (!whole(se)) throw InputError(path + ": malformed edge count '" + se + "' in the OFF header");

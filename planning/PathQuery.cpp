@@ -140,6 +140,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     solvers::RobotDynamics& d;
     ~ClearPlanes() { d.setContactPlanes({}); }
   } clear_planes{dynamics_};
+  contact_.setReportNearbyFeatures(penalize);
   core::LimitCheck previous = core::checkLimits(net, gas, X, params_.limits);
   for (int step = 1; step <= params_.max_steps; ++step) {
     if (interrupt && interrupt->load()) return finish("interrupted");
@@ -162,7 +163,14 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     if (penalize) {
       std::vector<solvers::ContactPlane> planes;
       for (const solvers::NodeContact& k : contact_.nearby())
-        planes.push_back({k.node, k.point, k.normal, penalty * masses[k.node]});
+        planes.push_back(solvers::ContactPlane::node(k.node, k.point, k.normal, penalty * masses[k.node]));
+      // The feature must stay outside the robot: the face point on the feature's side of it.
+      for (const solvers::FaceContact& f : contact_.nearbyFeatures()) {
+        double m = 0;
+        for (int k = 0; k < 3; ++k) m += f.bary[k] * masses[f.nodes[k]];
+        planes.push_back(solvers::ContactPlane::face(f.nodes, {f.bary[0], f.bary[1], f.bary[2]}, f.point, -f.normal,
+                                                     penalty * m));
+      }
       dynamics_.setContactPlanes(std::move(planes));
     }
     const auto t_integrate = Clock::now();

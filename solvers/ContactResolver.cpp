@@ -49,6 +49,8 @@ struct ContactResolver::Impl {
   std::vector<std::vector<int>> feature_nodes;
   int stamp = 0;
   std::vector<NodeContact> contacts, nearby;
+  std::vector<FaceContact> nearby_features;
+  bool report_features = false;
   mutable std::vector<int> face_stamp;
   mutable std::vector<std::pair<int, Eigen::Vector3d>> ties;
   mutable int face_round = 0;
@@ -345,6 +347,8 @@ ContactResolver::~ContactResolver() = default;
 
 const std::vector<NodeContact>& ContactResolver::contacts() const { return impl_->contacts; }
 const std::vector<NodeContact>& ContactResolver::nearby() const { return impl_->nearby; }
+const std::vector<FaceContact>& ContactResolver::nearbyFeatures() const { return impl_->nearby_features; }
+void ContactResolver::setReportNearbyFeatures(bool report) { impl_->report_features = report; }
 
 int ContactResolver::numFeaturePoints() const { return static_cast<int>(impl_->features.size()); }
 
@@ -355,6 +359,8 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   m.near_nodes.clear();
   m.contacts.clear();
   m.nearby.clear();
+  m.nearby_features.clear();
+  m.candidate_features.clear();
   if (m.obstacles.empty()) return stats;
   const int n = m.robot.numNodes();
   for (int i = 0; i < n; ++i) {
@@ -407,6 +413,14 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   // The pushed features are measured again: one that could not be pushed out (a spike deeper
   // than a face) shows up as penetration.
   if (stats.feature_pushes > 0) stats.feature_penetration = m.deepestOf(X, m.pushed_features);
+  if (m.report_features) {
+    const auto& F = m.robot.faces();
+    for (int fp : m.candidate_features) {
+      const Impl::FaceHit hit = m.closestFace(X, m.features[fp], m.feature_nodes[fp]);
+      if (hit.face < 0 || hit.signed_distance > m.cell) continue;
+      m.nearby_features.push_back({{F(hit.face, 0), F(hit.face, 1), F(hit.face, 2)}, hit.bary, m.features[fp], hit.normal});
+    }
+  }
   return stats;
 }
 

@@ -10,6 +10,7 @@
 //     the robot's edge length, that poke through a robot face push that face's nodes back
 //     (weighted by barycentric coordinates), so that obstacle edges cannot cut between nodes.
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -23,6 +24,14 @@ namespace softpath::solvers {
 struct NodeContact {
   int node = -1;
   Eigen::Vector3d point, normal;
+};
+
+// An obstacle feature point (a sharp vertex, or a sample along a sharp edge) at or near a robot
+// face: it must stay on the outer side of the face, whose point closest to it is
+// sum_k bary[k] x_nodes[k].
+struct FaceContact {
+  std::array<int, 3> nodes;
+  Eigen::Vector3d bary, point, normal;  // normal: the face's, out of the robot
 };
 
 struct ContactStats {
@@ -46,6 +55,10 @@ class ContactResolver {
   // The nodes within a rest edge length of an obstacle in the last resolve(), each with the
   // tangent plane at its closest obstacle point: where the next step may make contact.
   const std::vector<NodeContact>& nearby() const;
+  // With setReportNearbyFeatures(true): the obstacle features within a rest edge length of a
+  // robot face (or through it) after the last resolve(), each with that face.
+  const std::vector<FaceContact>& nearbyFeatures() const;
+  void setReportNearbyFeatures(bool report);
   // X_prev: node positions at the start of the step (outside every obstacle); X, V: after the
   // integrator, corrected in place.
   ContactStats resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V);

@@ -25,8 +25,10 @@ void RobotDynamics::evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const E
   out.force -= damping_ * mass3_.cwiseProduct(V);
   if (external.size() == n) out.force += external;
   for (const ContactPlane& p : planes_) {
-    const double gap = p.normal.dot(X.segment<3>(3 * p.node) - p.point);
-    if (gap < 0) out.force.segment<3>(3 * p.node) -= p.stiffness * gap * p.normal;
+    const double gap = p.gap(X);
+    if (gap >= 0) continue;
+    for (int k = 0; k < 3; ++k)
+      if (p.nodes[k] >= 0) out.force.segment<3>(3 * p.nodes[k]) -= p.stiffness * gap * p.weights[k] * p.normal;
   }
 }
 
@@ -53,13 +55,7 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
   if (K.rows() != numDofs() || K.nonZeros() == 0) K = stiffnessPattern();
   if (!slots_ready_ || slots_for_ != K.valuePtr()) {
     // Offsets of each (row, col) in the compressed value array, found once per pattern.
-    auto slot = [&](int r, int c) {
-      const int* inner = K.innerIndexPtr();
-      const int begin = K.outerIndexPtr()[c], end = K.outerIndexPtr()[c + 1];
-      const int* it = std::lower_bound(inner + begin, inner + end, r);
-      if (it == inner + end || *it != r) throw std::logic_error("stiffness pattern misses an entry");
-      return static_cast<int>(it - inner);
-    };
+    auto slot = [&](int r, int c) { return slotOf(K, r, c); };
     node_slots_.resize(net_.numNodes());
     for (int i = 0; i < net_.numNodes(); ++i)
       for (int c = 0; c < 3; ++c)
@@ -92,11 +88,30 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
       }
   }
   for (const ContactPlane& p : planes_) {
-    if (p.normal.dot(X.segment<3>(3 * p.node) - p.point) >= 0) continue;
+    if (p.gap(X) >= 0) continue;
     const Eigen::Matrix3d H = p.stiffness * p.normal * p.normal.transpose();
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r) values[node_slots_[p.node][3 * c + r]] += H(r, c);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) {
+        if (p.nodes[a] < 0 || p.nodes[b] < 0) continue;
+        const double w = p.weights[a] * p.weights[b];
+        for (int c = 0; c < 3; ++c)
+          for (int r = 0; r < 3; ++r) {
+            // Diagonal blocks from the table; a face's off-diagonal ones are spring blocks.
+            const int at = a == b || p.nodes[a] == p.nodes[b]
+                               ? node_slots_[p.nodes[a]][3 * c + r]
+                               : slotOf(K, 3 * p.nodes[a] + r, 3 * p.nodes[b] + c);
+            values[at] += w * H(r, c);
+          }
+      }
   }
+}
+
+int RobotDynamics::slotOf(const SparseMatrix& K, int r, int c) {
+  const int* inner = K.innerIndexPtr();
+  const int begin = K.outerIndexPtr()[c], end = K.outerIndexPtr()[c + 1];
+  const int* it = std::lower_bound(inner + begin, inner + end, r);
+  if (it == inner + end || *it != r) throw std::logic_error("stiffness pattern misses an entry");
+  return static_cast<int>(it - inner);
 }
 
 SparseMatrix RobotDynamics::springLaplacian() const {
@@ -120,7 +135,7 @@ double RobotDynamics::potentialEnergy(const Eigen::Ref<const Eigen::VectorXd>& X
   const double V = core::prismVolume(X, net_.faces());
   double contact = 0;
   for (const ContactPlane& p : planes_) {
-    const double gap = std::min(0.0, p.normal.dot(X.segment<3>(3 * p.node) - p.point));
+    const double gap = std::min(0.0, p.gap(X));
     contact += 0.5 * p.stiffness * gap * gap;
   }
   return net_.elasticEnergy(X) + (V > 0 ? gas_.potential(V) : 0.0) + contact;

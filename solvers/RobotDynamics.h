@@ -25,12 +25,30 @@ struct ForceEvaluation {
   double volume = 0;
 };
 
-// A one-sided penalty keeping node `node` on the outer side of the plane through `point` with
-// unit `normal`: energy stiffness/2 * min(0, normal . (x - point))^2.
+// A one-sided penalty keeping a point of the robot on the outer side of the plane through
+// `point` with unit `normal`: energy stiffness/2 * min(0, normal . (p - point))^2, with p a node
+// (ContactPlane::node) or a point of a robot face, p = sum_k weights[k] x_nodes[k]
+// (ContactPlane::face: an obstacle feature must stay outside the robot).
 struct ContactPlane {
-  int node = -1;
+  std::array<int, 3> nodes{-1, -1, -1};  // -1: unused
+  std::array<double, 3> weights{0, 0, 0};
   Eigen::Vector3d point, normal;
   double stiffness = 0;
+
+  static ContactPlane node(int i, const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness) {
+    return {{i, -1, -1}, {1, 0, 0}, point, normal, stiffness};
+  }
+  static ContactPlane face(const std::array<int, 3>& nodes, const std::array<double, 3>& weights,
+                           const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness) {
+    return {nodes, weights, point, normal, stiffness};
+  }
+  // normal . (p - point) at the nodes' positions X.
+  double gap(const Eigen::Ref<const Eigen::VectorXd>& X) const {
+    Eigen::Vector3d p = -point;
+    for (int k = 0; k < 3; ++k)
+      if (nodes[k] >= 0) p += weights[k] * X.segment<3>(3 * nodes[k]);
+    return normal.dot(p);
+  }
 };
 
 class RobotDynamics {
@@ -76,6 +94,8 @@ class RobotDynamics {
   // For spring s, the value-array offsets of its blocks (ii, jj, ij, ji), 9 each, column-major.
   mutable std::vector<std::array<int, 36>> spring_slots_;
   mutable std::vector<std::array<int, 9>> node_slots_;  // each node's diagonal block, column-major
+  // Value-array offset of entry (r, c) of the pattern (binary search in column c).
+  static int slotOf(const SparseMatrix& K, int r, int c);
   mutable bool slots_ready_ = false;
   mutable const double* slots_for_ = nullptr;
 };

@@ -102,20 +102,21 @@ TEST(Scenario, BallInCupReachesTheGoalFactorisingOnceWithRefactorNever) {
   fs::remove_all(out);
 }
 
-// contact.penalty: nodes near the cup after a step are held on their contact planes during the
-// next one, so the constant-matrix solve spreads the rim's push over the ball. At four times the
-// default step it passes the rim without a replan and without entering the cup.
-TEST(Scenario, BallInCupPassesTheRimAtFourTimesTheStepWithContactPlanes) {
+// contact.penalty: nodes near the cup, and the rim's feature points near the ball's faces, are
+// held on their contact planes during the next step, so the constant-matrix solve spreads the
+// rim's push over the ball. At eight times the default step it passes the rim without a replan
+// and without entering the cup (without the planes it ends as no_path from four times the step).
+TEST(Scenario, BallInCupPassesTheRimAtEightTimesTheStepWithContactPlanes) {
   const fs::path out = scratch("bic_penalty");
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
-                        " --set simulation.refactor=never --set simulation.dt=0.01 --set contact.penalty=10"
-                        " --set output.frames_every=5"),
+                        " --set simulation.refactor=never --set simulation.dt=0.02 --set contact.penalty=10"
+                        " --set output.frames_every=2"),
             0);
   checkBallInCup(out);
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_EQ(r["path"]["replans"], 0);
   EXPECT_EQ(r["config"]["contact"]["penalty"], 10.0);
-  EXPECT_LT(r["timing"]["steps"].get<int>(), 100);
+  EXPECT_LT(r["timing"]["steps"].get<int>(), 40);
   fs::remove_all(out);
 }
 

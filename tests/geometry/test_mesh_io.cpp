@@ -393,6 +393,14 @@ TEST_F(MeshIO, OffAndPlyHeadersCgalMisreadsAreRefused) {
                    "vertex 3 of the 3 the COFF header declares is missing");
   expectInputError(write("count.off", "COFF\n3x 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
                    "malformed vertex count '3x'");
+  expectInputError(write("dim2.off", "nOFF\n2\n3 1 0\n0 0\n1 0\n0 1\n3 0 1 2\n"), MeshRole::Obstacle,
+                   "dim2.off: nOFF dimension '2': softpath reads three-dimensional meshes only");
+  {
+    TriangleMesh m;
+    ASSERT_NO_THROW(m = loadMesh(write("tet_noff3.off", "nOFF\n3\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n" + faces),
+                                 MeshRole::Robot));
+    EXPECT_EQ(m.numFaces(), 4);
+  }
   expectInputError(write("edges.off", "OFF\n3 1 1420856963\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
                    "edges.off: edge count 1420856963 in the OFF header is negative or more than the file can hold");
   const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 4\n";

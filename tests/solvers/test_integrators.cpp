@@ -2,6 +2,7 @@
 // and the integrators' order, conservation and stability.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "core/PressureModel.h"
@@ -67,8 +68,9 @@ TEST(RobotDynamics, GasRankOneTermMatchesPressureForceJacobianAlongTheGradient) 
   EXPECT_LT((gas_jac_g - predicted).norm(), 1e-4 * predicted.norm());
 }
 
-// Contact planes (contact.penalty): the force is minus the gradient of the energy they add, and
-// the stiffness is the force's Jacobian; a node on the outer side of its plane feels nothing.
+// Contact planes (contact.penalty), of nodes and of faces: the force is minus the gradient of the
+// energy they add, and the stiffness is the force's Jacobian; a point on the outer side of its
+// plane feels nothing.
 TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
   Ball b(100.0, 0.0);
   const Eigen::VectorXd X = 1.05 * b.net.restPositions();
@@ -86,7 +88,8 @@ TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
   const Eigen::Vector3d n0 = Eigen::Vector3d(1, 2, 2).normalized(), n1 = Eigen::Vector3d(0, 0, 1);
   const Eigen::Vector3d x0 = X.segment<3>(0), x1 = X.segment<3>(3);
   const double k = 5e3;
-  b.dyn.setContactPlanes({{0, x0 + 0.01 * n0, n0, k}, {1, x1 - 0.01 * n1, n1, k}});
+  b.dyn.setContactPlanes({solvers::ContactPlane::node(0, x0 + 0.01 * n0, n0, k),
+                          solvers::ContactPlane::node(1, x1 - 0.01 * n1, n1, k)});
   EXPECT_NEAR(b.dyn.potentialEnergy(X) - E_free, 0.5 * k * 1e-4, 1e-9);
   const Eigen::VectorXd df = force(X) - f_free;
   EXPECT_LT((df.segment<3>(0) - k * 0.01 * n0).norm(), 1e-9) << "pushes node 0 out along the normal";
@@ -104,9 +107,43 @@ TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
   EXPECT_LT((dK.topLeftCorner(3, 3) - expected).norm(), 1e-9);
   EXPECT_LT(dK.norm() - dK.topLeftCorner(3, 3).norm(), 1e-9) << "only node 0's diagonal block changes";
   // The same planes from the other side: no force, no energy, no stiffness.
-  b.dyn.setContactPlanes({{0, x0 - 0.01 * n0, n0, k}});
+  b.dyn.setContactPlanes({solvers::ContactPlane::node(0, x0 - 0.01 * n0, n0, k)});
   EXPECT_NEAR(b.dyn.potentialEnergy(X), E_free, 1e-12);
   EXPECT_LT((force(X) - f_free).norm(), 1e-12);
+
+  // A face plane (an obstacle feature that must stay outside a robot face) acts on the face's
+  // three nodes through the point sum_k w_k x_k: its force is minus its energy's gradient and
+  // its stiffness the Jacobian of its force, off-diagonal blocks included.
+  const auto& F = b.net.faces();
+  const std::array<int, 3> face{F(0, 0), F(0, 1), F(0, 2)};
+  const std::array<double, 3> w{0.2, 0.3, 0.5};
+  Eigen::Vector3d p = Eigen::Vector3d::Zero();
+  for (int j = 0; j < 3; ++j) p += w[j] * X.segment<3>(3 * face[j]);
+  const Eigen::Vector3d nf = Eigen::Vector3d(-1, 1, 3).normalized();
+  b.dyn.setContactPlanes({solvers::ContactPlane::face(face, w, p + 0.02 * nf, nf, k)});
+  EXPECT_NEAR(b.dyn.potentialEnergy(X) - E_free, 0.5 * k * 4e-4, 1e-9);
+  auto planeForce = [&](const Eigen::VectorXd& Y) {
+    b.dyn.setContactPlanes({solvers::ContactPlane::face(face, w, p + 0.02 * nf, nf, k)});
+    const Eigen::VectorXd with = force(Y);
+    b.dyn.setContactPlanes({});
+    return Eigen::VectorXd(with - force(Y));
+  };
+  const Eigen::VectorXd fp = planeForce(X);
+  for (int j = 0; j < 3; ++j)
+    EXPECT_LT((fp.segment<3>(3 * face[j]) - k * 0.02 * w[j] * nf).norm(), 1e-9) << "node " << j;
+  EXPECT_NEAR(fp.norm(), k * 0.02 * Eigen::Vector3d(w[0], w[1], w[2]).norm(), 1e-9) << "only the face's nodes";
+  b.dyn.setContactPlanes({solvers::ContactPlane::face(face, w, p + 0.02 * nf, nf, k)});
+  solvers::SparseMatrix Kf;
+  b.dyn.assembleSpringStiffness(X, Kf);
+  const Eigen::MatrixXd dKf = Eigen::MatrixXd(Kf) - Eigen::MatrixXd(K_free);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd d = Eigen::VectorXd::Random(X.size());
+    const Eigen::VectorXd fd = -(planeForce(X + h * d) - planeForce(X - h * d)) / (2 * h);
+    EXPECT_LT((dKf * d - fd).norm(), 1e-6 * fd.norm());
+    b.dyn.setContactPlanes({solvers::ContactPlane::face(face, w, p + 0.02 * nf, nf, k)});
+    const double dE = (b.dyn.potentialEnergy(X + h * d) - b.dyn.potentialEnergy(X - h * d)) / (2 * h);
+    EXPECT_NEAR(dE, -force(X).dot(d), 1e-5 * std::abs(dE) + 1e-8) << "force = -dE/dX";
+  }
   b.dyn.setContactPlanes({});
 }
 
