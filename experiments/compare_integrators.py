@@ -33,6 +33,8 @@ rows=[
  (200,'implicit never dt 0.0125 penalty 10',['simulation.refactor=never','simulation.dt=0.0125','contact.penalty=10']),
  (200,'implicit never dt 0.02 penalty 10',['simulation.refactor=never','simulation.dt=0.02','contact.penalty=10']),
  (200,'implicit never dt 0.025 penalty 10',['simulation.refactor=never','simulation.dt=0.025','contact.penalty=10']),
+ (200,'implicit never dt 0.03 penalty 20',['simulation.refactor=never','simulation.dt=0.03','contact.penalty=20']),
+ (200,'implicit never dt 0.04 penalty 40',['simulation.refactor=never','simulation.dt=0.04','contact.penalty=40']),
  (200,'cvode CHOLMOD dt 0.0025',['simulation.integrator=cvode']),
  (200,'cvode cg dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=cg']),
  (200,'cvode KLU dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=klu']),
@@ -44,6 +46,8 @@ rows=[
  (2000,'implicit never dt 0.01 penalty 10',['simulation.refactor=never','simulation.dt=0.01','contact.penalty=10']),
  (2000,'implicit never dt 0.0125 penalty 10',['simulation.refactor=never','simulation.dt=0.0125','contact.penalty=10']),
  (2000,'implicit never dt 0.015 penalty 10',['simulation.refactor=never','simulation.dt=0.015','contact.penalty=10']),
+ (2000,'implicit never dt 0.025 penalty 20',['simulation.refactor=never','simulation.dt=0.025','contact.penalty=20']),
+ (2000,'implicit never dt 0.03 penalty 40',['simulation.refactor=never','simulation.dt=0.03','contact.penalty=40']),
  (2000,'cvode CHOLMOD dt 0.0025',['simulation.integrator=cvode']),
  (2000,'cvode cg dt 0.0025',['simulation.integrator=cvode','simulation.linear_solver=cg']),
 ]
