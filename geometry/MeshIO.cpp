@@ -148,6 +148,10 @@ struct PlyElement {
   std::vector<PlyProperty> properties;
 };
 
+bool isPlyFloatType(const std::string& t) {
+  return t == "float" || t == "float32" || t == "double" || t == "float64";
+}
+
 // Calls f with a value of the C++ type CGAL's PLY reader uses for a declared type name; returns
 // false for names CGAL does not know (it skips such properties without reading them).
 template <class F>
@@ -197,8 +201,7 @@ void checkPlyBody(const std::string& path, std::istream& in, int format, const s
           continue;
         }
         // CGAL reads a list only when it knows its item type and an integer size type.
-        const bool known = p.size_type != "float" && p.size_type != "float32" && p.size_type != "double" &&
-                           p.size_type != "float64" && withPlyType(p.size_type, [](auto) {}) &&
+        const bool known = !isPlyFloatType(p.size_type) && withPlyType(p.size_type, [](auto) {}) &&
                            withPlyType(p.type, [](auto) {});
         if (!known) continue;
         long double size = 0;
@@ -338,7 +341,7 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
         const std::string& type = p.type;
         if (elements.back().name == "vertex" || elements.back().name == "vertices") {
           if ((name == "x" || name == "y" || name == "z") &&
-              (!p.size_type.empty() || (type != "float" && type != "float32" && type != "double" && type != "float64")))
+              (!p.size_type.empty() || !isPlyFloatType(type)))
             throw InputError(path + ":" + std::to_string(n + 2) + ": PLY vertex coordinate '" + name + "' is declared " +
                              (p.size_type.empty() ? type : "a list") + "; it must be float or double");
         }

@@ -140,7 +140,7 @@ PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryO
     solvers::RobotDynamics& d;
     ~ClearPlanes() { d.setContactPlanes({}); }
   } clear_planes{dynamics_};
-  contact_.setReportNearbyFeatures(penalize);
+  contact_.setReportNearby(penalize);
   core::LimitCheck previous = core::checkLimits(net, gas, X, params_.limits);
   for (int step = 1; step <= params_.max_steps; ++step) {
     if (interrupt && interrupt->load()) return finish("interrupted");

@@ -38,10 +38,11 @@ struct PathQueryParams {
   CenteringParams centering;
   core::LimitsConfig limits;
   Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
-  // Implicit integrators only: each node in contact after a step is held on its contact plane
-  // during the next step by a one-sided penalty of stiffness contact_penalty * m / dt^2, so the
-  // solve spreads the obstacle's push over the robot instead of the projection straining the
-  // springs at the contact (0: projection alone).
+  // Implicit integrators only: the nodes and the obstacle features near the robot after a step
+  // (ContactResolver::nearby(), nearbyFeatures()) are held on their contact planes during the
+  // next step by one-sided penalties of stiffness contact_penalty * m / dt^2, so the solve
+  // spreads the obstacle's push over the robot instead of the projection straining the springs
+  // at the contact (0: projection alone).
   double contact_penalty = 0;
 };
 

@@ -50,7 +50,7 @@ struct ContactResolver::Impl {
   int stamp = 0;
   std::vector<NodeContact> contacts, nearby;
   std::vector<FaceContact> nearby_features;
-  bool report_features = false;
+  bool report_nearby = false;
   mutable std::vector<int> face_stamp;
   mutable std::vector<std::pair<int, Eigen::Vector3d>> ties;
   mutable int face_round = 0;
@@ -348,7 +348,7 @@ ContactResolver::~ContactResolver() = default;
 const std::vector<NodeContact>& ContactResolver::contacts() const { return impl_->contacts; }
 const std::vector<NodeContact>& ContactResolver::nearby() const { return impl_->nearby; }
 const std::vector<FaceContact>& ContactResolver::nearbyFeatures() const { return impl_->nearby_features; }
-void ContactResolver::setReportNearbyFeatures(bool report) { impl_->report_features = report; }
+void ContactResolver::setReportNearby(bool report) { impl_->report_nearby = report; }
 
 int ContactResolver::numFeaturePoints() const { return static_cast<int>(impl_->features.size()); }
 
@@ -392,7 +392,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
       ++stats.nodes_in_contact;
       m.contacts.push_back({i, prox->point, prox->normal});
     }
-    m.nearby.push_back({i, prox->point, prox->normal});
+    if (m.report_nearby) m.nearby.push_back({i, prox->point, prox->normal});
     stats.min_clearance = std::min(stats.min_clearance, prox->inside ? 0.0 : prox->distance);
   }
   // 3. Obstacle features through robot faces; the nodes they moved are checked once more.
@@ -413,7 +413,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   // The pushed features are measured again: one that could not be pushed out (a spike deeper
   // than a face) shows up as penetration.
   if (stats.feature_pushes > 0) stats.feature_penetration = m.deepestOf(X, m.pushed_features);
-  if (m.report_features) {
+  if (m.report_nearby) {
     const auto& F = m.robot.faces();
     for (int fp : m.candidate_features) {
       const Impl::FaceHit hit = m.closestFace(X, m.features[fp], m.feature_nodes[fp]);

@@ -52,13 +52,15 @@ class ContactResolver {
   double tolerance() const { return tolerance_; }
   // The nodes inside or within tolerance of an obstacle in the last resolve().
   const std::vector<NodeContact>& contacts() const;
-  // The nodes within a rest edge length of an obstacle in the last resolve(), each with the
-  // tangent plane at its closest obstacle point: where the next step may make contact.
+  // With setReportNearby(true) (off by default, so that nothing is gathered for nobody), where
+  // the next step may make contact, after the last resolve():
+  // the nodes within a rest edge length of an obstacle, each with the tangent plane at its
+  // closest obstacle point,
   const std::vector<NodeContact>& nearby() const;
-  // With setReportNearbyFeatures(true): the obstacle features within a rest edge length of a
-  // robot face (or through it) after the last resolve(), each with that face.
+  // and the obstacle features within a rest edge length of a robot face (or through it), each
+  // with that face.
   const std::vector<FaceContact>& nearbyFeatures() const;
-  void setReportNearbyFeatures(bool report);
+  void setReportNearby(bool report);
   // X_prev: node positions at the start of the step (outside every obstacle); X, V: after the
   // integrator, corrected in place.
   ContactStats resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V);
