@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "experiments/SelfExecutable.h"
 
 extern char** environ;
 
@@ -30,12 +31,11 @@ namespace fs = std::filesystem;
 using core::InputError;
 using Json = nlohmann::ordered_json;
 
-std::string selfExecutable() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot find the softpath executable (/proc/self/exe)");
-  buf[n] = '\0';
-  return buf;
+// The binary each run starts: this one.
+std::string runExecutable() {
+  const std::string exe = selfExecutable();
+  if (exe.empty()) throw std::runtime_error("cannot find the softpath executable (/proc/self/exe)");
+  return exe;
 }
 
 std::string isoNow() {
@@ -440,7 +440,7 @@ int slurmSweep(const SlurmSweepRequest& req) {
     if (o.dry_run) return 0;
     return mergeShards(plan, req.sweep_file, out, shards);
   }
-  const std::string exe = req.executable.empty() ? selfExecutable() : req.executable;
+  const std::string exe = req.executable.empty() ? runExecutable() : req.executable;
   const std::string script = slurmArrayScript(plan, sweep_abs, out.string(), exe, req.jobs, shards, tasks, o);
   if (o.dry_run) {
     std::fputs(script.c_str(), stdout);

@@ -26,6 +26,7 @@
 
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
+#include "experiments/SelfExecutable.h"
 
 extern char** environ;
 
@@ -541,12 +542,11 @@ struct Running {
   std::chrono::steady_clock::time_point start;
 };
 
-std::string selfExecutable() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) throw std::runtime_error("cannot find the softpath executable (/proc/self/exe)");
-  buf[n] = '\0';
-  return buf;
+// The binary each run starts: this one.
+std::string runExecutable() {
+  const std::string exe = selfExecutable();
+  if (exe.empty()) throw std::runtime_error("cannot find the softpath executable (/proc/self/exe)");
+  return exe;
 }
 
 pid_t spawnRun(const std::string& exe, const SweepPlan& plan, const SweepRun& run, const fs::path& dir) {
@@ -879,7 +879,7 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   if (options.jobs < 1) throw InputError("--jobs " + std::to_string(options.jobs) + ": must be at least 1");
   if (options.shard.count < 1 || options.shard.index < 1 || options.shard.index > options.shard.count)
     throw InputError("--shard: K must be in 1..N");
-  const std::string exe = options.executable.empty() ? selfExecutable() : options.executable;
+  const std::string exe = options.executable.empty() ? runExecutable() : options.executable;
   const fs::path out = options.out_dir.empty() ? fs::path("out") / plan.name : fs::path(options.out_dir);
   const fs::path runs_dir = out / "runs";
   std::error_code ec;

@@ -24,6 +24,7 @@
 
 #include "core/Error.h"
 #include "experiments/OutputWriter.h"
+#include "experiments/SelfExecutable.h"
 
 extern char** environ;
 
@@ -267,11 +268,8 @@ json readJson(const fs::path& p) {
 }
 
 fs::path selfDir() {
-  char buf[4096];
-  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return {};
-  buf[n] = '\0';
-  return fs::path(buf).parent_path();
+  const std::string self = selfExecutable();
+  return self.empty() ? fs::path() : fs::path(self).parent_path();
 }
 
 std::optional<fs::path> findProgram(const std::vector<std::string>& names) {

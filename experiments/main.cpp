@@ -13,6 +13,7 @@
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
 #include "experiments/Experiment.h"
+#include "experiments/SelfExecutable.h"
 #include "experiments/SlurmArray.h"
 #include "experiments/Sweep.h"
 #include "experiments/Viewer.h"
@@ -169,11 +170,9 @@ void pinLibraryThreads(char** argv) {
   setenv("OPENBLAS_NUM_THREADS", "1", 0);
   setenv("OMP_NUM_THREADS", "1", 0);
   setenv("OMP_THREAD_LIMIT", "1", 0);  // CHOLMOD asks for its own thread count in places
-  char self[4096];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n <= 0) return;
-  self[n] = '\0';
-  execv(self, argv);  // returns only on failure: then run as we are
+  const std::string self = experiments::selfExecutable();
+  if (self.empty()) return;
+  execv(self.c_str(), argv);  // returns only on failure: then run as we are
 }
 
 }  // namespace

@@ -1,0 +1,12 @@
+#pragma once
+// The path of the running softpath binary, for the commands that start it again: sweeps and
+// Slurm job arrays run it per run, the viewer finds its bundle beside it, main re-executes it
+// with the library thread counts pinned.
+#include <string>
+
+namespace softpath::experiments {
+
+// /proc/self/exe resolved; "" when it cannot be read.
+std::string selfExecutable();
+
+}  // namespace softpath::experiments
