@@ -11,18 +11,12 @@ const path = require('node:path');
 const { spawnSync } = require('node:child_process');
 const { pathToFileURL } = require('node:url');
 
-const opt = {};
-for (let i = 2; i + 1 < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
+const { options, check, run: runTest } = require('./harness.cjs');
+
+const opt = options();
 const { launch, harmless } = require(path.resolve(opt['viewer-src'], 'chromium.cjs'));
 const MAX_BYTES = 20 * 1024 * 1024;
 const MAX_LOAD_MS = 3000;
-
-let passed = 0;
-let failed = 0;
-function check(cond, what, detail = '') {
-  cond ? passed++ : failed++;
-  console.log((cond ? 'ok - ' : 'FAIL - ') + what + (!cond && detail ? ': ' + detail : ''));
-}
 
 async function main() {
   const tStart = Date.now();
@@ -79,12 +73,4 @@ async function main() {
   console.log(`large viewer test: ${((Date.now() - tStart) / 1000).toFixed(1)} s`);
 }
 
-main()
-  .catch((e) => {
-    failed++;
-    console.log('FAIL - ' + (e && e.stack ? e.stack : e));
-  })
-  .finally(() => {
-    console.log(`${passed} passed, ${failed} failed`);
-    process.exitCode = failed ? 1 : 0;
-  });
+runTest(main);

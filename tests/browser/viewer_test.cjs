@@ -13,8 +13,9 @@ const path = require('node:path');
 const { spawn, spawnSync } = require('node:child_process');
 const { pathToFileURL } = require('node:url');
 
-const opt = {};
-for (let i = 2; i + 1 < process.argv.length; i += 2) opt[process.argv[i].replace(/^--/, '')] = process.argv[i + 1];
+const { options, check, run: runTest } = require('./harness.cjs');
+
+const opt = options();
 for (const k of ['softpath', 'config', 'viewer-src', 'chromium'])
   if (!opt[k]) {
     console.error('missing --' + k);
@@ -26,19 +27,6 @@ if (!fs.existsSync(opt.chromium)) {
 }
 const { PNG } = require('pngjs');
 const { launch, harmless } = require(path.resolve(opt['viewer-src'], 'chromium.cjs'));
-
-let passed = 0;
-let failed = 0;
-function check(cond, what, detail = '') {
-  if (cond) {
-    passed++;
-    console.log('ok - ' + what);
-  } else {
-    failed++;
-    console.log('FAIL - ' + what + (detail ? ': ' + detail : ''));
-  }
-  return cond;
-}
 
 function softpath(args, { allowFail = false } = {}) {
   const r = spawnSync(opt.softpath, args, { encoding: 'utf8', timeout: 60000 });
@@ -329,12 +317,4 @@ async function main() {
   console.log(`browser test: ${((Date.now() - t0) / 1000).toFixed(1)} s`);
 }
 
-main()
-  .catch((e) => {
-    failed++;
-    console.log('FAIL - ' + (e && e.stack ? e.stack : e));
-  })
-  .finally(() => {
-    console.log(`${passed} passed, ${failed} failed`);
-    process.exitCode = failed ? 1 : 0;
-  });
+runTest(main);
