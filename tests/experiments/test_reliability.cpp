@@ -21,6 +21,8 @@
 #include <thread>
 #include <vector>
 
+#include "support/Commands.h"
+
 extern char** environ;
 
 namespace fs = std::filesystem;
@@ -29,24 +31,11 @@ namespace {
 
 const std::string kBallInCup = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml";
 
-struct Scratch {
-  fs::path path;
-  explicit Scratch(const std::string& name)
-      : path(fs::temp_directory_path() / ("softpath_reliab_" + name + "_" + std::to_string(getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Scratch() {
-    if (!::testing::Test::HasFailure()) fs::remove_all(path);
-  }
+struct Scratch : softpath::test_support::ScratchDir {
+  explicit Scratch(const std::string& name) : ScratchDir("softpath_reliab_", name) {}
 };
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using softpath::test_support::readFile;
 
 int runSoftpath(const std::string& args, const fs::path& log) {
   const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > " + log.string() + " 2>&1 < /dev/null";

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "experiments/SlurmArray.h"
+#include "support/Commands.h"
 
 namespace fs = std::filesystem;
 
@@ -23,62 +24,25 @@ namespace {
 const std::string kSource = SOFTPATH_SOURCE_DIR;
 const std::string kSealed = kSource + "/tests/experiments/data/sealed_goal.yaml";
 
-struct Output {
-  int code = -1;
-  std::string text;  // stdout and stderr
-};
+using Output = softpath::test_support::CommandOutput;
+using softpath::test_support::readFile;
+using softpath::test_support::writeFile;
+
+Output sh(const std::string& command) { return softpath::test_support::runCommand(command + " 2>&1"); }
 
 // `prefix` goes before the binary: environment assignments, or `cd DIR &&`.
-Output sh(const std::string& command) {
-  Output out;
-  FILE* p = popen((command + " 2>&1").c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.text.append(buf, n);
-  const int status = pclose(p);
-  out.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
-
 Output runSoftpath(const std::string& args, const std::string& prefix = "") {
   return sh(prefix + " " + std::string(SOFTPATH_BINARY) + " " + args);
 }
 
 // Only stdout: the --dry-run script.
 Output softpathStdout(const std::string& args, const std::string& prefix = "") {
-  Output out;
-  FILE* p = popen((prefix + " " + std::string(SOFTPATH_BINARY) + " " + args + " 2>/dev/null").c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.text.append(buf, n);
-  const int status = pclose(p);
-  out.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
+  return softpath::test_support::runCommand(prefix + " " + std::string(SOFTPATH_BINARY) + " " + args + " 2>/dev/null");
 }
 
-struct Scratch {
-  fs::path path;
-  explicit Scratch(const std::string& name)
-      : path(fs::temp_directory_path() / ("softpath_slurm_" + name + "_" + std::to_string(getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Scratch() {
-    if (!::testing::Test::HasFailure()) fs::remove_all(path);
-  }
+struct Scratch : softpath::test_support::ScratchDir {
+  explicit Scratch(const std::string& name) : ScratchDir("softpath_slurm_", name) {}
 };
-
-fs::path writeFile(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-  return p;
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 

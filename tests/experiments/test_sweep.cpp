@@ -17,6 +17,7 @@
 
 #include "core/Error.h"
 #include "experiments/Sweep.h"
+#include "support/Commands.h"
 
 namespace fs = std::filesystem;
 
@@ -26,47 +27,17 @@ const std::string kSource = SOFTPATH_SOURCE_DIR;
 const std::string kSealed = kSource + "/tests/experiments/data/sealed_goal.yaml";
 const std::string kBallInCup = kSource + "/experiments/ball_in_cup.yaml";
 
-struct Output {
-  int code = -1;
-  std::string text;  // stdout and stderr
-};
+using Output = softpath::test_support::CommandOutput;  // stdout and stderr
+using softpath::test_support::readFile;
+using softpath::test_support::writeFile;
 
 Output runSoftpath(const std::string& args) {
-  const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " 2>&1";
-  Output out;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return out;
-  char buf[4096];
-  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.text.append(buf, n);
-  const int status = pclose(p);
-  out.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
+  return softpath::test_support::runCommand(std::string(SOFTPATH_BINARY) + " " + args + " 2>&1");
 }
 
-// A fresh directory per test, removed again when the test passed (kept for a look when not).
-struct Scratch {
-  fs::path path;
-  explicit Scratch(const std::string& name)
-      : path(fs::temp_directory_path() / ("softpath_sweep_" + name + "_" + std::to_string(getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Scratch() {
-    if (!::testing::Test::HasFailure()) fs::remove_all(path);
-  }
+struct Scratch : softpath::test_support::ScratchDir {
+  explicit Scratch(const std::string& name) : ScratchDir("softpath_sweep_", name) {}
 };
-
-fs::path writeFile(const fs::path& p, const std::string& text) {
-  std::ofstream(p) << text;
-  return p;
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // results.csv as a header and rows.
 struct Csv {
