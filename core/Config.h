@@ -128,10 +128,15 @@ struct SimulationConfig {
   double dt = 0.0025;
   int max_steps = 20000;
   double goal_tolerance = kAuto;   // length; auto = 0.1 R
-  double path_gain = 600.0;        // kp [1/s^2] of the path-following acceleration
+  double path_gain = 300.0;        // kp [1/s^2] of the path-following acceleration
   double path_damping = kAuto;     // kd [1/s]; auto = 2 sqrt(kp) (critical)
   double lookahead = kAuto;        // carrot distance along the path; auto = R
   double stall_time = 1.0;         // simulated seconds without progress before a link is pruned
+  // The path force eases as strain or pressure near their limits and grows while the robot
+  // stalls (planning/AdaptiveDrive.h); off: path_gain always.
+  bool adaptive_drive = true;
+  int gentle_retries = 2;  // retries of a link that broke a limit, each with half the drive
+  double prune_radius = kAuto;  // links passing this near a failure are pruned with it; auto = 1.5 R
   double max_wall_s = 3600.0;
 };
 

@@ -113,7 +113,8 @@ const KeySpec& schema() {
                     leaf("rtol"), leaf("atol"),
                     leaf("dt"), leaf("max_steps"),
                     leaf("goal_tolerance"), leaf("path_gain"), leaf("path_damping"),
-                    leaf("lookahead"), leaf("stall_time"), leaf("max_wall_s")}),
+                    leaf("lookahead"), leaf("stall_time"), leaf("max_wall_s"),
+                    leaf("adaptive_drive"), leaf("gentle_retries"), leaf("prune_radius")}),
            section("volume", {leaf("method"), leaf("tolerance"), leaf("algorithm"), leaf("xtol_rel"),
                                leaf("max_iterations")}),
            section("contact", {leaf("tolerance"), leaf("penalty")}), section("output", {leaf("frames_every")})});
@@ -714,6 +715,9 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   sim.numberOrAuto("lookahead", sc.lookahead, Bound::Positive);
   sim.number("stall_time", sc.stall_time, Bound::Positive);
   sim.number("max_wall_s", sc.max_wall_s, Bound::Positive);
+  sim.boolean("adaptive_drive", sc.adaptive_drive);
+  sim.integer("gentle_retries", sc.gentle_retries, 0, 100);
+  sim.numberOrAuto("prune_radius", sc.prune_radius, Bound::NonNegative);
 
   const Section vol = top.sub("volume");
   vol.choice("method", cfg.volume.method, {"local_pressure", "global_nlopt"});
@@ -1096,6 +1100,9 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   sim["lookahead"] = orAuto(s.lookahead);
   sim["stall_time"] = s.stall_time;
   sim["max_wall_s"] = s.max_wall_s;
+  sim["adaptive_drive"] = s.adaptive_drive;
+  sim["gentle_retries"] = s.gentle_retries;
+  sim["prune_radius"] = orAuto(s.prune_radius);
   j["volume"]["method"] = c.volume.method;
   j["volume"]["tolerance"] = c.volume.tolerance;
   j["volume"]["algorithm"] = c.volume.algorithm;

@@ -81,7 +81,8 @@ nlohmann::json ResolvedParameters::toJson() const {
           {"path_damping", path_damping},
           {"explicit_dt_limit", explicit_dt_limit},
           {"atol", atol},
-          {"centering_distance", centering_distance}};
+          {"centering_distance", centering_distance},
+          {"prune_radius", prune_radius}};
 }
 
 planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
@@ -94,6 +95,10 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
   p.path_damping = resolved.path_damping;
   p.lookahead = resolved.lookahead;
   p.stall_time = s.stall_time;
+  p.drive.enabled = s.adaptive_drive;
+  p.drive.penetration_scale = resolved.contact_tolerance;
+  p.gentle_retries = s.gentle_retries;
+  p.prune_radius = resolved.prune_radius;
   p.stall_distance = 0.02 * resolved.radius;
   p.max_wall_s = s.max_wall_s;
   p.contact_penalty = config.contact.penalty;
@@ -135,6 +140,7 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
   e.resolved.atol = orAuto(s.atol, s.rtol * R);
   e.resolved.centering_distance = orAuto(cfg.roadmap.centering_distance, 3.0 * R);
+  e.resolved.prune_radius = orAuto(s.prune_radius, 1.5 * R);
 
   // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
   // (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
@@ -293,7 +299,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   nlohmann::json j;
   j["name"] = cfg.name;
   j["success"] = r.success;
-  j["stopped"] = r.stopped;
+  j["stopped"] = planning::toString(r.stopped);
   j["stop_reason"] = r.stop_reason;
   j["seed"] = cfg.seed;
   j["obstacle_triangles"] = e.obstacles.numTriangles();
@@ -323,6 +329,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   j["path"] = {{"milestones", ms},
                {"length", length},
                {"replans", r.replans},
+               {"gentle_retries", r.gentle_retries},
+               {"restores", r.restores},
                {"pruned_links", roadmap.numPruned()},
                {"prune_reasons", r.prune_reasons}};
   j["physics"] = {{"max_volume_error", r.max_volume_error},
@@ -345,11 +353,11 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   std::snprintf(line, sizeof line,
                 "%s: %s (%s) steps %d, sim %.3f s, mean step %.3f ms, roadmap %.3f s, total %.3f s, replans %d, "
                 "max volume error %.4f, max strain %.3f, max penetration %.2g, goal distance %.3g -> %s",
-                cfg.name.c_str(), r.success ? "success" : "failed", r.stopped.c_str(), r.steps, r.simulated_time,
+                cfg.name.c_str(), r.success ? "success" : "failed", planning::toString(r.stopped).c_str(), r.steps, r.simulated_time,
                 1e3 * (r.steps > 0 ? r.simulation_s / r.steps : 0.0), roadmap_s, total_s, r.replans, r.max_volume_error,
                 r.max_strain, r.max_penetration, r.final_goal_distance, options.out_dir.c_str());
   s.line = line;
-  if (!r.stop_reason.empty()) s.line += "\n" + cfg.name + ": " + r.stopped + " at " + r.stop_reason;
+  if (!r.stop_reason.empty()) s.line += "\n" + cfg.name + ": " + planning::toString(r.stopped) + " at " + r.stop_reason;
   return s;
 }
 

@@ -25,6 +25,7 @@ struct ResolvedParameters {
   double explicit_dt_limit = 0;  // largest stable dt of the explicit integrator (estimate)
   double atol = 0;               // cvode's absolute position tolerance (simulation.atol)
   double centering_distance = 0; // roadmap.centering_distance
+  double prune_radius = 0;       // simulation.prune_radius
   nlohmann::json toJson() const;
 };
 

@@ -48,7 +48,7 @@ OutputWriter::OutputWriter(std::string out_dir) : dir_(std::move(out_dir)) {
   // The log grows under a temporary name and gets its own when the run ends (flush()).
   log_.open(fs::path(dir_) / "log.csv.tmp");
   if (!log_) throw core::InputError("--out " + dir_ + ": cannot write log.csv");
-  log_ << "step,t,cx,cy,cz,volume,energy,max_strain,min_clearance,target_milestone\n";
+  log_ << "step,t,cx,cy,cz,volume,energy,max_strain,min_clearance,target_milestone,drive_scale,penetration\n";
 }
 
 void OutputWriter::writeMesh(const std::string& name, const core::TriangleMesh& mesh) const {
@@ -62,9 +62,10 @@ void OutputWriter::writeFrame(int step, const core::TriangleMesh& surface) const
 }
 
 void OutputWriter::logStep(const planning::StepRecord& r) {
-  char buf[256];
-  std::snprintf(buf, sizeof buf, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d\n", r.step, r.t, r.centroid.x(),
-                r.centroid.y(), r.centroid.z(), r.volume, r.energy, r.max_strain, r.min_clearance, r.target_milestone);
+  char buf[288];
+  std::snprintf(buf, sizeof buf, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.6g,%.6g\n", r.step, r.t, r.centroid.x(),
+                r.centroid.y(), r.centroid.z(), r.volume, r.energy, r.max_strain, r.min_clearance, r.target_milestone,
+                r.drive_scale, r.penetration);
   log_ << buf;
 }
 

@@ -26,14 +26,7 @@ robot:
   springs: {stiffness: 200.0, damping: 2.0}
   pressure: {nRT: auto}
   limits: {max_strain: 0.5, max_pressure_change: 0.25}
-roadmap:
-  planner: prm
-  milestones: 400
-  neighbors: 10
 simulation:
-  integrator: implicit_euler
-  linear_solver: cholmod
-  dt: 0.0025
   max_steps: 20000
 volume:
   method: local_pressure

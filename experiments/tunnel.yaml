@@ -17,21 +17,8 @@ robot:
   springs: {stiffness: 200.0, damping: 2.0}
   pressure: {nRT: auto}
   limits: {max_strain: 0.5, max_pressure_change: 0.25}
-roadmap:
-  planner: prm
-  milestones: 400
-  neighbors: 10
 simulation:
-  integrator: implicit_euler
-  linear_solver: cholmod
-  dt: 0.0025
   max_steps: 20000
-  # A quarter of the default drive (drive ratio M kp lookahead / (k R) of 0.75): the capsule is
-  # pushed along the slab and into the second shaft against the walls it has to bend round,
-  # and the skin at the inner edge of each corner strains with the drive. At 600 and 300 the
-  # corners break the strain limit or press obstacle edges into the skin beyond the contact
-  # tolerance; at 150 the largest strain is 0.41 to 0.45 over seeds 1 to 10.
-  path_gain: 150.0
 volume:
   method: local_pressure
 output:

@@ -17,21 +17,8 @@ robot:
   springs: {stiffness: 200.0, damping: 2.0}
   pressure: {nRT: auto}
   limits: {max_strain: 0.5, max_pressure_change: 0.25}
-roadmap:
-  planner: prm
-  milestones: 400
-  neighbors: 10
 simulation:
-  integrator: implicit_euler
-  linear_solver: cholmod
-  dt: 0.0025
   max_steps: 20000
-  # Half the default drive: the trailing end, wider than the opening, is dragged through each
-  # opening by the skin's tension, which grows with the drive (the drive ratio
-  # M kp lookahead / (k R) is 1.5 here, 3 at the default 600). At 600 the meridional springs that
-  # span the 0.25-thick wall reach the strain limit at the third wall in 4 of 10 seeds; at 300 the
-  # largest strain is about 0.3.
-  path_gain: 300.0
 volume:
   method: local_pressure
 output:

@@ -20,16 +20,15 @@ Eigen::Vector3d smoothedGradient(const geometry::ObstacleSet& obstacles, const E
   return g;
 }
 
-// A segment is free for certain when both ends are farther from the obstacles than half its
-// length (every point of it is then inside one of the two free balls); otherwise test exactly.
+}  // namespace
+
 bool segmentFree(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& a, double da,
                  const Eigen::Vector3d& b, double db) {
-  const double half = 0.5 * (b - a).norm();
-  if (std::max(da, db) > half) return true;
+  // Every point q of the segment has |q - a| + |q - b| = |ab|: when da + db > |ab| it is nearer
+  // than da to a or nearer than db to b, so inside one of the two free balls.
+  if (da + db > (b - a).norm()) return true;
   return !obstacles.segmentCollides(a, b);
 }
-
-}  // namespace
 
 CenteredPath centerPath(const std::vector<Eigen::Vector3d>& path, const geometry::ObstacleSet& obstacles,
                         const CenteringParams& params) {

@@ -30,6 +30,11 @@ struct CenteredPath {
   int iterations = 0;
 };
 
+// True when the segment ab is collision-free. da and db are the clearances of a and b (radii of
+// free balls about them): when the two balls cover the segment no exact test is needed.
+bool segmentFree(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& a, double da,
+                 const Eigen::Vector3d& b, double db);
+
 // The first and last points (the robot's position and the goal) do not move.
 CenteredPath centerPath(const std::vector<Eigen::Vector3d>& path, const geometry::ObstacleSet& obstacles,
                         const CenteringParams& params);

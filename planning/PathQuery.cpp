@@ -4,41 +4,265 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "planning/PathFollower.h"
 #include "planning/PathShortcut.h"
+#include "planning/ReplanPolicy.h"
+#include "planning/StepPipeline.h"
 
 namespace softpath::planning {
+
+std::string toString(QueryStop stop) {
+  switch (stop) {
+    case QueryStop::Goal: return "goal";
+    case QueryStop::NoPath: return "no_path";
+    case QueryStop::MaxSteps: return "max_steps";
+    case QueryStop::Diverged: return "diverged";
+    case QueryStop::Interrupted: return "interrupted";
+    case QueryStop::MaxWall: return "max_wall";
+  }
+  return "no_path";
+}
 
 namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-// Why the state after a step is numerical garbage, or "" when it is not: a NaN or inf anywhere,
-// a node farther outside the workspace than the workspace's own diagonal, or a mechanical energy
-// (kinetic + deformation) above that of the whole robot crossing that diagonal within one step,
-// which no path force supplies: only an unstable integration grows the energy so far.
-std::string divergence(const solvers::RobotDynamics& dyn, const Eigen::AlignedBox3d& workspace, double dt,
-                       const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
-  if (!X.allFinite() || !V.allFinite()) return "non-finite node position or velocity";
-  const double diagonal = workspace.diagonal().norm();
-  const core::SpringNetwork& net = dyn.network();
-  for (int i = 0; i < net.numNodes(); ++i) {
-    const double out = workspace.exteriorDistance(Eigen::Vector3d(X.segment<3>(3 * i)));
-    if (out > diagonal)
-      return "node " + std::to_string(i) + " is " + std::to_string(out) + " outside the workspace (diagonal " +
-             std::to_string(diagonal) + ")";
-  }
-  double kinetic = 0;
-  for (int i = 0; i < net.numNodes(); ++i) kinetic += 0.5 * net.masses()[i] * V.segment<3>(3 * i).squaredNorm();
-  const double energy = kinetic + dyn.potentialEnergy(X);
-  const double ceiling = 0.5 * net.totalMass() * (diagonal / dt) * (diagonal / dt);
-  if (!(energy <= ceiling))
-    return "energy " + std::to_string(energy) + " beyond the bound " + std::to_string(ceiling) +
-           " of the robot crossing the workspace in one step";
-  return "";
-}
+// Why a link failed, for prune_reasons, and what kind of failure the policy sees.
+struct LinkFailure {
+  LinkFailureKind kind;
+  std::string reason;
+};
 }  // namespace
+
+// One run of the query: the path being followed and the robot's progress along it.
+class PathQuery::Run {
+ public:
+  Run(PathQuery& q, PathQueryObserver* observer)
+      : q_(q),
+        net_(q.dynamics_.network()),
+        observer_(observer),
+        policy_(q.params_.gentle_retries, q.params_.max_replans),
+        drive_(q.params_.path_gain, q.params_.path_damping, q.params_.stall_time, q.params_.drive) {}
+
+  PathQueryOutcome go(Eigen::VectorXd X, Eigen::VectorXd V, const std::atomic<bool>* interrupt);
+
+ private:
+  std::vector<int> plan(int from);
+  void follow(std::vector<int> ids, const Eigen::Vector3d& from);
+  int currentLink() const { return seg_of_[follower_.target()]; }
+  void noteArrivals(const Eigen::VectorXd& X, const Eigen::VectorXd& V);
+  bool recover(const LinkFailure& failure, Eigen::VectorXd& X, Eigen::VectorXd& V);
+  void record(int step, const StepResult& r, const Eigen::VectorXd& X);
+  PathQueryOutcome finish(QueryStop why, const Eigen::VectorXd& X, const Eigen::VectorXd& V);
+
+  PathQuery& q_;
+  const core::SpringNetwork& net_;
+  PathQueryObserver* observer_;
+  ReplanPolicy policy_;
+  AdaptiveDrive drive_;
+  PathQueryOutcome out_;
+  const StepCounters* counters_ = nullptr;
+  Clock::time_point t_start_ = Clock::now();
+  double path_time_ = 0, t_ = 0;
+  // The roadmap path being followed (milestone ids), the follower along its (centred) polyline,
+  // and for each polyline point the index k of the link (ids_[k], ids_[k + 1]) it lies on.
+  std::vector<int> ids_, seg_of_;
+  PathFollower follower_;
+  int reached_ = 0;  // links of ids_ completed
+  double best_progress_ = -std::numeric_limits<double>::infinity(), progress_time_ = 0;
+};
+
+// Path estimate (Dijkstra, then shortcuts) from a milestone; timed apart from the simulation.
+std::vector<int> PathQuery::Run::plan(int from) {
+  const auto t0 = Clock::now();
+  std::vector<int> ids = q_.roadmap_.shortestPath(from, q_.query_.goal, q_.validate_link_);
+  if (q_.params_.shortcut && q_.validate_link_)
+    ids = shortcutPath(q_.roadmap_, ids, {q_.validate_link_, q_.link_clearance_, q_.params_.lookahead});
+  path_time_ += secondsSince(t0);
+  if (observer_ && !ids.empty()) observer_->onPath(ids);
+  return ids;
+}
+
+// Follows the milestones `ids` from the robot's centroid `from` (near ids[0]), centred in the
+// free space when enabled.
+void PathQuery::Run::follow(std::vector<int> ids, const Eigen::Vector3d& from) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int id : ids) pts.push_back(q_.roadmap_.milestone(id).position);
+  pts[0] = from;
+  CenteredPath path;
+  if (q_.params_.center && q_.obstacles_) {
+    const auto t0 = Clock::now();
+    path = centerPath(pts, *q_.obstacles_, q_.params_.centering);
+    path_time_ += secondsSince(t0);
+  } else {
+    path.points = pts;
+    for (std::size_t k = 0; k < pts.size(); ++k) path.segment.push_back(k == 0 ? 0 : static_cast<int>(k) - 1);
+  }
+  ids_ = std::move(ids);
+  seg_of_ = path.segment;
+  follower_ = PathFollower(std::move(path.points), q_.params_.lookahead, 0.5 * q_.params_.lookahead);
+  reached_ = 0;
+  best_progress_ = -std::numeric_limits<double>::infinity();
+  progress_time_ = t_;
+}
+
+// Milestones passed since the last step are followed, with the state they were reached in.
+void PathQuery::Run::noteArrivals(const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
+  for (; reached_ < currentLink(); ++reached_) {
+    const int id = ids_[reached_ + 1];
+    if (out_.followed.back() == id) continue;
+    out_.followed.push_back(id);
+    policy_.recordArrival(id, X, V, t_);
+    drive_.restore();
+  }
+}
+
+// After a failed link: back to the last valid milestone's recorded state, then a gentler retry
+// or a pruned link and a new path. False when no path is left.
+bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eigen::VectorXd& V) {
+  const int seg = currentLink();
+  const int a = ids_[seg], b = ids_[std::min<int>(seg + 1, ids_.size() - 1)];
+  const ReplanPolicy::Decision decision = policy_.decide(a, b, failure.kind);
+  if (decision == ReplanPolicy::Decision::GiveUp) return false;
+  const Eigen::Vector3d where = net_.centroid(X);
+  const MilestoneArrival* back = policy_.arrival(a);
+  // At rest: the robot takes the link afresh instead of with the momentum it first had.
+  X = back->X;
+  V.setZero();
+  ++out_.restores;
+  if (observer_) observer_->onRestore(a, X);
+  // The milestones after a were not part of the path finally followed.
+  auto it = std::find(out_.followed.rbegin(), out_.followed.rend(), a);
+  if (it != out_.followed.rend()) out_.followed.erase(it.base(), out_.followed.end());
+
+  if (decision == ReplanPolicy::Decision::RetryGentler) {
+    ++out_.gentle_retries;
+    std::vector<int> rest(ids_.begin() + seg, ids_.end());
+    follow(std::move(rest), net_.centroid(X));
+    drive_.soften();
+    return true;
+  }
+  if (a != b && q_.roadmap_.prune(a, b)) {
+    out_.prune_reasons.push_back(std::to_string(a) + "-" + std::to_string(b) + ": " + failure.reason);
+    if (observer_) observer_->onPrune(a, b, failure.reason);
+  }
+  // Links through the place where the robot failed would fail there too: prune them with it.
+  if (q_.params_.prune_radius > 0) {
+    const std::string why = "passes where " + std::to_string(a) + "-" + std::to_string(b) + " failed (" + failure.reason + ")";
+    for (const auto& [u, v] : q_.roadmap_.pruneNear(where, q_.params_.prune_radius, a)) {
+      out_.prune_reasons.push_back(std::to_string(u) + "-" + std::to_string(v) + ": " + why);
+      if (observer_) observer_->onPrune(u, v, why);
+    }
+  }
+  ++out_.replans;
+  std::vector<int> ids = plan(a);
+  if (ids.empty()) return false;
+  follow(std::move(ids), net_.centroid(X));
+  drive_.restore();
+  return true;
+}
+
+void PathQuery::Run::record(int step, const StepResult& r, const Eigen::VectorXd& X) {
+  const double volume_error = std::abs(r.limits.volume - net_.restVolume()) / net_.restVolume();
+  out_.max_volume_error = std::max(out_.max_volume_error, volume_error);
+  out_.max_strain = std::max(out_.max_strain, r.limits.max_strain);
+  out_.max_pressure_change = std::max(out_.max_pressure_change, r.limits.pressure_change);
+  out_.max_penetration = std::max({out_.max_penetration, r.contact.node_penetration, r.contact.feature_penetration});
+  if (!observer_) return;
+  StepRecord rec;
+  rec.step = step;
+  rec.t = t_;
+  rec.centroid = net_.centroid(X);
+  rec.volume = r.limits.volume;
+  rec.energy = q_.dynamics_.potentialEnergy(X);
+  rec.max_strain = r.limits.max_strain;
+  rec.min_clearance = r.contact.min_clearance;
+  rec.target_milestone = ids_[std::min<int>(currentLink() + 1, ids_.size() - 1)];
+  rec.drive_scale = drive_.scale();
+  rec.penetration = std::max(r.contact.node_penetration, r.contact.feature_penetration);
+  observer_->onStep(rec, X);
+}
+
+PathQueryOutcome PathQuery::Run::finish(QueryStop why, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
+  out_.stopped = why;
+  out_.success = why == QueryStop::Goal;
+  out_.path_estimation_s = path_time_;
+  out_.simulation_s = secondsSince(t_start_) - path_time_;
+  if (counters_) {
+    out_.integrator_s = counters_->integrator_s;
+    out_.contact_s = counters_->contact_s;
+    out_.volume_s = counters_->volume_s;
+    out_.volume_iterations = counters_->volume_iterations;
+    out_.factorizations = counters_->factorizations;
+    out_.solver_iterations = counters_->solver_iterations;
+  }
+  out_.final_goal_distance = (net_.centroid(X) - q_.roadmap_.milestone(q_.query_.goal).position).norm();
+  out_.X = X;
+  out_.V = V;
+  return out_;
+}
+
+PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V, const std::atomic<bool>* interrupt) {
+  const PathQueryParams& p = q_.params_;
+  const Eigen::Vector3d goal = q_.roadmap_.milestone(q_.query_.goal).position;
+  out_.followed.push_back(q_.query_.start);
+  // A stop that came during the roadmap build ends the query before it plans.
+  if (interrupt && interrupt->load()) return finish(QueryStop::Interrupted, X, V);
+  if (p.max_wall_s <= 0) return finish(QueryStop::MaxWall, X, V);
+  std::vector<int> first = plan(q_.query_.start);
+  if (first.empty()) return finish(QueryStop::NoPath, X, V);
+  policy_.recordArrival(q_.query_.start, X, V, 0);
+  follow(std::move(first), net_.centroid(X));
+
+  StepPipeline pipeline(q_.dynamics_, q_.integrator_, q_.contact_, q_.volume_,
+                        {p.dt, p.limits, p.workspace, p.contact_penalty});
+  counters_ = &pipeline.counters();
+  const Eigen::VectorXd& masses = net_.masses();
+  for (int step = 1; step <= p.max_steps; ++step) {
+    if (interrupt && interrupt->load()) return finish(QueryStop::Interrupted, X, V);
+    if (secondsSince(t_start_) > p.max_wall_s) return finish(QueryStop::MaxWall, X, V);
+    const Eigen::Vector3d c = net_.centroid(X);
+    Eigen::Vector3d vc = Eigen::Vector3d::Zero();
+    for (int i = 0; i < net_.numNodes(); ++i) vc += masses[i] * V.segment<3>(3 * i);
+    vc /= net_.totalMass();
+    follower_.update(c);
+    noteArrivals(X, V);
+    const Eigen::Vector3d a = follower_.acceleration(c, vc, drive_.gain(), drive_.damping());
+
+    const StepResult r = pipeline.step(a, step, X, V);
+    if (r.status == StepStatus::Diverged) {
+      out_.stop_reason = r.detail;
+      return finish(QueryStop::Diverged, X, V);
+    }
+    t_ += p.dt;
+    out_.steps = step;
+    out_.simulated_time = t_;
+
+    const double progress = follower_.progress();
+    if (progress > best_progress_ + p.stall_distance) {
+      best_progress_ = progress;
+      progress_time_ = t_;
+    }
+    std::optional<LinkFailure> failure;
+    if (r.status == StepStatus::LimitBroken) failure = LinkFailure{LinkFailureKind::Limit, r.detail};
+    else if (r.status == StepStatus::VolumeFailed) failure = LinkFailure{LinkFailureKind::Volume, r.detail};
+    else if (t_ - progress_time_ > p.stall_time) failure = LinkFailure{LinkFailureKind::Stall, "stalled"};
+    if (failure) {
+      if (!recover(*failure, X, V)) return finish(QueryStop::NoPath, X, V);
+      continue;
+    }
+    drive_.observe(r.limits, p.limits, std::max(r.contact.node_penetration, r.contact.feature_penetration),
+                   t_ - progress_time_, p.dt);
+    record(step, r, X);
+    if ((net_.centroid(X) - goal).norm() <= p.goal_tolerance) {
+      if (out_.followed.back() != q_.query_.goal) out_.followed.push_back(q_.query_.goal);
+      return finish(QueryStop::Goal, X, V);
+    }
+  }
+  return finish(QueryStop::MaxSteps, X, V);
+}
 
 PathQuery::PathQuery(Roadmap& roadmap, RoadmapQuery query, solvers::RobotDynamics& dynamics,
                      solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
@@ -53,254 +277,8 @@ PathQuery::PathQuery(Roadmap& roadmap, RoadmapQuery query, solvers::RobotDynamic
 
 PathQueryOutcome PathQuery::run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer,
                                 const std::atomic<bool>* interrupt) {
-  const core::SpringNetwork& net = dynamics_.network();
-  const core::PressureModel& gas = dynamics_.gas();
-  const Eigen::VectorXd& masses = net.masses();
-  const double total_mass = net.totalMass();
-  const Eigen::Vector3d goal = roadmap_.milestone(query_.goal).position;
-  const double workspace_slack = params_.workspace.diagonal().norm();
-  const double reach = 0.5 * params_.lookahead;
-
-  PathQueryOutcome out;
-  out.followed.push_back(query_.start);
-  const auto t_start = Clock::now();
-  double path_time = 0;
-
-  // Path estimate (Dijkstra) from a milestone; timed apart from the simulation.
-  auto plan = [&](int from) {
-    const auto t0 = Clock::now();
-    std::vector<int> ids = roadmap_.shortestPath(from, query_.goal, validate_link_);
-    if (params_.shortcut && validate_link_)
-      ids = shortcutPath(roadmap_, ids, {validate_link_, link_clearance_, params_.lookahead});
-    path_time += secondsSince(t0);
-    if (observer && !ids.empty()) observer->onPath(ids);
-    return ids;
-  };
-  auto positions = [&](const std::vector<int>& ids) {
-    std::vector<Eigen::Vector3d> p;
-    for (int id : ids) p.push_back(id >= 0 ? roadmap_.milestone(id).position : Eigen::Vector3d::Zero());
-    return p;
-  };
-  auto finish = [&](const std::string& why) {
-    out.stopped = why;
-    out.success = why == "goal";
-    out.path_estimation_s = path_time;
-    out.simulation_s = secondsSince(t_start) - path_time;
-    out.final_goal_distance = (net.centroid(X) - goal).norm();
-    out.X = X;
-    out.V = V;
-    return out;
-  };
-
-  // The follower runs along the path estimate, centred in the free space when enabled; seg_of
-  // maps each of its points back to the roadmap link (poly_ids[k], poly_ids[k + 1]) it lies on.
-  // After a failure the path starts with the way back to the last valid milestone (segment 0):
-  // that leg is followed as it is and only the rest is centred, so that the band cannot pull
-  // the turning point at the milestone away from it and fold the path short of it.
-  std::vector<int> seg_of;
-  auto makeFollower = [&](const std::vector<Eigen::Vector3d>& pts, bool way_back) {
-    const int fixed = way_back ? 1 : 0;  // pts[0, fixed) are followed as they are
-    const std::vector<Eigen::Vector3d> rest(pts.begin() + fixed, pts.end());
-    CenteredPath tail;
-    if (params_.center && obstacles_) {
-      const auto t0 = Clock::now();
-      tail = centerPath(rest, *obstacles_, params_.centering);
-      path_time += secondsSince(t0);
-    } else {
-      tail.points = rest;
-      for (std::size_t k = 0; k < rest.size(); ++k) tail.segment.push_back(k == 0 ? 0 : static_cast<int>(k) - 1);
-    }
-    std::vector<Eigen::Vector3d> followed(pts.begin(), pts.begin() + fixed);
-    seg_of.clear();
-    for (int k = 0; k < fixed; ++k) seg_of.push_back(std::max(0, k - 1));
-    for (std::size_t j = 0; j < tail.points.size(); ++j) {
-      followed.push_back(tail.points[j]);
-      // A vertex belongs to the segment that ends at it: the tail's first point ends the way back.
-      seg_of.push_back(j == 0 ? std::max(0, fixed - 1) : tail.segment[j] + fixed);
-    }
-    return PathFollower(std::move(followed), params_.lookahead, reach);
-  };
-  // The roadmap link being followed: index k of (poly_ids[k], poly_ids[k + 1]).
-  auto currentLink = [&](const PathFollower& f) { return seg_of[f.target()]; };
-
-  // A stop that came during the roadmap build ends the query before it plans.
-  if (interrupt && interrupt->load()) return finish("interrupted");
-  if (params_.max_wall_s <= 0) return finish("max_wall");
-  std::vector<int> poly_ids = plan(query_.start);
-  if (poly_ids.empty()) return finish("no_path");
-  PathFollower follower = makeFollower(positions(poly_ids), false);
-  int reached = 0;
-  double best_progress = -std::numeric_limits<double>::infinity(), progress_time = 0, t = 0;
-
-  Eigen::VectorXd external(X.size()), X_prev, V_prev;
-  const bool penalize = params_.contact_penalty > 0 && integrator_.caps().implicit;
-  const double penalty = params_.contact_penalty / (params_.dt * params_.dt);
-  // The planes hold for this query only; the dynamics are left without them.
-  struct ClearPlanes {
-    solvers::RobotDynamics& d;
-    ~ClearPlanes() { d.setContactPlanes({}); }
-  } clear_planes{dynamics_};
-  contact_.setReportNearby(penalize);
-  core::LimitCheck previous = core::checkLimits(net, gas, X, params_.limits);
-  for (int step = 1; step <= params_.max_steps; ++step) {
-    if (interrupt && interrupt->load()) return finish("interrupted");
-    if (secondsSince(t_start) > params_.max_wall_s) return finish("max_wall");
-
-    const Eigen::Vector3d c = net.centroid(X);
-    Eigen::Vector3d vc = Eigen::Vector3d::Zero();
-    for (int i = 0; i < net.numNodes(); ++i) vc += masses[i] * V.segment<3>(3 * i);
-    vc /= total_mass;
-    follower.update(c);
-    for (; reached < currentLink(follower); ++reached) {
-      const int id = poly_ids[reached + 1];
-      if (id >= 0 && out.followed.back() != id) out.followed.push_back(id);
-    }
-    const Eigen::Vector3d a = follower.acceleration(c, vc, params_.path_gain, params_.path_damping);
-    for (int i = 0; i < net.numNodes(); ++i) external.segment<3>(3 * i) = masses[i] * a;
-
-    X_prev = X;
-    V_prev = V;
-    if (penalize) {
-      std::vector<solvers::ContactPlane> planes;
-      for (const solvers::NodeContact& k : contact_.nearby())
-        planes.push_back(solvers::ContactPlane::node(k.node, k.point, k.normal, penalty * masses[k.node]));
-      // The feature must stay outside the robot: the face point on the feature's side of it.
-      for (const solvers::FaceContact& f : contact_.nearbyFeatures()) {
-        double m = 0;
-        for (int k = 0; k < 3; ++k) m += f.bary[k] * masses[f.nodes[k]];
-        planes.push_back(solvers::ContactPlane::face(f.nodes, {f.bary[0], f.bary[1], f.bary[2]}, f.point, -f.normal,
-                                                     penalty * m));
-      }
-      dynamics_.setContactPlanes(std::move(planes));
-    }
-    const auto t_integrate = Clock::now();
-    const solvers::StepStats ss = integrator_.step(dynamics_, external, params_.dt, X, V);
-    if (penalize) dynamics_.setContactPlanes({});  // limits, energy and volume see the robot alone
-    const auto t_contact = Clock::now();
-    out.integrator_s += std::chrono::duration<double>(t_contact - t_integrate).count();
-    out.factorizations += ss.refactored;
-    out.solver_iterations += ss.solver_iterations;
-    if (!ss.ok || !X.allFinite() || !V.allFinite()) {
-      const bool finite = X.allFinite() && V.allFinite();
-      out.stop_reason = "step " + std::to_string(step) + ": " +
-                        (finite ? "the integrator's solve failed" : "non-finite node position or velocity after the integration");
-      X = X_prev;
-      V = V_prev;
-      return finish("diverged");
-    }
-    const solvers::ContactStats cs = contact_.resolve(X_prev, X, V);
-    out.contact_s += secondsSince(t_contact);
-    solvers::VolumeStepResult volume_step;
-    if (volume_) {
-      const auto t_volume = Clock::now();
-      volume_step = volume_->apply(dynamics_, contact_.contacts(), params_.dt, X_prev, X, V);
-      out.volume_s += secondsSince(t_volume);
-      out.volume_iterations += volume_step.iterations;
-    }
-    core::LimitCheck check = core::checkLimits(net, gas, X, params_.limits);
-    const Eigen::Vector3d c_new = net.centroid(X);
-    // Away from every obstacle nothing deforms the robot but the integration itself (the path
-    // force is uniform): a limit broken there is numerical instability, not a squeeze.
-    const bool free_flight = !std::isfinite(cs.min_clearance);
-    const bool blown_up = !X.allFinite() || !V.allFinite() ||
-                          params_.workspace.exteriorDistance(c_new) > workspace_slack ||
-                          check.max_strain > 10 * params_.limits.max_strain || (free_flight && !check.ok());
-    std::string garbage = divergence(dynamics_, params_.workspace, params_.dt, X, V);
-    if (blown_up || !garbage.empty()) {
-      if (garbage.empty())
-        garbage = check.max_strain > 10 * params_.limits.max_strain
-                      ? "strain " + std::to_string(check.max_strain) + " beyond 10 times robot.limits.max_strain"
-                      : "limit " + core::toString(check.violation) + " broken in free flight";
-      out.stop_reason = "step " + std::to_string(step) + ": " + garbage;
-      X = X_prev;
-      V = V_prev;
-      return finish("diverged");
-    }
-    t += params_.dt;
-    out.steps = step;
-    out.simulated_time = t;
-
-    // A failed hard constraint or a stall prunes the link being followed and replans. On the way
-    // back to the last valid milestone the robot is still deformed by the failure: limits there
-    // prune no more links, and a stall means it is stuck.
-    const bool returning = poly_ids[currentLink(follower)] < 0;
-    std::string failure;
-    if (!check.ok() && !returning) failure = core::toString(check.violation);
-    if (!volume_step.ok && !returning && failure.empty()) failure = "volume: " + volume_step.message;
-    // On the way back a step may leave a limit broken only if it eases it: the robot backs out
-    // of the squeeze; one that makes it worse is undone, and the stall timer ends a hopeless
-    // retreat.
-    const bool worse = check.max_strain > previous.max_strain + 1e-12 ||
-                       check.pressure_change > previous.pressure_change + 1e-12 ||
-                       check.violation == core::LimitViolation::Inverted;
-    if (returning && !check.ok() && worse) {
-      X = X_prev;
-      V.setZero();
-      check = previous;
-    }
-    previous = check;
-    const double p = follower.progress();
-    if (p > best_progress + params_.stall_distance) {
-      best_progress = p;
-      progress_time = t;
-    } else if (failure.empty() && t - progress_time > params_.stall_time) {
-      if (returning) {
-        out.prune_reasons.push_back("stuck on the way back to milestone " + std::to_string(poly_ids[1]));
-        return finish("no_path");
-      }
-      failure = "stalled";
-    }
-    if (!failure.empty()) {
-      if (!check.ok() || !volume_step.ok) X = X_prev;  // the failing step is undone
-      V.setZero();
-      const int seg = currentLink(follower);
-      const int a_id = poly_ids[seg], b_id = poly_ids[std::min<int>(seg + 1, poly_ids.size() - 1)];
-      const int last_valid = a_id;
-      if (a_id >= 0 && b_id >= 0 && roadmap_.prune(a_id, b_id)) {
-        out.prune_reasons.push_back(std::to_string(a_id) + "-" + std::to_string(b_id) + ": " + failure);
-        if (observer) observer->onPrune(a_id, b_id, failure);
-      }
-      if (++out.replans > params_.max_replans) return finish("no_path");
-      std::vector<int> ids = plan(last_valid);
-      if (ids.empty()) return finish("no_path");
-      // The milestones after last_valid were not part of the path finally followed.
-      auto it = std::find(out.followed.rbegin(), out.followed.rend(), last_valid);
-      if (it != out.followed.rend()) out.followed.erase(it.base(), out.followed.end());
-      poly_ids.assign(1, -1);
-      poly_ids.insert(poly_ids.end(), ids.begin(), ids.end());
-      std::vector<Eigen::Vector3d> pts = positions(poly_ids);
-      pts[0] = net.centroid(X);
-      follower = makeFollower(pts, true);
-      reached = 0;
-      best_progress = -std::numeric_limits<double>::infinity();
-      progress_time = t;
-      continue;
-    }
-
-    const Eigen::Vector3d c_now = net.centroid(X);  // after a possible undo on the way back
-    const double volume_error = std::abs(check.volume - net.restVolume()) / net.restVolume();
-    out.max_volume_error = std::max(out.max_volume_error, volume_error);
-    out.max_strain = std::max(out.max_strain, check.max_strain);
-    out.max_pressure_change = std::max(out.max_pressure_change, check.pressure_change);
-    out.max_penetration = std::max({out.max_penetration, cs.node_penetration, cs.feature_penetration});
-    if (observer) {
-      StepRecord r;
-      r.step = step;
-      r.t = t;
-      r.centroid = c_now;
-      r.volume = check.volume;
-      r.energy = dynamics_.potentialEnergy(X);
-      r.max_strain = check.max_strain;
-      r.min_clearance = cs.min_clearance;
-      r.target_milestone = poly_ids[std::min<int>(currentLink(follower) + 1, poly_ids.size() - 1)];
-      observer->onStep(r, X);
-    }
-    if ((c_now - goal).norm() <= params_.goal_tolerance) {
-      if (out.followed.back() != query_.goal) out.followed.push_back(query_.goal);
-      return finish("goal");
-    }
-  }
-  return finish("max_steps");
+  Run run(*this, observer);
+  return run.go(std::move(X), std::move(V), interrupt);
 }
 
 }  // namespace softpath::planning

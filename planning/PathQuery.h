@@ -1,10 +1,10 @@
 #pragma once
 // The runtime path query (paper IV.B): the constraint-based simulation of the deformable robot
-// along the roadmap path. Every step: path-following force toward the carrot, one integration
-// step, contact resolution (non-penetration), then the hard-constraint check (strain, pressure).
-// When a constraint fails, or the robot makes no progress for stall_time, the link being
-// followed is pruned, the state goes back to before the failing step, the last valid milestone
-// becomes the next destination and the path is replanned from it. No path left: "no_path".
+// along the roadmap path. Every step runs the StepPipeline (path force toward the carrot,
+// integration, contact resolution, volume, hard-constraint check) under an AdaptiveDrive. When a
+// constraint fails, or the robot makes no progress for stall_time, the ReplanPolicy restores the
+// state recorded at the link's first milestone (the last valid one) and either retries the link
+// with a gentler drive or prunes it and replans from that milestone. No path left: no_path.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <atomic>
@@ -14,6 +14,7 @@
 
 #include "core/Config.h"
 #include "core/Limits.h"
+#include "planning/AdaptiveDrive.h"
 #include "planning/PathCentering.h"
 #include "planning/Roadmap.h"
 #include "planning/RoadmapBuilder.h"
@@ -44,6 +45,11 @@ struct PathQueryParams {
   // spreads the obstacle's push over the robot instead of the projection straining the springs
   // at the contact (0: projection alone).
   double contact_penalty = 0;
+  AdaptiveDriveParams drive;
+  int gentle_retries = 2;  // retries of a link that broke a limit, each with half the drive, before it is pruned
+  // A pruned link takes with it every link that passes within this distance of the robot's
+  // centroid where it failed (Roadmap::pruneNear); 0: the failing link alone (the paper's).
+  double prune_radius = 0;
 };
 
 struct StepRecord {
@@ -51,17 +57,25 @@ struct StepRecord {
   double t = 0;
   Eigen::Vector3d centroid;
   double volume = 0, energy = 0, max_strain = 0, min_clearance = 0;
-  int target_milestone = -1;  // roadmap id, -1 while returning to the last valid milestone
+  int target_milestone = -1;  // roadmap id of the milestone being approached
+  double drive_scale = 1;     // the adaptive drive's factor on simulation.path_gain
+  double penetration = 0;     // deepest node or obstacle feature on the wrong side after contact
 };
 
+enum class QueryStop { Goal, NoPath, MaxSteps, Diverged, Interrupted, MaxWall };
+// goal | no_path | max_steps | diverged | interrupted | max_wall (result.json's "stopped")
+std::string toString(QueryStop stop);
+
 struct PathQueryOutcome {
-  std::string stopped;  // goal | no_path | max_steps | diverged | interrupted | max_wall
+  QueryStop stopped = QueryStop::NoPath;
   std::string stop_reason;  // for diverged: the step and what was wrong with its state
   bool success = false;
   int steps = 0;
   double simulated_time = 0;
   std::vector<int> followed;  // roadmap ids of the milestones reached, start to the last one
   int replans = 0;
+  int gentle_retries = 0;  // links retried with a gentler drive after a limit broke
+  int restores = 0;        // times the state recorded at a milestone was restored
   std::vector<std::string> prune_reasons;  // one per pruned link: "a-b: reason"
   double path_estimation_s = 0;            // Dijkstra (and lazy link checks) time
   double simulation_s = 0;                 // wall time of the stepping loop
@@ -80,6 +94,8 @@ class PathQueryObserver {
   virtual void onPath(const std::vector<int>& /*milestone ids*/) {}
   virtual void onStep(const StepRecord& /*record*/, const Eigen::VectorXd& /*X*/) {}
   virtual void onPrune(int /*a*/, int /*b*/, const std::string& /*reason*/) {}
+  // The state recorded at `milestone` was restored after a failure on a link out of it.
+  virtual void onRestore(int /*milestone*/, const Eigen::VectorXd& /*X*/) {}
 };
 
 class PathQuery {
@@ -104,6 +120,7 @@ class PathQuery {
                        const std::atomic<bool>* interrupt = nullptr);
 
  private:
+  class Run;
   Roadmap& roadmap_;
   RoadmapQuery query_;
   solvers::RobotDynamics& dynamics_;

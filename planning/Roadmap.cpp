@@ -90,6 +90,21 @@ bool Roadmap::prune(int a, int b) {
   return any;
 }
 
+std::vector<std::pair<int, int>> Roadmap::pruneNear(const Eigen::Vector3d& p, double radius, int origin) {
+  std::vector<std::pair<int, int>> pruned;
+  for (Link& l : links_) {
+    if (l.pruned || l.invalid) continue;
+    const Eigen::Vector3d a = milestones_[l.a].position, ab = milestones_[l.b].position - a;
+    const double len2 = ab.squaredNorm();
+    const double t = len2 > 0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+    if ((a + t * ab - p).norm() >= radius) continue;
+    if ((t == 0.0 && l.a == origin) || (t == 1.0 && l.b == origin)) continue;
+    l.pruned = true;
+    pruned.emplace_back(l.a, l.b);
+  }
+  return pruned;
+}
+
 int Roadmap::numPruned() const {
   return static_cast<int>(
       std::count_if(links_.begin(), links_.end(), [](const Link& l) { return l.pruned; }));

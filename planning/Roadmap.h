@@ -3,6 +3,7 @@
 // that links can be weighted by clearance, validated lazily and pruned during the path query.
 #include <Eigen/Core>
 #include <functional>
+#include <utility>
 #include <vector>
 
 namespace softpath::planning {
@@ -45,6 +46,10 @@ class Roadmap {
   // Marks the link between a and b pruned (both directions). Returns false if no link joins
   // them that was not pruned already.
   bool prune(int a, int b);
+  // Prunes every usable link whose segment passes within `radius` of p, except the links of
+  // milestone `origin` that come nearest to p at `origin` itself (they lead away from p).
+  // Returns the (a, b) pairs pruned.
+  std::vector<std::pair<int, int>> pruneNear(const Eigen::Vector3d& p, double radius, int origin);
   int numPruned() const;
 
   // Dijkstra over usable links from `from` to `to`: the milestone ids, or empty if none.

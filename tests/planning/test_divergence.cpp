@@ -62,7 +62,7 @@ planning::PathQueryOutcome runWith(std::function<void(int, Eigen::VectorXd&, Eig
 }
 
 void expectStoppedAtStep(const planning::PathQueryOutcome& r, int bad_step, const std::string& reason) {
-  EXPECT_EQ(r.stopped, "diverged");
+  EXPECT_EQ(planning::toString(r.stopped), "diverged");
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.steps, bad_step - 1) << "the last good step";
   EXPECT_NE(r.stop_reason.find("step " + std::to_string(bad_step) + ":"), std::string::npos) << r.stop_reason;
@@ -74,7 +74,7 @@ void expectStoppedAtStep(const planning::PathQueryOutcome& r, int bad_step, cons
 
 TEST(Divergence, CleanRunReachesTheGoal) {
   const planning::PathQueryOutcome r = runWith([](int, Eigen::VectorXd&, Eigen::VectorXd&) {});
-  EXPECT_EQ(r.stopped, "goal");
+  EXPECT_EQ(planning::toString(r.stopped), "goal");
   EXPECT_TRUE(r.stop_reason.empty());
 }
 
@@ -107,7 +107,7 @@ TEST(Divergence, EnergyGrowingWithoutBoundStopsTheRun) {
   const auto r = runWith([](int step, Eigen::VectorXd&, Eigen::VectorXd& V) {
     if (step >= 5) V *= 10.0;
   });
-  EXPECT_EQ(r.stopped, "diverged");
+  EXPECT_EQ(planning::toString(r.stopped), "diverged");
   EXPECT_NE(r.stop_reason.find("energy"), std::string::npos) << r.stop_reason;
   EXPECT_GE(r.steps, 5);
   EXPECT_LE(r.steps, 9);

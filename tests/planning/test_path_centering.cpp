@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <vector>
 
 #include "core/Config.h"
@@ -106,4 +107,60 @@ TEST(PathCentering, APathGrazingAnObstacleMovesAwayFromIt) {
   const Eigen::Vector3d mid = c.points[c.points.size() / 2];
   EXPECT_GT(obstacles.clearance(mid), 0.3);
   EXPECT_NEAR(mid.y(), 0, 1e-9);  // the push is along the obstacle's normal only
+}
+
+namespace {
+// A plate `thickness` thick across x = x0, wide enough that no test segment passes round it.
+geometry::ObstacleSet plateAcrossX(double x0, double thickness) {
+  geometry::ObstacleSet obstacles;
+  obstacles.add(geometry::box(Eigen::Vector3d(x0 - 0.5 * thickness, -2, -2), Eigen::Vector3d(x0 + 0.5 * thickness, 2, 2)));
+  obstacles.finalize(0.3, 1.0);
+  return obstacles;
+}
+}  // namespace
+
+TEST(PathCentering, ASegmentThroughAThinWallIsNotFree) {
+  // Clearances 0.69 and 0.29: the larger is above half the length, but the two free balls
+  // leave the stretch 0.69 < x < 0.71 uncovered, where the wall is.
+  const geometry::ObstacleSet wall = plateAcrossX(0.7, 0.02);
+  const Eigen::Vector3d a(0, 0, 0), b(1, 0, 0);
+  const double da = wall.clearance(a), db = wall.clearance(b);
+  ASSERT_NEAR(da, 0.69, 1e-9);
+  ASSERT_NEAR(db, 0.29, 1e-9);
+  EXPECT_FALSE(planning::segmentFree(wall, a, da, b, db));
+  // Balls that do cover the segment need no exact test, and are right.
+  const geometry::ObstacleSet far_wall = plateAcrossX(1.5, 0.02);
+  EXPECT_TRUE(planning::segmentFree(far_wall, a, far_wall.clearance(a), b, far_wall.clearance(b)));
+}
+
+TEST(PathCentering, CentredPathsRoundAThinPlateKeepEverySegmentFree) {
+  // Random paths from one side of a thin plate to the other, round its edge; a small influence
+  // lets the band move points close to the plate, where a loose free-segment bound lets a
+  // segment through it.
+  geometry::ObstacleSet plate;
+  plate.add(geometry::box(Eigen::Vector3d(-2, -2, -0.01), Eigen::Vector3d(2, 2, 0.01)));
+  plate.finalize(0.3, 1.0);
+  planning::CenteringParams params;
+  params.spacing = 0.5;
+  params.influence = 0.3;
+  std::srand(7);
+  auto uniform = [](double lo, double hi) { return lo + (hi - lo) * (std::rand() / (RAND_MAX + 1.0)); };
+  int colliding = 0, paths = 0;
+  for (int n = 0; n < 1200; ++n) {
+    const double y = uniform(-1.8, 1.8), x = 2.0 + uniform(0.05, 0.4);
+    const std::vector<Eigen::Vector3d> path = {{uniform(-1.8, 1.8), uniform(-1.8, 1.8), uniform(0.02, 0.6)},
+                                               {x, y, uniform(0.02, 0.3)},
+                                               {x, y, -uniform(0.02, 0.3)},
+                                               {uniform(-1.8, 1.8), uniform(-1.8, 1.8), -uniform(0.02, 0.6)}};
+    if (plate.segmentCollides(path[0], path[1]) || plate.segmentCollides(path[2], path[3])) continue;
+    ++paths;
+    const planning::CenteredPath c = planning::centerPath(path, plate, params);
+    for (std::size_t j = 0; j + 1 < c.points.size(); ++j)
+      if (plate.segmentCollides(c.points[j], c.points[j + 1])) {
+        ++colliding;
+        break;
+      }
+  }
+  ASSERT_GT(paths, 1000);
+  EXPECT_EQ(colliding, 0) << "of " << paths << " centred paths";
 }

@@ -1,13 +1,12 @@
 // The paper's scenarios (section VI) run by the real `softpath` binary under their committed
-// configs, each checked from the written files: the goal reached, every node of every frame
-// outside every obstacle or inside by no more than the contact tolerance (winding numbers and
-// distances to scene.obj, no code shared with the simulator), and the robot's limits held.
+// configs, which set no controller key, each checked from the written files
+// (support/GoalRunChecks.h): the goal reached, every frame clean, the robot's limits held.
 #include <gtest/gtest.h>
 
 #include <string>
 #include <vector>
 
-#include "support/RunOutput.h"
+#include "support/GoalRunChecks.h"
 
 namespace fs = std::filesystem;
 using namespace softpath::test_support;
@@ -15,35 +14,6 @@ using namespace softpath::test_support;
 namespace {
 
 std::string config(const std::string& name) { return std::string(SOFTPATH_SOURCE_DIR) + "/experiments/" + name + ".yaml"; }
-
-// Checks a finished run from its output directory; returns result.json.
-nlohmann::json checkReachedGoal(const fs::path& out, int robot_triangles, int obstacle_triangles) {
-  const nlohmann::json r = readJson(out / "result.json");
-  EXPECT_TRUE(r["success"].get<bool>()) << r["stopped"];
-  EXPECT_EQ(r["stopped"], "goal");
-  EXPECT_EQ(r["robot_triangles"], robot_triangles);
-  EXPECT_EQ(r["obstacle_triangles"], obstacle_triangles);
-  EXPECT_LE(r["physics"]["max_penetration"].get<double>(), r["resolved"]["contact_tolerance"].get<double>());
-  const auto& limits = r["config"]["robot"]["limits"];
-  EXPECT_LE(r["physics"]["max_strain"].get<double>(), limits["max_strain"].get<double>());
-  EXPECT_LE(r["physics"]["max_pressure_change"].get<double>(), limits["max_pressure_change"].get<double>());
-
-  const double tolerance = r["resolved"]["contact_tolerance"];
-  const Mesh scene = readObj(out / "scene.obj");
-  const std::vector<fs::path> frames = frameFiles(out);
-  EXPECT_GE(frames.size(), 3u);
-  for (const auto& f : frames) {
-    const Mesh m = readObj(f);
-    for (std::size_t i = 0; i < m.v.size(); ++i)
-      EXPECT_LE(penetrationDepth(scene, m.v[i]), tolerance) << f.filename() << " node " << i << " is inside an obstacle";
-  }
-  if (frames.empty()) return r;
-  const auto start = r["config"]["robot"]["start"].get<std::vector<double>>();
-  const auto goal = r["config"]["robot"]["goal"].get<std::vector<double>>();
-  EXPECT_LT(distance(centroid(readObj(frames.front())), start), 1e-6);
-  EXPECT_LT(distance(centroid(readObj(frames.back())), goal), 1.5 * r["resolved"]["goal_tolerance"].get<double>());
-  return r;
-}
 
 }  // namespace
 
@@ -54,7 +24,7 @@ TEST(PaperScenario, ManySpheresBallSqueezesAcrossTheScreenOfSpheres) {
     ASSERT_EQ(runSoftpath("run " + config("many_spheres") + " --seed " + std::to_string(seed) + " --out " + out.string() +
                           " --set output.frames_every=20"),
               0);
-    const nlohmann::json r = checkReachedGoal(out, 320, 3200);
+    const nlohmann::json r = checkReachedGoal(out, {320, 3200});
     // It had to squeeze: no gap between the spheres is as wide as the ball.
     EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.05);
     fs::remove_all(out);
@@ -70,7 +40,7 @@ TEST(PaperScenario, WallsWithHolesCylinderSqueezesThroughEveryWall) {
     ASSERT_EQ(runSoftpath("run " + config("walls_with_holes") + " --seed " + std::to_string(seed) + " --out " +
                           out.string() + " --set output.frames_every=100"),
               0);
-    const nlohmann::json r = checkReachedGoal(out, 720, 216);
+    const nlohmann::json r = checkReachedGoal(out, {720, 216});
     EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
     fs::remove_all(out);
   }
@@ -81,7 +51,7 @@ TEST(PaperScenario, WallsWithHolesCylinderSqueezesThroughEveryWall) {
 TEST(PaperScenario, TunnelCylinderBendsRoundBothCorners) {
   const fs::path out = scratch("tunnel_1");
   ASSERT_EQ(runSoftpath("run " + config("tunnel") + " --seed 1 --out " + out.string() + " --set output.frames_every=200"), 0);
-  const nlohmann::json r = checkReachedGoal(out, 720, 108);
+  const nlohmann::json r = checkReachedGoal(out, {720, 108});
   EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
   fs::remove_all(out);
 }
@@ -100,7 +70,7 @@ TEST(PaperScenario, BallInCupUnderItsConfigFromOffAxisStartsAndWithUnshortenedPa
     SCOPED_TRACE(v);
     const fs::path out = scratch("bic_variant");
     ASSERT_EQ(runSoftpath("run " + config("ball_in_cup") + " --out " + out.string() + " --set output.frames_every=20 " + v), 0);
-    checkReachedGoal(out, 320, 504);
+    checkReachedGoal(out, {320, 504});
     fs::remove_all(out);
   }
 }

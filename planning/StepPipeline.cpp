@@ -1,0 +1,126 @@
+#include "planning/StepPipeline.h"
+
+#include <chrono>
+#include <cmath>
+
+namespace softpath::planning {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// A strain this many times the limit is no squeeze a real robot survives: only an unstable
+// integration stretches springs so far in one step.
+constexpr double kDivergedStrainFactor = 10;
+}  // namespace
+
+StepPipeline::StepPipeline(solvers::RobotDynamics& dynamics, solvers::Integrator& integrator,
+                           solvers::ContactResolver& contact, solvers::VolumeMethod* volume, StepPipelineParams params)
+    : dynamics_(dynamics),
+      integrator_(integrator),
+      contact_(contact),
+      volume_(volume),
+      params_(params),
+      penalize_(params.contact_penalty > 0 && integrator.caps().implicit) {
+  contact_.setReportNearby(penalize_);
+}
+
+StepPipeline::~StepPipeline() { dynamics_.setContactPlanes({}); }
+
+// The nodes and the obstacle features near the robot after the last step are held on their
+// contact planes by one-sided penalties of stiffness contact_penalty * m / dt^2.
+void StepPipeline::setContactPlanes() {
+  const Eigen::VectorXd& masses = dynamics_.network().masses();
+  const double penalty = params_.contact_penalty / (params_.dt * params_.dt);
+  std::vector<solvers::ContactPlane> planes;
+  for (const solvers::NodeContact& k : contact_.nearby())
+    planes.push_back(solvers::ContactPlane::node(k.node, k.point, k.normal, penalty * masses[k.node]));
+  // The feature must stay outside the robot: the face point on the feature's side of it.
+  for (const solvers::FaceContact& f : contact_.nearbyFeatures()) {
+    double m = 0;
+    for (int k = 0; k < 3; ++k) m += f.bary[k] * masses[f.nodes[k]];
+    planes.push_back(
+        solvers::ContactPlane::face(f.nodes, {f.bary[0], f.bary[1], f.bary[2]}, f.point, -f.normal, penalty * m));
+  }
+  dynamics_.setContactPlanes(std::move(planes));
+}
+
+// Why the state after a step is numerical garbage, or "" when it is not: a NaN or inf anywhere,
+// a node farther outside the workspace than the workspace's own diagonal, a mechanical energy
+// (kinetic + deformation) above that of the whole robot crossing that diagonal within one step
+// (no path force supplies it: only an unstable integration grows the energy so far), a strain
+// far beyond the limit, or a limit broken away from every obstacle, where nothing deforms the
+// robot but the integration itself (the path force is uniform).
+std::string StepPipeline::divergence(const Eigen::VectorXd& X, const Eigen::VectorXd& V,
+                                     const core::LimitCheck& check, bool free_flight) const {
+  if (!X.allFinite() || !V.allFinite()) return "non-finite node position or velocity";
+  const double diagonal = params_.workspace.diagonal().norm();
+  const core::SpringNetwork& net = dynamics_.network();
+  for (int i = 0; i < net.numNodes(); ++i) {
+    const double out = params_.workspace.exteriorDistance(Eigen::Vector3d(X.segment<3>(3 * i)));
+    if (out > diagonal)
+      return "node " + std::to_string(i) + " is " + std::to_string(out) + " outside the workspace (diagonal " +
+             std::to_string(diagonal) + ")";
+  }
+  double kinetic = 0;
+  for (int i = 0; i < net.numNodes(); ++i) kinetic += 0.5 * net.masses()[i] * V.segment<3>(3 * i).squaredNorm();
+  const double energy = kinetic + dynamics_.potentialEnergy(X);
+  const double ceiling = 0.5 * net.totalMass() * (diagonal / params_.dt) * (diagonal / params_.dt);
+  if (!(energy <= ceiling))
+    return "energy " + std::to_string(energy) + " beyond the bound " + std::to_string(ceiling) +
+           " of the robot crossing the workspace in one step";
+  if (check.max_strain > kDivergedStrainFactor * params_.limits.max_strain)
+    return "strain " + std::to_string(check.max_strain) + " beyond 10 times robot.limits.max_strain";
+  if (free_flight && !check.ok()) return "limit " + core::toString(check.violation) + " broken in free flight";
+  return "";
+}
+
+StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eigen::VectorXd& X, Eigen::VectorXd& V) {
+  const core::SpringNetwork& net = dynamics_.network();
+  StepResult r;
+  external_.resize(X.size());
+  for (int i = 0; i < net.numNodes(); ++i) external_.segment<3>(3 * i) = net.masses()[i] * accel;
+  X_prev_ = X;
+  V_prev_ = V;
+  auto diverged = [&](const std::string& why) {
+    r.status = StepStatus::Diverged;
+    r.detail = "step " + std::to_string(step_index) + ": " + why;
+    X = X_prev_;
+    V = V_prev_;
+    return r;
+  };
+
+  if (penalize_) setContactPlanes();
+  const auto t_integrate = Clock::now();
+  const solvers::StepStats ss = integrator_.step(dynamics_, external_, params_.dt, X, V);
+  if (penalize_) dynamics_.setContactPlanes({});  // limits, energy and volume see the robot alone
+  counters_.integrator_s += secondsSince(t_integrate);
+  counters_.factorizations += ss.refactored;
+  counters_.solver_iterations += ss.solver_iterations;
+  if (!ss.ok || !X.allFinite() || !V.allFinite())
+    return diverged(X.allFinite() && V.allFinite() ? "the integrator's solve failed"
+                                                   : "non-finite node position or velocity after the integration");
+
+  const auto t_contact = Clock::now();
+  r.contact = contact_.resolve(X_prev_, X, V);
+  counters_.contact_s += secondsSince(t_contact);
+  if (volume_) {
+    const auto t_volume = Clock::now();
+    r.volume = volume_->apply(dynamics_, contact_.contacts(), params_.dt, X_prev_, X, V);
+    counters_.volume_s += secondsSince(t_volume);
+    counters_.volume_iterations += r.volume.iterations;
+  }
+  r.limits = core::checkLimits(net, dynamics_.gas(), X, params_.limits);
+  const std::string garbage = divergence(X, V, r.limits, !std::isfinite(r.contact.min_clearance));
+  if (!garbage.empty()) return diverged(garbage);
+  if (!r.limits.ok()) {
+    r.status = StepStatus::LimitBroken;
+    r.detail = core::toString(r.limits.violation);
+  } else if (!r.volume.ok) {
+    r.status = StepStatus::VolumeFailed;
+    r.detail = "volume: " + r.volume.message;
+  }
+  return r;
+}
+
+}  // namespace softpath::planning

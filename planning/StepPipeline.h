@@ -1,0 +1,78 @@
+#pragma once
+// One planner step of the constraint-based simulation (paper IV.B), as a fixed pipeline:
+//   path force (a uniform acceleration on every node) -> integrate -> contact -> volume -> limits.
+// The pipeline says what became of the step; what to do about a broken limit (retry, prune,
+// replan) is the path query's replanning policy, not the pipeline's.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <string>
+
+#include "core/Limits.h"
+#include "solvers/ContactResolver.h"
+#include "solvers/Integrator.h"
+#include "solvers/RobotDynamics.h"
+#include "solvers/VolumeMethod.h"
+
+namespace softpath::planning {
+
+enum class StepStatus {
+  Ok,            // the step holds every constraint
+  LimitBroken,   // a hard limit (strain, pressure, inversion) is broken: a squeeze too hard
+  VolumeFailed,  // the volume method could not meet its tolerance
+  Diverged,      // numerical failure: the integrator's solve failed or the state is garbage
+};
+
+struct StepResult {
+  StepStatus status = StepStatus::Ok;
+  std::string detail;  // for Diverged: what was wrong; for VolumeFailed: the method's message
+  core::LimitCheck limits;
+  solvers::ContactStats contact;
+  solvers::VolumeStepResult volume;
+};
+
+struct StepPipelineParams {
+  double dt = 0.005;
+  core::LimitsConfig limits;
+  Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
+  double contact_penalty = 0;     // contact planes for implicit integrators (PathQueryParams)
+};
+
+// Time and work spent in the pipeline's stages, summed over steps.
+struct StepCounters {
+  double integrator_s = 0, contact_s = 0, volume_s = 0;
+  long volume_iterations = 0;
+  int factorizations = 0;
+  long solver_iterations = 0;
+};
+
+class StepPipeline {
+ public:
+  StepPipeline(solvers::RobotDynamics& dynamics, solvers::Integrator& integrator, solvers::ContactResolver& contact,
+               solvers::VolumeMethod* volume, StepPipelineParams params);
+  ~StepPipeline();  // leaves the dynamics without contact planes
+  StepPipeline(const StepPipeline&) = delete;
+  StepPipeline& operator=(const StepPipeline&) = delete;
+
+  // Advances (X, V) by one step under the acceleration `accel` of every node. On Diverged the
+  // state is left as it was before the step; otherwise it is the stepped state, limits broken
+  // or not (the caller decides whether to keep it).
+  StepResult step(const Eigen::Vector3d& accel, int step_index, Eigen::VectorXd& X, Eigen::VectorXd& V);
+
+  const StepCounters& counters() const { return counters_; }
+
+ private:
+  void setContactPlanes();
+  std::string divergence(const Eigen::VectorXd& X, const Eigen::VectorXd& V, const core::LimitCheck& check,
+                         bool free_flight) const;
+
+  solvers::RobotDynamics& dynamics_;
+  solvers::Integrator& integrator_;
+  solvers::ContactResolver& contact_;
+  solvers::VolumeMethod* volume_;
+  StepPipelineParams params_;
+  bool penalize_;
+  StepCounters counters_;
+  Eigen::VectorXd external_, X_prev_, V_prev_;
+};
+
+}  // namespace softpath::planning
