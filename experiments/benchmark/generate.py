@@ -1,0 +1,228 @@
+#!/usr/bin/python3
+"""Writes the benchmark corpus: scene meshes, robot meshes, one config per case and corpus.json.
+
+Usage: generate.py [--out DIR] [--cases NAME,...] [--grid-step H]
+
+Into DIR (default experiments/benchmark): scenes/NAME.obj (the obstacles: closed, outward parts)
+and scenes/NAME.yaml (the case's config: scene, robot, start, goal, workspace, frames; no
+controller or roadmap keys), robots/NAME_KIND.obj for mesh robots, and corpus.json. The paper's
+four scenes are cases by reference to their configs in experiments/. Every case's narrowest
+passage (the radius of the largest ball that travels from start to goal) is computed on a grid
+(passage.py) and checked against the family's formula where it has one; the robot is sized from
+it: width = ratio x 2 x radius. Deterministic: the same arguments give the same files.
+"""
+import argparse
+import json
+import os
+import re
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+import families  # noqa: E402
+import meshes  # noqa: E402
+import passage  # noqa: E402
+import reference  # noqa: E402
+import robots  # noqa: E402
+
+EXPERIMENTS = os.path.dirname(HERE)
+GRID_STEP = 0.05
+FRAMES_EVERY = 20
+
+# name: (scene builder, robot kind, width / passage diameter)
+CASES = {
+    "duct_l": (families.duct_l, "capsule", 1.15),
+    "duct_z": (families.duct_z, "peanut", 1.10),
+    "duct_u": (families.duct_u, "capsule", 0.90),
+    "chicane": (families.chicane, "ball", 1.20),
+    "slot": (families.slot, "ball", 1.25),
+    "sieve": (families.sieve, "ellipsoid", 0.90),
+    "constriction": (families.constriction, "ellipsoid", 1.15),
+    "funnel": (families.funnel, "ball", 1.30),
+    "bug_trap": (families.bug_trap, "ball", 1.05),
+    "maze": (families.maze, "ball", 0.85),
+    "clutter": (lambda: families.clutter(seed=3), "capsule", 0.85),
+    "helix": (families.helix, "peanut", 0.80),
+    "s_bend": (families.s_bend, "peanut", 1.20),
+    "stunnel": (lambda: reference.parasol("STunnel_env.obj", ((-3.5, -2.9, -7.2), (3.5, 2.15, 7.2)),
+                                          (0, 0, 6), (0, 0, -6)), "ellipsoid", 1.10),
+}
+REFERENCES = ["ball_in_cup", "many_spheres", "walls_with_holes", "tunnel"]
+
+
+def measure(scene, h):
+    """Narrowest passage on the grid, the cap doubled until the result is below it."""
+    cap = 1.3 * (scene.formula or scene.notes.get("expected_radius", 0.5))
+    while True:
+        r, cs, cg = passage.narrowest_passage(scene.mesh, scene.workspace, scene.start, scene.goal, h, cap)
+        if r < cap - 1e-6:
+            return r, cs, cg
+        cap *= 2
+
+
+def passage_record(scene, h):
+    """The measured passage (grid step h, or a twelfth of the expected radius where that is
+    coarser) and its record."""
+    h = max(h, round((scene.formula or scene.notes.get("expected_radius", 0.5)) / 12, 3))
+    r, cs, cg = measure(scene, h)
+    rec = {"radius": _f(r), "grid_step": h, "formula": None if scene.formula is None else _f(scene.formula),
+           "formula_rule": scene.formula_note or None, "agrees_with_formula": None,
+           "grid_clearance_start": _f(cs), "grid_clearance_goal": _f(cg)}
+    if scene.formula is not None:
+        rec["agrees_with_formula"] = bool(abs(r - scene.formula) <= h)
+    return rec, r
+
+
+def check_clearance(name, scene, point, width, half_length, axis):
+    """The robot, as balls of its half-width along its axis, clears the obstacles at `point`."""
+    a = np.asarray(axis, float) / np.linalg.norm(axis)
+    reach = max(half_length - width / 2, 0.0)
+    for t in np.linspace(-reach, reach, 5):
+        c = passage.exact_clearance(scene.mesh, np.asarray(point) + t * a)
+        if c < width / 2 * 1.02:
+            raise SystemExit(f"{name}: the robot does not clear the obstacles at {point} (clearance {c:.3f} "
+                             f"at offset {t:.2f}, half-width {width / 2:.3f})")
+
+
+def yaml_value(x):
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, (list, tuple)):
+        return "[" + ", ".join(yaml_value(v) for v in x) + "]"
+    if isinstance(x, dict):
+        return "{" + ", ".join(f"{k}: {yaml_value(v)}" for k, v in x.items()) + "}"
+    if isinstance(x, (float, np.floating)):
+        return f"{round(float(x), 6):g}" if abs(x) >= 1e-4 or x == 0 else f"{float(x):.6g}"
+    return str(x)
+
+
+def write_config(path, name, scene, obstacle_paths, shape, comment):
+    lines = [f"# {line}" for line in comment] + [
+        f"name: bench_{name}", "seed: 1",
+        f"workspace: {{min: {yaml_value(scene.workspace[0])}, max: {yaml_value(scene.workspace[1])}}}",
+        "obstacles:"] + [f"  - mesh: {p}" for p in obstacle_paths] + [
+        "robot:", "  shape:"] + [f"    {k}: {yaml_value(v)}" for k, v in shape.items()] + [
+        f"  start: {yaml_value(scene.start)}", f"  goal: {yaml_value(scene.goal)}",
+        "output:", f"  frames_every: {FRAMES_EVERY}"]
+    with open(path, "w") as f:
+        f.write("\n".join(lines) + "\n")
+
+
+def generated_case(name, out, h):
+    build, kind, ratio = CASES[name]
+    scene = build()
+    defects = meshes.closure_defects(scene.mesh)
+    if defects != (0, 0):
+        raise SystemExit(f"{name}: the scene mesh is not closed ({defects[0]} unmatched edges, {defects[1]} degenerate faces)")
+    scene.start, scene.goal = tuple(map(float, scene.start)), tuple(map(float, scene.goal))
+    rec, r = passage_record(scene, h)
+    width = ratio * 2 * r
+    shape, info = robots.robot(kind, width, scene.axis, os.path.join(out, "robots"), f"{name}_{kind}")
+    for p, axis in ((scene.start, scene.axis), (scene.goal, scene.notes.get("goal_axis", scene.axis))):
+        check_clearance(name, scene, p, width, info["half_length"], axis)
+    scenes_dir = os.path.join(out, "scenes")
+    if "mesh" in shape:
+        shape = {"mesh": os.path.relpath(shape["mesh"], scenes_dir)}
+    if scene.notes.get("mesh_file"):
+        obstacle = os.path.relpath(scene.notes["mesh_file"], scenes_dir)
+    else:
+        obstacle = f"{name}.obj"
+        meshes.write_obj(os.path.join(scenes_dir, obstacle), scene.mesh,
+                         f"benchmark scene {name}: family {scene.family}, written by experiments/benchmark/generate.py\n"
+                         f"{len(scene.mesh[1])} triangles; closed outward parts (overlaps allowed)")
+    config = os.path.join(scenes_dir, f"{name}.yaml")
+    write_config(config, name, scene, [obstacle], shape,
+                 [f"Benchmark case {name} (family {scene.family}), written by experiments/benchmark/generate.py:",
+                  f"narrowest passage radius {rec['radius']:.4f} (grid step {h}), {kind} of width {width:.4f} "
+                  f"({ratio:.2f} x the passage's diameter). Controller and roadmap keys at their defaults."])
+    robot = {"shape": kind, "width": _f(width), "width_rule": WIDTH_RULES[kind], "half_length": _f(info["half_length"])}
+    if "measured_width" in info:
+        robot["measured_width"] = _f(info["measured_width"])
+        robot["mesh"] = os.path.relpath(os.path.join(scenes_dir, shape["mesh"]), out)
+        robot["triangles"] = info["triangles"]
+    return entry(name, scene.family, scene.params, os.path.relpath(config, out),
+                 [os.path.relpath(os.path.join(scenes_dir, obstacle), out)], len(scene.mesh[1]), scene, rec, robot, r,
+                 reference=False)
+
+
+WIDTH_RULES = {"ball": "diameter", "capsule": "diameter",
+               "ellipsoid": "middle axis x 2 (semi-axes 1.5 b, b, 0.75 b)",
+               "peanut": "widest cross-section across the long axis (lobe diameter)"}
+
+
+def reference_case(name, out, h):
+    config = os.path.join(EXPERIMENTS, f"{name}.yaml")
+    scene, robot = reference.paper_scene(config)
+    rec, r = passage_record(scene, h)
+    obstacles = [os.path.relpath(p, out) for p in scene.notes["mesh_files"]]
+    return entry(name, scene.family, scene.params, os.path.relpath(config, out), obstacles, len(scene.mesh[1]),
+                 scene, rec, robot, r, reference=True)
+
+
+def entry(name, family, params, config, scene_files, triangles, scene, rec, robot, r, reference):
+    ratio = robot["width"] / (2 * r)
+    return {"name": name, "env": name, "family": family, "reference": reference, "config": config,
+            "obstacle_files": scene_files, "obstacle_triangles": triangles, "params": _clean(params),
+            "workspace": {"min": _v(scene.workspace[0]), "max": _v(scene.workspace[1])},
+            "start": _v(scene.start), "goal": _v(scene.goal), "narrowest_passage": rec, "robot": robot,
+            "ratio": _f(ratio), "fits_rigidly": bool(ratio < 1.0)}
+
+
+def _f(x):
+    return round(float(x), 5)
+
+
+def _v(p):
+    return [_f(x) for x in p]
+
+
+def _clean(x):
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple, np.ndarray)):
+        return [_clean(v) for v in x]
+    if isinstance(x, (float, np.floating)):
+        return _f(x)
+    if isinstance(x, np.integer):
+        return int(x)
+    return x
+
+
+def compact_json(data):
+    """JSON indented by one space, with lists of numbers kept on one line."""
+    text = json.dumps(data, indent=1)
+    return re.sub(r"\[\s+([-0-9.e, \n]+?)\s+\]", lambda m: "[" + ", ".join(x.strip() for x in m.group(1).split(",")) + "]", text)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--out", default=HERE, help="output folder (default experiments/benchmark)")
+    ap.add_argument("--cases", help="comma-separated case names (default: all)")
+    ap.add_argument("--grid-step", type=float, default=GRID_STEP, help=f"grid step h (default {GRID_STEP})")
+    args = ap.parse_args(argv)
+    names = REFERENCES + list(CASES)
+    chosen = args.cases.split(",") if args.cases else names
+    unknown = [n for n in chosen if n not in names]
+    if unknown:
+        ap.error(f"unknown case(s) {', '.join(unknown)}; known: {', '.join(names)}")
+    out = os.path.abspath(args.out)
+    for d in ("scenes", "robots"):
+        os.makedirs(os.path.join(out, d), exist_ok=True)
+    cases = []
+    for name in [n for n in names if n in chosen]:
+        case = reference_case(name, out, args.grid_step) if name in REFERENCES else generated_case(name, out, args.grid_step)
+        p = case["narrowest_passage"]
+        print(f"{name}: {case['family']}, {case['obstacle_triangles']} triangles, passage radius {p['radius']:.4f}"
+              f" (formula {p['formula']}), {case['robot']['shape']} width {case['robot']['width']:.4f},"
+              f" ratio {case['ratio']:.3f}", file=sys.stderr, flush=True)
+        cases.append(case)
+    corpus = {"generator": "experiments/benchmark/generate.py", "grid_step": args.grid_step, "cases": cases}
+    with open(os.path.join(out, "corpus.json"), "w") as f:
+        f.write(compact_json(corpus) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
