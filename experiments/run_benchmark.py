@@ -135,6 +135,17 @@ def run_all(binary, cases, seeds, out_root, timeout, sets, jobs):
     return runs
 
 
+def save_small(source, target):
+    """Copies the PNG, as a 256-colour palette image when Pillow is there (a third of the size)."""
+    try:
+        from PIL import Image
+    except ImportError:
+        shutil.copyfile(source, target)
+        return
+    with Image.open(source) as im:
+        im.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT).save(target, optimize=True)
+
+
 def pictures(cases, runs, folder):
     """One snapshot per case from plot_run.py (800 x 600), into folder/<case>.png."""
     os.makedirs(folder, exist_ok=True)
@@ -153,7 +164,7 @@ def pictures(cases, runs, folder):
             print(f"picture of {case['name']} failed: {p.stderr.strip()}", file=sys.stderr)
             continue
         target = os.path.join(folder, f"{case['name']}.png")
-        shutil.copyfile(made, target)
+        save_small(made, target)
         shown[case["name"]] = {"seed": run["seed"], "success": run["success"], "path": target}
     return shown
 

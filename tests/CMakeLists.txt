@@ -42,6 +42,12 @@ if(EXISTS /usr/bin/python3)
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments/test_scripts.py
                    --binary $<TARGET_FILE:softpath> --source ${PROJECT_SOURCE_DIR})
   set_tests_properties(experiments_scripts PROPERTIES LABELS experiments SKIP_RETURN_CODE 77 TIMEOUT 120)
+  # The benchmark corpus generator (closed scenes, measured passages against the formulas,
+  # deterministic output) and its runner on one short case, with the frame check on a crafted frame.
+  add_test(NAME experiments_benchmark
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/experiments/test_benchmark.py
+                   --binary $<TARGET_FILE:softpath> --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(experiments_benchmark PROPERTIES LABELS experiments SKIP_RETURN_CODE 77 TIMEOUT 120)
 endif()
 
 # Browser test of `softpath view` (label browser): a real Ball in Cup run, its viewer.html in

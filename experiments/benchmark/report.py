@@ -2,6 +2,7 @@
 import datetime
 import os
 import platform
+import re
 import statistics
 import subprocess
 from collections import Counter
@@ -10,8 +11,10 @@ PRUNE_KINDS = ("max_strain", "max_pressure_change", "stalled", "volume", "penetr
 
 
 def prune_kind(reason):
+    """'274-401: max_strain' -> 'max_strain'; other reasons with their numbers replaced by N
+    ('stuck on the way back to milestone N')."""
     text = str(reason)
-    return next((k for k in PRUNE_KINDS if k in text), text.split(":")[0][:40] or "other")
+    return next((k for k in PRUNE_KINDS if k in text), re.sub(r"\d+", "N", text)[:60] or "other")
 
 
 def summarise(case, runs):
