@@ -110,6 +110,22 @@ def write_config(path, name, scene, obstacle_paths, shape, comment):
         f.write("\n".join(lines) + "\n")
 
 
+def write_case_files(name, scene, shape, scenes_dir, summary):
+    """The scene's OBJ (unless it is an existing file) and the case's config; their paths."""
+    if scene.notes.get("mesh_file"):
+        obstacle = os.path.relpath(scene.notes["mesh_file"], scenes_dir)
+    else:
+        obstacle = f"{name}.obj"
+        meshes.write_obj(os.path.join(scenes_dir, obstacle), scene.mesh,
+                         f"benchmark scene {name}: family {scene.family}, written by experiments/benchmark/generate.py\n"
+                         f"{len(scene.mesh[1])} triangles; closed outward parts (overlaps allowed)")
+    config = os.path.join(scenes_dir, f"{name}.yaml")
+    write_config(config, name, scene, [obstacle], shape,
+                 [f"Benchmark case {name} (family {scene.family}), written by experiments/benchmark/generate.py:",
+                  summary + " Controller and roadmap keys at their defaults."])
+    return obstacle, config
+
+
 def generated_case(name, out, h):
     build, kind, ratio = CASES[name]
     scene = build()
@@ -125,18 +141,9 @@ def generated_case(name, out, h):
     scenes_dir = os.path.join(out, "scenes")
     if "mesh" in shape:
         shape = {"mesh": os.path.relpath(shape["mesh"], scenes_dir)}
-    if scene.notes.get("mesh_file"):
-        obstacle = os.path.relpath(scene.notes["mesh_file"], scenes_dir)
-    else:
-        obstacle = f"{name}.obj"
-        meshes.write_obj(os.path.join(scenes_dir, obstacle), scene.mesh,
-                         f"benchmark scene {name}: family {scene.family}, written by experiments/benchmark/generate.py\n"
-                         f"{len(scene.mesh[1])} triangles; closed outward parts (overlaps allowed)")
-    config = os.path.join(scenes_dir, f"{name}.yaml")
-    write_config(config, name, scene, [obstacle], shape,
-                 [f"Benchmark case {name} (family {scene.family}), written by experiments/benchmark/generate.py:",
-                  f"narrowest passage radius {rec['radius']:.4f} (grid step {h}), {kind} of width {width:.4f} "
-                  f"({ratio:.2f} x the passage's diameter). Controller and roadmap keys at their defaults."])
+    obstacle, config = write_case_files(name, scene, shape, scenes_dir,
+                                        f"narrowest passage radius {rec['radius']:.4f} (grid step {rec['grid_step']}), "
+                                        f"{kind} of width {width:.4f} ({ratio:.2f} x the passage's diameter).")
     robot = {"shape": kind, "width": _f(width), "width_rule": WIDTH_RULES[kind], "half_length": _f(info["half_length"])}
     if "measured_width" in info:
         robot["measured_width"] = _f(info["measured_width"])

@@ -8,7 +8,7 @@ import numpy as np
 
 
 def merge(meshes):
-    """One mesh holding several closed components (vertices are not shared between them)."""
+    """One mesh holding several closed components (no vertex belongs to two of them)."""
     vs, fs, offset = [], [], 0
     for V, F in meshes:
         vs.append(np.asarray(V, float))
