@@ -1,0 +1,38 @@
+// A handful of the benchmark corpus's scenes (experiments/benchmark/, docs/benchmark.md), under
+// their generated configs, which set no controller or roadmap key: the defaults must carry each
+// robot to its goal with every frame clean (support/GoalRunChecks.h). The L duct's capsule and
+// the clutter's capsule failed 7 and 6 of 10 seeds before the adaptive drive and the restore of
+// the last valid milestone's state; the bug trap's ball starts inside the trap.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "support/GoalRunChecks.h"
+
+namespace fs = std::filesystem;
+using namespace softpath::test_support;
+
+namespace {
+
+void runScene(const std::string& name, int seed) {
+  SCOPED_TRACE(name + " seed " + std::to_string(seed));
+  const std::string config = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/benchmark/scenes/" + name + ".yaml";
+  const fs::path out = scratch("bench_" + name + "_" + std::to_string(seed));
+  ASSERT_EQ(runSoftpath("run " + config + " --seed " + std::to_string(seed) + " --out " + out.string()), 0);
+  // The nodes are checked in every frame; obstacle corners pressed into the skin are contact's
+  // business (the clutter's box corners reach several contact tolerances).
+  checkReachedGoal(out, {-1, -1, false});
+  fs::remove_all(out);
+}
+
+}  // namespace
+
+TEST(BenchmarkScene, CapsuleRoundTheLDuctsCorner) {
+  for (int seed : {1, 2}) runScene("duct_l", seed);
+}
+
+TEST(BenchmarkScene, CapsuleThroughBoxClutter) { runScene("clutter", 1); }
+
+TEST(BenchmarkScene, BallOutOfABugTrap) { runScene("bug_trap", 1); }
+
+TEST(BenchmarkScene, PeanutDownAHelicalTube) { runScene("helix", 1); }
