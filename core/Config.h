@@ -105,7 +105,13 @@ struct RoadmapConfig {
   int milestones = 400;
   int neighbors = 10;
   double clearance_weight = 0.0;
-  int max_milestones = 4000;  // growth cap while start and goal are not connected
+  // Memory guard on growth (a milestone costs about 1 kB); the time budget ends growth first.
+  int max_milestones = 1000000;
+  double max_time_s = 10.0;  // wall-clock budget of the growth while start and goal are apart
+  std::string sampler = "uniform";  // roadmap.sampler: a name of milestoneSamplerNames()
+  double sampler_distance = kAuto;  // gaussian / bridge pair distance; auto = 2 R
+  bool retract = true;              // move milestones toward the medial axis before linking
+  double retract_distance = kAuto;  // clearance up to which milestones move; auto = centering distance
   bool shortcut = true;       // straighten path estimates through visible milestones
   bool centering = true;      // move path estimates away from the obstacles (elastic band)
   double centering_distance = kAuto;  // obstacles nearer than this push the path; auto = 3 R

@@ -18,6 +18,8 @@
 #include <system_error>
 
 #include "core/Error.h"
+#include "planning/MilestoneSamplers.h"
+#include "planning/RoadmapBuilder.h"
 
 namespace softpath::experiments {
 
@@ -107,7 +109,9 @@ const KeySpec& schema() {
                     section("limits", {leaf("max_strain"), leaf("max_pressure_change")})}),
            section("roadmap", {leaf("planner"), leaf("milestones"), leaf("neighbors"),
                                leaf("clearance_weight"), leaf("max_milestones"), leaf("shortcut"),
-                               leaf("centering"), leaf("centering_distance")}),
+                               leaf("centering"), leaf("centering_distance"), leaf("max_time_s"),
+                               leaf("sampler"), leaf("sampler_distance"), leaf("retract"),
+                               leaf("retract_distance")}),
            section("simulation",
                    {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("cholmod"), leaf("cg_tolerance"),
                     leaf("rtol"), leaf("atol"),
@@ -676,7 +680,7 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   limits.number("max_pressure_change", r.limits.max_pressure_change, Bound::Positive);
 
   const Section rm = top.sub("roadmap");
-  rm.choice("planner", cfg.roadmap.planner, {"prm", "prm_star", "lazy_prm"});
+  rm.choice("planner", cfg.roadmap.planner, planning::RoadmapBuilder::names());
   rm.integer("milestones", cfg.roadmap.milestones, 1);
   rm.integer("neighbors", cfg.roadmap.neighbors, 1);
   rm.number("clearance_weight", cfg.roadmap.clearance_weight, Bound::NonNegative);
@@ -684,6 +688,11 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   rm.boolean("shortcut", cfg.roadmap.shortcut);
   rm.boolean("centering", cfg.roadmap.centering);
   rm.numberOrAuto("centering_distance", cfg.roadmap.centering_distance, Bound::Positive);
+  rm.number("max_time_s", cfg.roadmap.max_time_s, Bound::Positive);
+  rm.choice("sampler", cfg.roadmap.sampler, planning::milestoneSamplerNames());
+  rm.numberOrAuto("sampler_distance", cfg.roadmap.sampler_distance, Bound::Positive);
+  rm.boolean("retract", cfg.roadmap.retract);
+  rm.numberOrAuto("retract_distance", cfg.roadmap.retract_distance, Bound::Positive);
 
   const Section sim = top.sub("simulation");
   auto& sc = cfg.simulation;
@@ -1079,6 +1088,11 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   rm["shortcut"] = c.roadmap.shortcut;
   rm["centering"] = c.roadmap.centering;
   rm["centering_distance"] = orAuto(c.roadmap.centering_distance);
+  rm["max_time_s"] = c.roadmap.max_time_s;
+  rm["sampler"] = c.roadmap.sampler;
+  rm["sampler_distance"] = orAuto(c.roadmap.sampler_distance);
+  rm["retract"] = c.roadmap.retract;
+  rm["retract_distance"] = orAuto(c.roadmap.retract_distance);
   auto& sim = j["simulation"];
   const auto& s = c.simulation;
   sim["integrator"] = s.integrator;

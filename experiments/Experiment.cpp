@@ -81,7 +81,9 @@ nlohmann::json ResolvedParameters::toJson() const {
           {"path_damping", path_damping},
           {"explicit_dt_limit", explicit_dt_limit},
           {"atol", atol},
-          {"centering_distance", centering_distance}};
+          {"centering_distance", centering_distance},
+          {"sampler_distance", sampler_distance},
+          {"retract_distance", retract_distance}};
 }
 
 planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
@@ -135,6 +137,10 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
   e.resolved.atol = orAuto(s.atol, s.rtol * R);
   e.resolved.centering_distance = orAuto(cfg.roadmap.centering_distance, 3.0 * R);
+  // Passages that matter are about the robot's width; beyond the centring distance obstacles
+  // no longer push the path, so milestones need no more clearance than that.
+  e.resolved.sampler_distance = orAuto(cfg.roadmap.sampler_distance, 2.0 * R);
+  e.resolved.retract_distance = orAuto(cfg.roadmap.retract_distance, e.resolved.centering_distance);
 
   // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
   // (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
@@ -212,6 +218,34 @@ class RunRecorder final : public planning::PathQueryObserver {
   Clock::time_point last_print_ = Clock::now();
 };
 
+// result.json's "roadmap": its size, whether start and goal are connected, how the build ended,
+// and the components of start and goal (the one to grow toward when they are apart).
+nlohmann::json roadmapJson(const planning::Roadmap& roadmap, const planning::RoadmapQuery& q) {
+  const char* larger = q.start_component > q.goal_component   ? "start"
+                       : q.goal_component > q.start_component ? "goal"
+                                                              : "equal";
+  return {{"milestones", roadmap.numMilestones()},
+          {"links", roadmap.numLinks()},
+          {"connected", q.connected},
+          {"build_s", q.seconds},
+          {"budget_exhausted", q.budget_exhausted},
+          {"start_component", q.start_component},
+          {"goal_component", q.goal_component},
+          {"larger_component", larger}};
+}
+
+std::string unconnectedRoadmapLine(const core::ExperimentConfig& cfg, const planning::Roadmap& roadmap,
+                                   const planning::RoadmapQuery& q) {
+  const char* why = q.budget_exhausted ? "roadmap.max_time_s ran out" : "roadmap.max_milestones reached";
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "roadmap not connected: %s (%d milestones in %.3g s; max_time_s %g, max_milestones %d); "
+                "the start's component has %d milestones, the goal's %d",
+                why, roadmap.numMilestones(), q.seconds, cfg.roadmap.max_time_s, cfg.roadmap.max_milestones,
+                q.start_component, q.goal_component);
+  return line;
+}
+
 }  // namespace
 
 RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
@@ -231,8 +265,11 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   auto stop = [&] {
     return (options.interrupt && options.interrupt->load()) || secondsSince(t_total) > cfg.simulation.max_wall_s;
   };
+  core::RoadmapConfig roadmap_cfg = cfg.roadmap;
+  roadmap_cfg.sampler_distance = e.resolved.sampler_distance;
+  roadmap_cfg.retract_distance = e.resolved.retract_distance;
   const planning::RoadmapQuery query =
-      builder->build(e.obstacles, cfg.workspace, cfg.roadmap, cfg.robot.start, cfg.robot.goal,
+      builder->build(e.obstacles, cfg.workspace, roadmap_cfg, cfg.robot.start, cfg.robot.goal,
                      static_cast<std::uint32_t>(cfg.seed), roadmap, stop);
   const double roadmap_s = secondsSince(t_roadmap);
 
@@ -332,7 +369,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                   {"final_goal_distance", r.final_goal_distance},
                   {"max_pressure_change", r.max_pressure_change},
                   {"simulated_time", r.simulated_time}};
-  j["roadmap"] = {{"milestones", roadmap.numMilestones()}, {"links", roadmap.numLinks()}, {"connected", query.connected}};
+  j["roadmap"] = roadmapJson(roadmap, query);
   j["resolved"] = e.resolved.toJson();
   j["warnings"] = e.warnings;
   j["config"] = configToJson(cfg);
@@ -350,6 +387,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                 r.max_strain, r.max_penetration, r.final_goal_distance, options.out_dir.c_str());
   s.line = line;
   if (!r.stop_reason.empty()) s.line += "\n" + cfg.name + ": " + r.stopped + " at " + r.stop_reason;
+  if (!query.connected && !query.stopped) s.line += "\n" + cfg.name + ": " + unconnectedRoadmapLine(cfg, roadmap, query);
   return s;
 }
 

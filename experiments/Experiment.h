@@ -25,6 +25,8 @@ struct ResolvedParameters {
   double explicit_dt_limit = 0;  // largest stable dt of the explicit integrator (estimate)
   double atol = 0;               // cvode's absolute position tolerance (simulation.atol)
   double centering_distance = 0; // roadmap.centering_distance
+  double sampler_distance = 0;   // roadmap.sampler_distance
+  double retract_distance = 0;   // roadmap.retract_distance
   nlohmann::json toJson() const;
 };
 

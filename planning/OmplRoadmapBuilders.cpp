@@ -5,14 +5,17 @@
 // sequence depends on what ran before). So each build installs its own state sampler allocator
 // whose samplers re-seed their RNG locally from the build seed (RNG::setLocalSeed), in allocation
 // order; the samplers are the only randomness that reaches the roadmap (the nearest-neighbour
-// structure's own RNG only shapes its tree, its k-nearest answers are exact). Growth runs in the
-// calling thread (growRoadmap, never solve) until a milestone count is reached.
+// structure's own RNG only shapes its tree, its k-nearest answers are exact). The valid state
+// samplers of roadmap.sampler draw through those state samplers too. Growth runs in the calling
+// thread (growRoadmap, never solve) until a milestone count is reached, so the roadmap depends on
+// time only when roadmap.max_time_s runs out first.
 //
 // Export reads the planners' boost graphs rather than getPlannerData(), which in OMPL 1.5 drops
 // the milestones that have no edge; the graphs also keep the sampling order of the milestones.
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/ValidStateSampler.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/prm/ConnectionStrategy.h>
@@ -22,6 +25,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <memory>
@@ -31,14 +35,17 @@
 
 namespace softpath::planning {
 
-namespace {
-
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-// Wall-time guard for a build whose free space is too small to sample in; never reached by a
-// sane scene (a 4000-milestone build takes well under a second of sampling).
-constexpr std::chrono::seconds kWallTimeSafety{300};
+// Defined in MilestoneSamplers.cpp and MedialRetraction.cpp.
+ob::ValidStateSamplerAllocator milestoneSamplerAllocator(const std::string& name, double distance);
+ob::ValidStateSamplerAllocator retractingSamplerAllocator(ob::ValidStateSamplerAllocator inner,
+                                                          const geometry::ObstacleSet& obstacles,
+                                                          const Eigen::AlignedBox3d& workspace,
+                                                          double max_clearance);
+
+namespace {
 
 Eigen::Vector3d toPoint(const ob::State* s) {
   const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
@@ -100,16 +107,19 @@ class GrowableLazyPRM : public og::LazyPRM {
 
   void connectNearest(unsigned int k) { setConnectionStrategy(og::KStrategy<Vertex>(k, nn_)); }
 
+  // Milestones from the space's valid state sampler (roadmap.sampler), as PRM draws them.
   void grow(const ob::PlannerTerminationCondition& ptc) {
+    if (!valid_sampler_) valid_sampler_ = si_->allocValidStateSampler();
     ob::State* s = si_->allocState();
-    while (!ptc) {
-      sampler_->sampleUniform(s);
-      if (si_->isValid(s)) addMilestone(si_->cloneState(s));
-    }
+    while (!ptc)
+      if (valid_sampler_->sample(s)) addMilestone(si_->cloneState(s));
     si_->freeState(s);
   }
 
   const Graph& roadmap() const { return g_; }
+
+ private:
+  ob::ValidStateSamplerPtr valid_sampler_;
 };
 
 using MilestoneFn = std::function<void(const Eigen::Vector3d&)>;
@@ -196,16 +206,37 @@ class OmplRoadmapBuilder final : public RoadmapBuilder {
   void exportRoadmap(const OmplPlanner& planner, const geometry::ObstacleSet& obstacles,
                      const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
                      Roadmap& out) const;
+  // The exported roadmap with start and goal; empty but for them when stopped.
+  RoadmapQuery queryRoadmap(const OmplPlanner& planner, const geometry::ObstacleSet& obstacles,
+                            const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
+                            const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
+                            bool stopped, Roadmap& out) const;
 
   MakePlanner make_;
   bool lazy_;
 };
+
+// roadmap.sampler's valid state samplers, retracted when roadmap.retract; `auto` distances
+// fall back to fractions of the workspace diagonal when the caller did not resolve them.
+ob::ValidStateSamplerAllocator milestoneSamplers(const geometry::ObstacleSet& obstacles,
+                                                 const core::WorkspaceConfig& workspace,
+                                                 const core::RoadmapConfig& cfg) {
+  const double diagonal = (workspace.max - workspace.min).norm();
+  const auto orAuto = [](double v, double fallback) { return core::isAuto(v) ? fallback : v; };
+  ob::ValidStateSamplerAllocator samplers =
+      milestoneSamplerAllocator(cfg.sampler, orAuto(cfg.sampler_distance, diagonal / 50));
+  if (!cfg.retract) return samplers;
+  return retractingSamplerAllocator(std::move(samplers), obstacles,
+                                    Eigen::AlignedBox3d(workspace.min, workspace.max),
+                                    orAuto(cfg.retract_distance, diagonal / 20));
+}
 
 RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
                                          const core::WorkspaceConfig& workspace,
                                          const core::RoadmapConfig& cfg,
                                          const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
                                          std::uint32_t seed, Roadmap& out, const StopRequest& stop) {
+  const auto t0 = std::chrono::steady_clock::now();
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
   for (int i = 0; i < 3; ++i) {
@@ -222,32 +253,57 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
   si->setStateValidityChecker(
       [&obstacles](const ob::State* s) { return !obstacles.isInside(toPoint(s)); });
   si->setMotionValidator(std::make_shared<SegmentMotionValidator>(si.get(), obstacles));
+  si->setValidStateSamplerAllocator(milestoneSamplers(obstacles, workspace, cfg));
   si->setup();
   OmplPlanner planner = make_(si, std::make_shared<ob::ProblemDefinition>(si), cfg);
 
-  const auto deadline = std::chrono::steady_clock::now() + kWallTimeSafety;
+  // The budget (roadmap.max_time_s, or the caller's stop), checked by OMPL between samples.
+  bool stopped = false;
+  const ob::PlannerTerminationCondition time_up = ob::timedPlannerTerminationCondition(cfg.max_time_s);
+  const ob::PlannerTerminationCondition budget = ob::plannerOrTerminationCondition(
+      time_up, ob::PlannerTerminationCondition([&] { return stopped = stopped || (stop && stop()); }));
+  // Rounds check connectivity on plain lengths; clearance weights are computed once, at the end.
+  core::RoadmapConfig unweighted = cfg;
+  unweighted.clearance_weight = 0;
   const auto cap = static_cast<unsigned long>(cfg.max_milestones);
   auto target = static_cast<unsigned long>(cfg.milestones);
-  bool stopped = false;
-  auto stopRequested = [&] { return stopped = stopped || (stop && stop()); };
+  RoadmapQuery q;
   for (;;) {
-    planner.grow(ob::PlannerTerminationCondition([&] {
-      return planner.milestones() >= target || std::chrono::steady_clock::now() > deadline || stopRequested();
-    }));
-    if (planner.milestones() < target && !stopped)
-      throw core::InputError("roadmap: sampled only " + std::to_string(planner.milestones()) +
-                             " of " + std::to_string(target) + " free milestones in " +
-                             std::to_string(kWallTimeSafety.count()) +
-                             " s; is the free part of the workspace empty?");
-    out = Roadmap();
-    // Stopped: exporting (exact clearances of every milestone) could take long; keep the query.
-    if (!stopped) exportRoadmap(planner, obstacles, workspace, cfg, out);
-    RoadmapQuery q = addQueryMilestones(obstacles, workspace, cfg, start, goal, out);
-    q.stopped = stopped;
-    if (q.connected || target >= cap || stopped) return q;
+    planner.grow(ob::plannerOrTerminationCondition(
+        budget, ob::PlannerTerminationCondition([&] { return planner.milestones() >= target; })));
+    const bool reached = planner.milestones() >= target;
+    q = queryRoadmap(planner, obstacles, workspace, unweighted, start, goal, stopped, out);
+    if (q.connected || target >= cap || stopped) break;
+    if (!reached || time_up()) {
+      q.budget_exhausted = true;
+      break;
+    }
     // Not connected yet: grow by half again (the samples so far are kept), then re-export.
     target = std::min(cap, target + std::max(1ul, target / 2));
   }
+  if (cfg.clearance_weight > 0) {
+    const RoadmapQuery weighted = queryRoadmap(planner, obstacles, workspace, cfg, start, goal, stopped, out);
+    q.connected = weighted.connected;
+  }
+  q.start_component = out.componentSize(q.start);
+  q.goal_component = out.componentSize(q.goal);
+  q.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return q;
+}
+
+RoadmapQuery OmplRoadmapBuilder::queryRoadmap(const OmplPlanner& planner,
+                                              const geometry::ObstacleSet& obstacles,
+                                              const core::WorkspaceConfig& workspace,
+                                              const core::RoadmapConfig& cfg,
+                                              const Eigen::Vector3d& start,
+                                              const Eigen::Vector3d& goal, bool stopped,
+                                              Roadmap& out) const {
+  out = Roadmap();
+  // Stopped: exporting could take long (and the run ends anyway); keep the query.
+  if (!stopped) exportRoadmap(planner, obstacles, workspace, cfg, out);
+  RoadmapQuery q = addQueryMilestones(obstacles, workspace, cfg, start, goal, out);
+  q.stopped = stopped;
+  return q;
 }
 
 void OmplRoadmapBuilder::exportRoadmap(const OmplPlanner& planner,

@@ -68,6 +68,18 @@ bool Roadmap::connected(int a, int b) const {
   return findRoot(parent, a) == findRoot(parent, b);
 }
 
+int Roadmap::componentSize(int a) const {
+  if (a < 0 || a >= numMilestones()) return 0;
+  std::vector<int> parent(milestones_.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const Link& l : links_)
+    if (usable(l)) parent[findRoot(parent, l.a)] = findRoot(parent, l.b);
+  const int root = findRoot(parent, a);
+  int size = 0;
+  for (int i = 0; i < numMilestones(); ++i) size += findRoot(parent, i) == root;
+  return size;
+}
+
 bool Roadmap::everRemoved(int a, int b) const {
   if (a < 0 || b < 0 || a >= numMilestones() || b >= numMilestones()) return false;
   for (int id : adjacency_[a]) {

@@ -41,6 +41,8 @@ class Roadmap {
   bool everRemoved(int a, int b) const;
   // True if a path of usable links joins a and b (unchecked links count, as in lazy planning).
   bool connected(int a, int b) const;
+  // Milestones joined to a by usable links, a included (0 for a bad id).
+  int componentSize(int a) const;
 
   // Marks the link between a and b pruned (both directions). Returns false if no link joins
   // them that was not pruned already.

@@ -8,6 +8,7 @@
 
 #include "core/Error.h"
 #include "core/Registry.h"
+#include "planning/MilestoneSamplers.h"
 
 namespace softpath::planning {
 
@@ -75,6 +76,15 @@ RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
                            std::to_string(cfg.max_milestones));
   if (!std::isfinite(cfg.clearance_weight) || cfg.clearance_weight < 0)
     throw core::InputError("roadmap.clearance_weight: must be a finite number >= 0");
+  if (!std::isfinite(cfg.max_time_s) || cfg.max_time_s <= 0)
+    throw core::InputError("roadmap.max_time_s: must be a finite number of seconds > 0, got " +
+                           std::to_string(cfg.max_time_s));
+  for (const auto& [key, value] : {std::pair{"roadmap.sampler_distance", cfg.sampler_distance},
+                                   std::pair{"roadmap.retract_distance", cfg.retract_distance}})
+    if (!core::isAuto(value) && !(std::isfinite(value) && value > 0))
+      throw core::InputError(std::string(key) + ": must be a length > 0 or auto, got " +
+                             std::to_string(value));
+  checkMilestoneSampler(cfg.sampler);
   checkQueryPoint(obstacles, workspace, start, "robot.start");
   checkQueryPoint(obstacles, workspace, goal, "robot.goal");
   out = Roadmap();

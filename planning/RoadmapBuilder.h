@@ -18,6 +18,10 @@ struct RoadmapQuery {
   int start = -1, goal = -1;  // milestone ids of the start and goal in the roadmap
   bool connected = false;     // a path exists between them (for lazy planners: before lazy checks)
   bool stopped = false;       // `stop` ended the growth early: the roadmap is what was sampled by then
+  // roadmap.max_time_s ran out before start and goal connected; the roadmap is what was grown.
+  bool budget_exhausted = false;
+  double seconds = 0;                         // wall time of the build
+  int start_component = 0, goal_component = 0;  // milestones joined to start / goal, themselves included
 };
 
 // Asked between samples whether to stop growing (an interrupt, or the run's wall-clock budget).
@@ -26,11 +30,15 @@ using StopRequest = std::function<bool()>;
 class RoadmapBuilder {
  public:
   virtual ~RoadmapBuilder() = default;
-  // Samples cfg.milestones milestones in the free part of `workspace`, links each to its
-  // neighbours with exact segment tests (unless lazy), adds start and goal as milestones linked
-  // to their nearest visible milestones, and keeps growing (up to cfg.max_milestones) while
-  // start and goal are not connected. Deterministic for a given seed. When `stop` says so, growth
-  // ends early and start and goal are still added to what was sampled (stopped = true).
+  // Samples cfg.milestones milestones in the free part of `workspace` with cfg.sampler (moved
+  // toward the medial axis when cfg.retract), links each to its neighbours with exact segment
+  // tests (unless lazy), adds start and goal as milestones linked to their nearest visible
+  // milestones, and keeps growing by half again while start and goal are not connected, until
+  // cfg.max_milestones or cfg.max_time_s (budget_exhausted = true). Deterministic for a given
+  // seed whenever it ends on a milestone count. When `stop` says so, growth ends early and start
+  // and goal are still added to what was sampled (stopped = true). `auto` sampler_distance and
+  // retract_distance fall back to the workspace diagonal / 50 and / 20 (callers that know the
+  // robot resolve them first).
   RoadmapQuery build(const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
                      const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
                      const Eigen::Vector3d& goal, std::uint32_t seed, Roadmap& out,

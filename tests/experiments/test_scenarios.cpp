@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "support/Commands.h"
 #include "support/RunOutput.h"
 
 namespace fs = std::filesystem;
@@ -205,6 +206,30 @@ TEST(Scenario, SealedGoalEndsAsNoPathWithExitCodeOne) {
   EXPECT_EQ(r["stopped"], "no_path");
   EXPECT_EQ(r["timing"]["steps"], 0);
   EXPECT_TRUE(fs::exists(out / "roadmap.json"));
+  fs::remove_all(out);
+}
+
+TEST(Scenario, ARoadmapBudgetThatRunsOutEndsAsNoPathAndSaysWhereGrowthGot) {
+  const fs::path out = scratch("sealed_budget");
+  const CommandOutput run = runCommand(std::string(SOFTPATH_BINARY) + " run " + std::string(SOFTPATH_SOURCE_DIR) +
+                                       "/tests/experiments/data/sealed_goal.yaml --out " + out.string() +
+                                       " --quiet --set roadmap.max_milestones=100000000 --set roadmap.max_time_s=0.5");
+  ASSERT_EQ(run.code, 1) << run.text;
+  const nlohmann::json r = readJson(out / "result.json");
+  EXPECT_EQ(r["stopped"], "no_path");
+  const nlohmann::json& rm = r["roadmap"];
+  EXPECT_FALSE(rm["connected"].get<bool>());
+  EXPECT_TRUE(rm["budget_exhausted"].get<bool>());
+  EXPECT_GE(rm["build_s"].get<double>(), 0.5);
+  EXPECT_GT(rm["milestones"].get<int>(), 300) << "grown past the file's max_milestones";
+  EXPECT_EQ(rm["larger_component"], "start");
+  EXPECT_GT(rm["start_component"].get<int>(), rm["goal_component"].get<int>());
+  EXPECT_GE(rm["goal_component"].get<int>(), 1);
+  EXPECT_EQ(r["config"]["roadmap"]["max_time_s"], 0.5);
+  EXPECT_NE(run.text.find("roadmap not connected: roadmap.max_time_s ran out"), std::string::npos) << run.text;
+  EXPECT_NE(run.text.find("the start's component has " + std::to_string(rm["start_component"].get<int>())),
+            std::string::npos)
+      << run.text;
   fs::remove_all(out);
 }
 
