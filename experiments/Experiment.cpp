@@ -219,7 +219,8 @@ class RunRecorder final : public planning::PathQueryObserver {
 };
 
 // result.json's "roadmap": its size, whether start and goal are connected, how the build ended,
-// and the components of start and goal (the one to grow toward when they are apart).
+// and the components of start and goal (the one to grow toward when they are apart). Its time
+// is timing.roadmap_s: everything outside "timing" repeats exactly for a seed.
 nlohmann::json roadmapJson(const planning::Roadmap& roadmap, const planning::RoadmapQuery& q) {
   const char* larger = q.start_component > q.goal_component   ? "start"
                        : q.goal_component > q.start_component ? "goal"
@@ -227,7 +228,6 @@ nlohmann::json roadmapJson(const planning::Roadmap& roadmap, const planning::Roa
   return {{"milestones", roadmap.numMilestones()},
           {"links", roadmap.numLinks()},
           {"connected", q.connected},
-          {"build_s", q.seconds},
           {"budget_exhausted", q.budget_exhausted},
           {"start_component", q.start_component},
           {"goal_component", q.goal_component},

@@ -220,7 +220,7 @@ TEST(Scenario, ARoadmapBudgetThatRunsOutEndsAsNoPathAndSaysWhereGrowthGot) {
   const nlohmann::json& rm = r["roadmap"];
   EXPECT_FALSE(rm["connected"].get<bool>());
   EXPECT_TRUE(rm["budget_exhausted"].get<bool>());
-  EXPECT_GE(rm["build_s"].get<double>(), 0.5);
+  EXPECT_GE(r["timing"]["roadmap_s"].get<double>(), 0.5);
   EXPECT_GT(rm["milestones"].get<int>(), 300) << "grown past the file's max_milestones";
   EXPECT_EQ(rm["larger_component"], "start");
   EXPECT_GT(rm["start_component"].get<int>(), rm["goal_component"].get<int>());
