@@ -26,6 +26,8 @@ struct ResolvedParameters {
   double atol = 0;               // cvode's absolute position tolerance (simulation.atol)
   double centering_distance = 0; // roadmap.centering_distance
   double prune_radius = 0;       // simulation.prune_radius
+  double sampler_distance = 0;   // roadmap.sampler_distance
+  double retract_distance = 0;   // roadmap.retract_distance
   nlohmann::json toJson() const;
 };
 
