@@ -219,9 +219,12 @@ def maze(cells=(3, 2), corridor=1.0, wall=0.25, level_height=1.2, seed=7, entry=
                  (*centre(exit), -1.3), (0, 0, -1), min(corridor, level_height) / 2, "half the corridor width")
 
 
-def clutter(seed, count=10, inner=3.0, wall=0.3, height=6.0, band=(1.8, 4.2), sizes=(0.5, 1.2)):
+def clutter(seed, count=10, inner=3.0, wall=0.3, height=6.0, band=(1.8, 4.2), sizes=(0.5, 1.2), lift=1.1,
+            expected=None):
     """A vertical square duct whose middle band is cluttered with random boxes (separate closed
-    parts, possibly overlapping each other and the walls)."""
+    parts, possibly overlapping each other and the walls). Start and goal are `lift` above and
+    below the duct; `expected` (the passage radius one expects, unknown beforehand) only sets the
+    grid step and the first distance cap of the measurement."""
     rng = np.random.default_rng(seed)
     X = inner + 2 * wall
     parts = [meshes.painted_solid([((0, 0, 0), (X, X, height), True), ((wall, wall, -1), (X - wall, X - wall, height + 1), False)],
@@ -235,8 +238,11 @@ def clutter(seed, count=10, inner=3.0, wall=0.3, height=6.0, band=(1.8, 4.2), si
         parts.append(meshes.box(*boxes[-1]))
     params = {"seed": seed, "count": count, "inner": inner, "wall": wall, "height": height, "band": list(band),
               "sizes": list(sizes), "boxes": boxes}
-    return Scene("clutter", params, meshes.merge(parts), ((0, 0, -2.0), (X, X, height + 2.0)),
-                 (X / 2, X / 2, height + 1.1), (X / 2, X / 2, -1.1), (0, 0, -1))
+    scene = Scene("clutter", params, meshes.merge(parts), ((0, 0, -0.9 - lift), (X, X, height + lift + 0.9)),
+                  (X / 2, X / 2, height + lift), (X / 2, X / 2, -lift), (0, 0, -1))
+    if expected is not None:
+        scene.notes["expected_radius"] = expected
+    return scene
 
 
 def _arc_point(points, s):
@@ -281,3 +287,146 @@ def s_bend(radius=0.5, bulb=1.1, amplitude=0.8, length=6.4, ends=1.4, taper=0.8,
               "taper": taper, "samples": samples}
     return _tube_scene("s_bend", params, curve, radii, wall, sides, ends - 0.3,
                        radius * np.cos(np.pi / sides), "tube inradius: radius x cos(pi / sides)")
+
+
+# --- Scale diversity and harder roadmaps -------------------------------------------------------
+# The families above have passages about 1 across. The builders below make scenes of other
+# scales and shapes: `scaled` multiplies any scene, and the new families take their sizes as
+# parameters (lengths in scene units, the passage of each stated in its docstring).
+
+
+def scaled(scene, s):
+    """The same scene s times larger: mesh, workspace, start, goal and passage formula scaled about
+    the origin; params gain "scale": s (1 for every unscaled scene)."""
+    V, F = scene.mesh
+    sc = lambda p: tuple(float(x) * s for x in p)
+    notes = dict(scene.notes)
+    if "expected_radius" in notes:
+        notes["expected_radius"] *= s
+    if "measure_box" in notes:
+        notes["measure_box"] = [sc(notes["measure_box"][0]), sc(notes["measure_box"][1])]
+    return Scene(scene.family, dict(scene.params, scale=s), (np.asarray(V, float) * s, F),
+                 (sc(scene.workspace[0]), sc(scene.workspace[1])), sc(scene.start), sc(scene.goal), scene.axis,
+                 None if scene.formula is None else scene.formula * s, scene.formula_note, notes)
+
+
+def tunnel_l(side=1.0, block=((0, 0, 0), (5.5, 3, 3.5)), top=(1.5, 4.5), turn=1.5, end=3.5,
+             chamber=((3.2, 0.4, 0.4), (5.1, 2.6, 2.6))):
+    """An L-shaped tunnel in a solid block: a square channel of width `side` down from the top
+    face at x = top[0] to z = turn, then along +x to x = end, into a closed chamber; the robot
+    starts above the entrance and ends in the chamber's middle (the only way there is the tunnel).
+    Passage radius side / 2. Built at unit scale; `scaled` makes the large versions."""
+    y = (block[0][1] + block[1][1]) / 2
+    scene = duct("L", block, [(top[0], y, top[1]), (top[0], y, turn), (end, y, turn)], side, chambers=[chamber])
+    scene.family = "tunnel_l"
+    return scene
+
+
+def _bulb_radii(curve, radius, bulb, ends, taper):
+    """Tube radii along a polyline: `bulb` within arc length `ends` of either end, `radius` from
+    ends + taper on, linear between (no bulbs when bulb is None)."""
+    if bulb is None:
+        return np.full(len(curve), radius)
+    s = np.concatenate([[0], np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))])
+    into = np.minimum(s, s[-1] - s)
+    return bulb + (radius - bulb) * np.clip((into - ends) / taper, 0, 1)
+
+
+def elbow(radius=0.6, bend=1.5, legs=(2.0, 2.0), wall=0.3, sides=16, end_offset=1.0, arc_samples=12,
+          bulb=None, ends=2.0, taper=0.5):
+    """A closed round tube (polygon of `sides`) bent through 90 degrees: a straight leg down along
+    -z, a quarter circle of centreline radius `bend`, a straight leg along +x. The robot goes from
+    one end to the other. With `bulb`, the tube is that wide within `ends` of both ends (so that a
+    robot wider than the tube has room at start and goal), narrowing over `taper`. Passage radius
+    radius x cos(pi / sides)."""
+    th = np.linspace(0, np.pi / 2, arc_samples)
+    arc = np.c_[bend * (1 - np.cos(th)), np.zeros_like(th), -bend * np.sin(th)]
+    n = 3 if bulb is None else 9
+    down = np.c_[np.zeros(n), np.zeros(n), np.linspace(legs[0], 0, n)][:-1]
+    along = np.c_[bend + np.linspace(0, legs[1], n), np.zeros(n), np.full(n, -bend)][1:]
+    curve = np.concatenate([down, arc, along])
+    params = {"radius": radius, "bend": bend, "legs": list(legs)}
+    if bulb is not None:
+        params.update(bulb=bulb, ends=ends, taper=taper)
+    return _tube_scene("elbow", params, curve, _bulb_radii(curve, radius, bulb, ends, taper), wall, sides, end_offset,
+                       radius * np.cos(np.pi / sides), "tube inradius: radius x cos(pi / sides)")
+
+
+def long_tube(radius=0.4, points=((0, 0, 0), (3, 0.5, 1.5), (5, 3, 3), (7, 4, 6)), samples=48, wall=0.2, sides=12,
+              end_offset=0.8, bulb=None, ends=1.0, taper=0.4):
+    """A long thin closed tube along a smooth curve through `points` (a Catmull-Rom spline) running
+    diagonally across its bounding box, so that most of the workspace box lies outside the tube:
+    uniform sampling rarely lands inside. `bulb`, `ends` and `taper` widen both ends as in elbow().
+    Passage radius radius x cos(pi / sides)."""
+    P = np.asarray(points, float)
+    Q = np.concatenate([[2 * P[0] - P[1]], P, [2 * P[-1] - P[-2]]])
+    curve = []
+    per = samples // (len(P) - 1)
+    for i in range(1, len(Q) - 2):
+        p0, p1, p2, p3 = Q[i - 1], Q[i], Q[i + 1], Q[i + 2]
+        for t in np.linspace(0, 1, per, endpoint=False):
+            curve.append(0.5 * (2 * p1 + (-p0 + p2) * t + (2 * p0 - 5 * p1 + 4 * p2 - p3) * t ** 2
+                                + (-p0 + 3 * p1 - 3 * p2 + p3) * t ** 3))
+    curve = np.array(curve + [P[-1]])
+    params = {"radius": radius, "points": [list(p) for p in points], "samples": len(curve)}
+    if bulb is not None:
+        params.update(bulb=bulb, ends=ends, taper=taper)
+    return _tube_scene("long_tube", params, curve, _bulb_radii(curve, radius, bulb, ends, taper), wall, sides, end_offset,
+                       radius * np.cos(np.pi / sides), "tube inradius: radius x cos(pi / sides)")
+
+
+def funnel_trap(throat=1.2, mouth=4.0, depth=8.0, neck=4.0, radius=16.0, height=20.0, wall=1.0, segments=48,
+                start=(9.0, 3.0), goal_above=4.0, reverse=False, family="bug_trap_funnel"):
+    """A large closed pot whose only opening is a funnel pointing inwards from its lid: a cone from
+    a mouth of radius `mouth` in the lid down to a throat of radius `throat`, `depth` below the lid,
+    run on by a tube of that radius `neck` long (the wall is `wall` thick). The throat is small
+    against the pot, so uniform samples rarely land in it, and the tube hides it from most of the
+    pot. The robot starts on the pot's floor at (start[0], 0, wall + start[1]), away from the axis,
+    and goes to `goal_above` over the mouth; `reverse` swaps start and goal. Passage radius
+    throat x cos(pi / segments)."""
+    R, H, w = radius, height, wall
+    # Solid on the left of the (r, z) profile, counter-clockwise: floor, outer wall, lid, the
+    # funnel's inner face down to the tube's end and its outer face back up, the cavity's roof,
+    # wall and floor.
+    slope = (mouth - throat) / depth
+    z_end = H - depth - neck
+    prof = [(0.0, 0.0), (R, 0.0), (R, H), (mouth, H), (throat, H - depth), (throat, z_end), (throat + w, z_end),
+            (throat + w, H - depth + w * slope), (mouth + w + slope * w, H - w), (R - w, H - w), (R - w, w), (0.0, w)]
+    mesh = meshes.revolve(prof, segments)
+    params = {"throat": throat, "mouth": mouth, "depth": depth, "neck": neck, "radius": radius, "height": height,
+              "wall": wall, "segments": segments, "start": list(start), "goal_above": goal_above, "reverse": reverse}
+    inside = (float(start[0]), 0.0, w + float(start[1]))
+    outside = (0.0, 0.0, H + goal_above)
+    s, g = (outside, inside) if reverse else (inside, outside)
+    ws = ((-R - 0.5, -R - 0.5, -0.5), (R + 0.5, R + 0.5, H + goal_above + 3.0))
+    scene = Scene(family, params, mesh, ws, s, g, (0, 0, -1) if reverse else (0, 0, 1),
+                  throat * np.cos(np.pi / segments), "throat radius x cos(pi / segments)")
+    return scene
+
+
+def slot_plate(size=(24.0, 24.0), slot=(0.9, 3.0), at=(15.0, 9.0), thickness=0.4, z=3.0, clear=2.5,
+               offsets=((-3.0, 3.0), (3.0, 3.0))):
+    """A large plate with one narrow slot (slot[0] x slot[1], off centre at `at`): a large workspace
+    and a tiny passage. Start and goal are `clear` above and below the plate, shifted from the
+    slot's centre by offsets[0] and offsets[1] in (x, y), so that the straight line between them
+    hits the plate. Passage radius slot[0] / 2; the passage is measured in a box around the slot,
+    start and goal (measure_box)."""
+    cx, cy = at
+    paint = [((0, 0, z), (size[0], size[1], z + thickness), True),
+             ((cx - slot[0] / 2, cy - slot[1] / 2, z - 1), (cx + slot[0] / 2, cy + slot[1] / 2, z + thickness + 1), False)]
+    mesh = meshes.painted_solid(paint, bounds=((-1, -1, z - 1), (size[0] + 1, size[1] + 1, z + thickness + 1)))
+    ws = ((0, 0, 0), (size[0], size[1], 2 * z + thickness))
+    params = {"size": list(size), "slot": list(slot), "at": list(at), "thickness": thickness, "z": z,
+              "offsets": [list(o) for o in offsets]}
+    (sx, sy), (gx, gy) = offsets
+    scene = Scene("slot_plate", params, mesh, ws, (cx + sx, cy + sy, z + thickness + clear), (cx + gx, cy + gy, z - clear),
+                  (0, 0, -1), slot[0] / 2, "half the slot width")
+    m = max(slot[1] / 2, float(np.max(np.abs(offsets)))) + 2.0
+    scene.notes["measure_box"] = [(cx - m, cy - m, 0.0), (cx + m, cy + m, 2 * z + thickness)]
+    return scene
+
+
+def duct_z_wide():
+    """The Z duct of duct_z with its channel twice as wide relative to the block."""
+    return duct("Z", ((0, 0, 0), (7, 4, 5)), [(1.75, 2, 6), (1.75, 2, 2.5), (5.25, 2, 2.5), (5.25, 2, -1)], 2.0,
+                start_lift=1.6, goal_drop=1.6, margin=2.8)

@@ -29,6 +29,8 @@ import robots  # noqa: E402
 
 EXPERIMENTS = os.path.dirname(HERE)
 GRID_STEP = 0.05
+MAX_GRID_POINTS = 12_000_000  # the grid step grows (past a twelfth of the passage) to stay below this
+CLEARANCE = 1.2  # start and goal clear the obstacles by this many robot half-widths
 FRAMES_EVERY = 20
 
 # name: (scene builder, robot kind, width / passage diameter)
@@ -49,27 +51,75 @@ CASES = {
     "stunnel": (lambda: reference.parasol("STunnel_env.obj", ((-3.5, -2.9, -7.2), (3.5, 2.15, 7.2)),
                                           (0, 0, 6), (0, 0, -6)), "ellipsoid", 1.10),
 }
+S = families.scaled
+# Other scales and shapes: passage radii from 0.3 to 3, scenes from 5 to 50 units, robots of R 0.3
+# to 2; wide rigid fits (0.4-0.7) in bent ducts and clutter, tight squeezes (1.0-1.3), harder
+# roadmaps (a large bug trap, a slot in a large plate, a long thin tube, a 3 x 3 maze). Pairs of
+# the same scene at two scales: elbow_capsule / elbow_capsule_x5, constriction / constriction_x3,
+# chicane / chicane_x3, funnel / funnel_x06, duct_l / duct_l_x3.
+CASES.update({
+    "tunnel_l_ball15": (lambda: S(families.tunnel_l(), 5.0), "ball", 0.60),
+    "tunnel_l_ball10": (lambda: S(families.tunnel_l(), 5.0), "ball", 0.40),
+    "elbow_capsule": (families.elbow, "capsule_l6", 0.55),
+    "elbow_capsule_x5": (lambda: S(families.elbow(), 5.0), "capsule_l6", 0.55),
+    "elbow_tight": (lambda: families.elbow(radius=0.5, bend=1.25, legs=(3.0, 3.0), end_offset=1.25, bulb=0.8),
+                    "capsule_l4", 1.10),
+    "duct_u_wide": (lambda: S(families.duct_u(), 2.0), "capsule_l4", 0.60),
+    "duct_z_wide": (lambda: S(families.duct_z_wide(), 1.5), "ellipsoid", 0.60),
+    "helix_wide": (lambda: S(families.helix(radius=0.8, helix_radius=2.0, pitch=3.0, samples=48, sides=12), 2.0),
+                   "ball_s1", 0.55),
+    "clutter_wide": (lambda: families.clutter(seed=5, count=24, inner=8.0, wall=0.5, height=12.0, band=(3.0, 9.0),
+                                              sizes=(1.0, 2.6), lift=2.2, expected=1.5), "ball_s3", 0.60),
+    "clutter_small": (lambda: S(families.clutter(seed=11, count=14, inner=2.4, wall=0.25, height=5.0, band=(1.5, 3.5),
+                                                 sizes=(0.4, 0.9), expected=0.35), 1.0), "ball_s1", 1.10),
+    "bug_trap_funnel": (families.funnel_trap, "ball", 1.05),
+    "bug_trap_funnel_rev": (lambda: S(families.funnel_trap(reverse=True), 0.5), "peanut", 1.10),
+    "slot_plate": (lambda: families.slot_plate(size=(48.0, 48.0), at=(30.0, 18.0)), "ball_s3", 1.10),
+    "long_tube": (lambda: families.long_tube(bulb=0.6, end_offset=0.6), "ball_s1", 1.05),
+    "maze_3x3": (lambda: S(families.maze(cells=(3, 3), corridor=1.0, level_height=1.0, seed=4, entry=(0, 0), drop=(2, 2),
+                                         exit=(0, 2)), 0.7), "peanut", 1.10),
+    "constriction_x3": (lambda: S(families.constriction(), 3.0), "ellipsoid", 1.15),
+    "chicane_x3": (lambda: S(families.chicane(), 3.0), "ball", 1.20),
+    "funnel_x06": (lambda: S(families.funnel(), 0.6), "ball_s1", 1.30),
+    "s_bend_x3": (lambda: S(families.s_bend(), 3.0), "peanut", 1.20),
+    "duct_l_x3": (lambda: S(families.duct_l(), 3.0), "capsule_l4", 1.10),
+    "sieve_x06": (lambda: S(families.sieve(), 0.6), "ellipsoid", 1.15),
+})
 REFERENCES = ["ball_in_cup", "many_spheres", "walls_with_holes", "tunnel"]
 
 
-def measure(scene, h):
-    """Narrowest passage on the grid, the cap doubled until the result is below it."""
+def measure(scene, h, box):
+    """Narrowest passage on the grid over `box`, the cap doubled until the result is below it."""
     cap = 1.3 * (scene.formula or scene.notes.get("expected_radius", 0.5))
     while True:
-        r, cs, cg = passage.narrowest_passage(scene.mesh, scene.workspace, scene.start, scene.goal, h, cap)
+        r, cs, cg = passage.narrowest_passage(scene.mesh, box, scene.start, scene.goal, h, cap)
         if r < cap - 1e-6:
             return r, cs, cg
         cap *= 2
 
 
-def passage_record(scene, h):
-    """The measured passage (grid step h, or a twelfth of the expected radius where that is
-    coarser) and its record."""
+def grid_step(scene, h):
+    """The grid step: h, or a twelfth of the expected radius where that is coarser (the error is
+    within the step, so it is a fixed fraction of the passage at every scale), or coarser still so
+    that the measured box (the workspace, or the scene's measure_box) has at most MAX_GRID_POINTS."""
     h = max(h, round((scene.formula or scene.notes.get("expected_radius", 0.5)) / 12, 3))
-    r, cs, cg = measure(scene, h)
+    lo, hi = scene.notes.get("measure_box", scene.workspace)
+    volume = float(np.prod(np.subtract(hi, lo)))
+    if volume / h ** 3 > MAX_GRID_POINTS:
+        h = float(np.ceil((volume / MAX_GRID_POINTS) ** (1 / 3) * 1000) / 1000)
+    return h
+
+
+def passage_record(scene, h):
+    """The measured passage and its record."""
+    h = grid_step(scene, h)
+    box = scene.notes.get("measure_box", scene.workspace)
+    r, cs, cg = measure(scene, h, box)
     rec = {"radius": _f(r), "grid_step": h, "formula": None if scene.formula is None else _f(scene.formula),
            "formula_rule": scene.formula_note or None, "agrees_with_formula": None,
            "grid_clearance_start": _f(cs), "grid_clearance_goal": _f(cg)}
+    if "measure_box" in scene.notes:
+        rec["measure_box"] = [_v(scene.notes["measure_box"][0]), _v(scene.notes["measure_box"][1])]
     if scene.formula is not None:
         rec["agrees_with_formula"] = bool(abs(r - scene.formula) <= h)
     return rec, r
@@ -81,7 +131,7 @@ def check_clearance(name, scene, point, width, half_length, axis):
     reach = max(half_length - width / 2, 0.0)
     for t in np.linspace(-reach, reach, 5):
         c = passage.exact_clearance(scene.mesh, np.asarray(point) + t * a)
-        if c < width / 2 * 1.02:
+        if c < width / 2 * CLEARANCE:
             raise SystemExit(f"{name}: the robot does not clear the obstacles at {point} (clearance {c:.3f} "
                              f"at offset {t:.2f}, half-width {width / 2:.3f})")
 
@@ -144,17 +194,18 @@ def generated_case(name, out, h):
     obstacle, config = write_case_files(name, scene, shape, scenes_dir,
                                         f"narrowest passage radius {rec['radius']:.4f} (grid step {rec['grid_step']}), "
                                         f"{kind} of width {width:.4f} ({ratio:.2f} x the passage's diameter).")
-    robot = {"shape": kind, "width": _f(width), "width_rule": WIDTH_RULES[kind], "half_length": _f(info["half_length"])}
+    robot = {"shape": kind, "width": _f(width), "width_rule": WIDTH_RULES[kind], "half_length": _f(info["half_length"]),
+             "R": _f(info["R"]), "triangles": info["triangles"]}
     if "measured_width" in info:
         robot["measured_width"] = _f(info["measured_width"])
         robot["mesh"] = os.path.relpath(os.path.join(scenes_dir, shape["mesh"]), out)
-        robot["triangles"] = info["triangles"]
     return entry(name, scene.family, scene.params, os.path.relpath(config, out),
                  [os.path.relpath(os.path.join(scenes_dir, obstacle), out)], len(scene.mesh[1]), scene, rec, robot, r,
                  reference=False)
 
 
-WIDTH_RULES = {"ball": "diameter", "capsule": "diameter",
+WIDTH_RULES = {"ball": "diameter", "ball_s1": "diameter", "ball_s3": "diameter", "capsule": "diameter",
+               "capsule_l4": "diameter", "capsule_l6": "diameter",
                "ellipsoid": "middle axis x 2 (semi-axes 1.5 b, b, 0.75 b)",
                "peanut": "widest cross-section across the long axis (lobe diameter)"}
 
@@ -174,7 +225,9 @@ def entry(name, family, params, config, scene_files, triangles, scene, rec, robo
             "obstacle_files": scene_files, "obstacle_triangles": triangles, "params": _clean(params),
             "workspace": {"min": _v(scene.workspace[0]), "max": _v(scene.workspace[1])},
             "start": _v(scene.start), "goal": _v(scene.goal), "narrowest_passage": rec, "robot": robot,
-            "ratio": _f(ratio), "fits_rigidly": bool(ratio < 1.0)}
+            "ratio": _f(ratio), "fits_rigidly": bool(ratio < 1.0), "scale": _f(params.get("scale", 1.0)),
+            "scene_size": _f(max(np.subtract(scene.workspace[1], scene.workspace[0]))),
+            "start_goal_distance_R": _f(np.linalg.norm(np.subtract(scene.goal, scene.start)) / robot["R"])}
 
 
 def _f(x):

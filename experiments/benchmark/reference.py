@@ -59,13 +59,17 @@ def obstacle_mesh(item, folder):
 def robot_record(robot_cfg):
     shape = robot_cfg.get("shape", {"icosphere": {"radius": 1.0}})
     if "icosphere" in shape:
-        return {"shape": "ball", "width": 2 * shape["icosphere"].get("radius", 1.0), "width_rule": "diameter",
-                "half_length": shape["icosphere"].get("radius", 1.0)}
+        r, s = shape["icosphere"].get("radius", 1.0), shape["icosphere"].get("subdivisions", 2)
+        R = (3 * meshes.signed_volume(meshes.icosphere(s, r)) / (4 * np.pi)) ** (1 / 3)
+        return {"shape": "ball", "width": 2 * r, "width_rule": "diameter", "half_length": r, "R": round(R, 5),
+                "triangles": 20 * 4 ** s}
     if "cylinder" in shape:
         c = shape["cylinder"]
+        r, length = c.get("radius", 1.0), c.get("length", 3.0)
         kind = "capsule" if c.get("round_ends", False) else "cylinder"
-        return {"shape": kind, "width": 2 * c.get("radius", 1.0), "width_rule": "diameter",
-                "half_length": c.get("length", 3.0) / 2}
+        volume = np.pi * r ** 2 * (length - 2 * r) + 4 / 3 * np.pi * r ** 3 if kind == "capsule" else np.pi * r ** 2 * length
+        return {"shape": kind, "width": 2 * r, "width_rule": "diameter", "half_length": length / 2,
+                "R": round(float((3 * volume / (4 * np.pi)) ** (1 / 3)), 5)}
     raise ValueError("reference robots are icospheres or cylinders")
 
 

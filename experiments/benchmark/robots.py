@@ -13,7 +13,11 @@ import numpy as np
 
 import meshes
 
-KINDS = ("ball", "capsule", "ellipsoid", "peanut")
+KINDS = ("ball", "ball_s1", "ball_s3", "capsule", "capsule_l4", "capsule_l6", "ellipsoid", "peanut")
+# Icosphere subdivisions of the ball kinds (20 * 4^s triangles) and overall length over radius of
+# the capsule kinds: capsule_l4 and capsule_l6 have a cylindrical part 2 and 4 radii long.
+BALL_SUBDIVISIONS = {"ball": 2, "ball_s1": 1, "ball_s3": 3}
+CAPSULE_LENGTHS = {"capsule": 3.3, "capsule_l4": 4.0, "capsule_l6": 6.0}
 ELLIPSOID_AXES = (1.5, 1.0, 0.75)
 PEANUT_OFFSET = 0.7   # lobe centres at +-0.7 rho
 PEANUT_BLEND = 0.3    # smooth-minimum radius (x rho) filling the waist
@@ -55,13 +59,17 @@ def robot(kind, width, axis, mesh_dir, stem):
     to mesh_dir/stem.obj and named by that path in the dict."""
     axis = np.asarray(axis, float) / np.linalg.norm(axis)
     r = width / 2
-    if kind == "ball":
-        return {"icosphere": {"radius": _r(r), "subdivisions": 2}}, {"half_length": r, "triangles": 320}
-    if kind == "capsule":
-        length = CAPSULE_LENGTH * r
-        shape = {"cylinder": {"radius": _r(r), "length": _r(length), "segments": 24, "rings": 15,
+    if kind in BALL_SUBDIVISIONS:
+        s = BALL_SUBDIVISIONS[kind]
+        return {"icosphere": {"radius": _r(r), "subdivisions": s}}, {"half_length": r, "triangles": 20 * 4 ** s,
+                                                                     "R": characteristic_radius(kind, width)}
+    if kind in CAPSULE_LENGTHS:
+        length = CAPSULE_LENGTHS[kind] * r
+        rings = 15 if kind == "capsule" else int(round(15 * CAPSULE_LENGTHS[kind] / CAPSULE_LENGTH))
+        shape = {"cylinder": {"radius": _r(r), "length": _r(length), "segments": 24, "rings": rings,
                               "axis": [_r(x) for x in axis], "round_ends": True}}
-        return shape, {"half_length": length / 2, "triangles": 2 * 24 * 14}
+        return shape, {"half_length": length / 2, "triangles": 2 * 24 * (rings - 1),
+                       "R": characteristic_radius(kind, width)}
     if kind == "ellipsoid":
         mesh, half = ellipsoid_mesh(r, axis), ELLIPSOID_AXES[0] * r
     elif kind == "peanut":
@@ -72,7 +80,22 @@ def robot(kind, width, axis, mesh_dir, stem):
     path = os.path.join(mesh_dir, f"{stem}.obj")
     meshes.write_obj(path, mesh, f"benchmark robot: {kind}, width {width:.4f}, long axis {np.round(axis, 4).tolist()}\n"
                                  "written by experiments/benchmark/generate.py")
-    return {"mesh": path}, {"half_length": half, "triangles": len(mesh[1]), "measured_width": measured_width(mesh, axis)}
+    return {"mesh": path}, {"half_length": half, "triangles": len(mesh[1]), "measured_width": measured_width(mesh, axis),
+                            "R": characteristic_radius(kind, width, mesh)}
+
+
+def characteristic_radius(kind, width, mesh=None):
+    """softpath's R, the radius of the ball of the robot's rest volume, (3 V / 4 pi)^(1/3): from the
+    mesh for mesh robots, from the icosphere the loader builds for balls, and from the round-ended
+    cylinder's exact shape for capsules (its mesh is a little smaller)."""
+    r = width / 2
+    if kind in BALL_SUBDIVISIONS:
+        volume = meshes.signed_volume(meshes.icosphere(BALL_SUBDIVISIONS[kind], r))
+    elif kind in CAPSULE_LENGTHS:
+        volume = np.pi * r ** 2 * (CAPSULE_LENGTHS[kind] - 2) * r + 4 / 3 * np.pi * r ** 3
+    else:
+        volume = meshes.signed_volume(mesh)
+    return float((3 * volume / (4 * np.pi)) ** (1 / 3))
 
 
 def measured_width(mesh, axis):
