@@ -99,10 +99,11 @@ def measure(scene, h, box):
 
 
 def grid_step(scene, h):
-    """The grid step: h, or a twelfth of the expected radius where that is coarser (the error is
-    within the step, so it is a fixed fraction of the passage at every scale), or coarser still so
-    that the measured box (the workspace, or the scene's measure_box) has at most MAX_GRID_POINTS."""
-    h = max(h, round((scene.formula or scene.notes.get("expected_radius", 0.5)) / 12, 3))
+    """The grid step: h, kept between a twelfth and an eighth of the expected radius (the error is
+    within the step, so it stays a fixed fraction of the passage at every scale), or coarser so that
+    the measured box (the workspace, or the scene's measure_box) has at most MAX_GRID_POINTS."""
+    r = scene.formula or scene.notes.get("expected_radius", 0.5)
+    h = max(min(h, round(r / 8, 3)), round(r / 12, 3))
     lo, hi = scene.notes.get("measure_box", scene.workspace)
     volume = float(np.prod(np.subtract(hi, lo)))
     if volume / h ** 3 > MAX_GRID_POINTS:

@@ -1,5 +1,5 @@
 # Benchmark case maze_3x3 (family maze), written by experiments/benchmark/generate.py:
-# narrowest passage radius 0.3250 (grid step 0.05), peanut of width 0.7150 (1.10 x the passage's diameter). Controller and roadmap keys at their defaults.
+# narrowest passage radius 0.3290 (grid step 0.044), peanut of width 0.7238 (1.10 x the passage's diameter). Controller and roadmap keys at their defaults.
 name: bench_maze_3x3
 seed: 1
 workspace: {min: [0, 0, -1.61], max: [2.8, 2.8, 3.535]}

@@ -1,5 +1,5 @@
 # Benchmark case sieve_x06 (family sieve), written by experiments/benchmark/generate.py:
-# narrowest passage radius 0.3000 (grid step 0.05), ellipsoid of width 0.6900 (1.15 x the passage's diameter). Controller and roadmap keys at their defaults.
+# narrowest passage radius 0.2880 (grid step 0.037), ellipsoid of width 0.6624 (1.15 x the passage's diameter). Controller and roadmap keys at their defaults.
 name: bench_sieve_x06
 seed: 1
 workspace: {min: [0, 0, -0.36], max: [3, 1.8, 3.24]}
