@@ -3,7 +3,8 @@
 Each family is a function of its parameters returning a Scene: the obstacle mesh (closed parts,
 outward), the workspace box, start and goal, the direction the robot first moves in (elongated
 robots are laid along it), and the passage radius the family's geometry implies (None when it
-has no formula). Lengths are in scene units; the passages are about 1 across.
+has no formula). Lengths are in scene units; the first families have passages about 1 across,
+`scaled` and the later families make other scales.
 """
 from dataclasses import dataclass, field
 

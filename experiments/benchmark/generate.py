@@ -3,13 +3,22 @@
 
 Usage: generate.py [--out DIR] [--cases NAME,...] [--grid-step H]
 
+The cases span scales: passages of radius 0.28 to 2.7, scenes 3.6 to 48 units across, robots of R
+0.34 to 2.4 (R: softpath's characteristic radius, recorded per case), with pairs of the same
+scene at two scales (families.scaled); robots 0.4-0.7 of the passage in bent ducts and clutter,
+0.8-0.9, and squeezes of 1.05-1.36; roadmap-hard scenes (a large pot with an inward funnel and
+tube, a slot in a 48 x 48 plate, a long thin diagonal tube, a 3 x 3 two-level maze). Start and
+goal clear the obstacles by 1.2 robot half-widths.
+
 Into DIR (default experiments/benchmark): scenes/NAME.obj (the obstacles: closed, outward parts)
 and scenes/NAME.yaml (the case's config: scene, robot, start, goal, workspace, frames; no
 controller or roadmap keys), robots/NAME_KIND.obj for mesh robots, and corpus.json. The paper's
 four scenes are cases by reference to their configs in experiments/. Every case's narrowest
 passage (the radius of the largest ball that travels from start to goal) is computed on a grid
-(passage.py) and checked against the family's formula where it has one; the robot is sized from
-it: width = ratio x 2 x radius. Deterministic: the same arguments give the same files.
+(passage.py; its step between r/12 and r/8 of the passage, coarser only to keep at most
+MAX_GRID_POINTS, over the workspace or the scene's measure_box) and checked against the family's
+formula where it has one; the robot is sized from it: width = ratio x 2 x radius. Deterministic:
+the same arguments give the same files.
 """
 import argparse
 import json
@@ -101,9 +110,10 @@ def measure(scene, h, box):
 def grid_step(scene, h):
     """The grid step: h, kept between a twelfth and an eighth of the expected radius (the error is
     within the step, so it stays a fixed fraction of the passage at every scale), or coarser so that
-    the measured box (the workspace, or the scene's measure_box) has at most MAX_GRID_POINTS."""
+    the measured box (the workspace, or the scene's measure_box) has at most MAX_GRID_POINTS. An h
+    coarser than the default GRID_STEP is taken as asked (quick runs), only raised to r / 12."""
     r = scene.formula or scene.notes.get("expected_radius", 0.5)
-    h = max(min(h, round(r / 8, 3)), round(r / 12, 3))
+    h = max(min(h, round(r / 8, 3)) if h <= GRID_STEP else h, round(r / 12, 3))
     lo, hi = scene.notes.get("measure_box", scene.workspace)
     volume = float(np.prod(np.subtract(hi, lo)))
     if volume / h ** 3 > MAX_GRID_POINTS:

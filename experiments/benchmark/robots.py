@@ -1,5 +1,9 @@
 """Robot shapes of the benchmark, sized by the width that has to pass an opening.
 
+Kinds: ball (icosphere, 2 subdivisions; ball_s1 and ball_s3 with 1 and 3), capsule (round-ended
+cylinder 3.3 radii long; capsule_l4 and capsule_l6 4 and 6 radii long, i.e. a cylindrical part of
+2 and 4 radii), ellipsoid, peanut.
+
 width: ball and capsule, the diameter; ellipsoid (semi-axes 1.5 b, b, 0.75 b), the middle axis
 x 2 = 2 b (the smallest round hole it passes rigidly, broadside on); peanut (two overlapping
 balls of radius rho, smoothly joined), its widest cross-section across the long axis, 2 rho.

@@ -4,7 +4,10 @@
 Usage: test_benchmark.py --binary PATH/softpath --source REPO_ROOT
 
 The generator on a few cases (coarse grid): closed, watertight scenes that softpath accepts, the
-measured narrowest passage against each family's formula, byte-identical output on a second run.
+measured narrowest passage against each family's formula, a scaled scene against its original,
+a passage measured in a measure_box, start and goal clearance, the robot's R against softpath's,
+byte-identical output on a second run. The committed corpus.json against the corpus's design
+(at least 30 cases; spreads of passage, scene and robot sizes; robot kinds; rigid share).
 The frame check on a crafted frame pushed into an obstacle. The runner on one short case with one
 seed: its page, its JSON and its picture against the run's result.json.
 
@@ -33,7 +36,7 @@ except ImportError as e:
 
 ARGS = None
 PYTHON = sys.executable
-CASES = ["duct_z", "sieve", "constriction", "bug_trap"]
+CASES = ["duct_z", "sieve", "constriction", "bug_trap", "sieve_x06", "slot_plate"]
 STEP = 0.1
 
 
@@ -110,6 +113,61 @@ class Generator(unittest.TestCase):
                 self.assertTrue(300 <= len(mesh[1]) <= 800, len(mesh[1]))
                 self.assertAlmostEqual(c["robot"]["measured_width"], c["robot"]["width"], delta=0.02 * c["robot"]["width"])
 
+    def test_scaled_scene_is_the_original_scaled(self):
+        a, b = self.corpus["sieve"], self.corpus["sieve_x06"]
+        self.assertEqual((a["scale"], b["scale"]), (1.0, 0.6))
+        self.assertEqual(b["params"]["scale"], 0.6)
+        for k in ("min", "max"):
+            np.testing.assert_allclose(b["workspace"][k], np.multiply(a["workspace"][k], 0.6), atol=1e-4)
+        np.testing.assert_allclose(b["start"], np.multiply(a["start"], 0.6), atol=1e-4)
+        self.assertAlmostEqual(b["narrowest_passage"]["formula"], 0.6 * a["narrowest_passage"]["formula"], places=4)
+        self.assertLessEqual(abs(b["narrowest_passage"]["radius"] - 0.6 * a["narrowest_passage"]["radius"]), STEP)
+        self.assertAlmostEqual(b["scene_size"], 0.6 * a["scene_size"], places=3)
+
+    def test_passage_in_a_measure_box(self):
+        c = self.corpus["slot_plate"]
+        box = c["narrowest_passage"]["measure_box"]
+        for p in (c["start"], c["goal"]):
+            self.assertTrue(np.all(np.greater_equal(p, box[0])) and np.all(np.less_equal(p, box[1])), (p, box))
+        self.assertGreater(c["scene_size"], 40)
+        self.assertLess(np.prod(np.subtract(box[1], box[0])), 0.1 * np.prod(np.subtract(c["workspace"]["max"], c["workspace"]["min"])))
+        self.assertTrue(c["narrowest_passage"]["agrees_with_formula"])
+        # Start and goal are not in line with the slot: the straight segment hits the plate.
+        z = c["params"]["z"] + c["params"]["thickness"] / 2
+        s, g = np.array(c["start"]), np.array(c["goal"])
+        cross = s + (g - s) * (z - s[2]) / (g[2] - s[2])
+        centre, size = np.array(c["params"]["at"]), np.array(c["params"]["slot"])
+        self.assertTrue(np.any(np.abs(cross[:2] - centre) > size / 2), cross)
+
+    def test_start_and_goal_clear_the_obstacles(self):
+        import meshes
+        import passage
+        for name in CASES:
+            c = self.corpus[name]
+            mesh = meshes.read_obj(os.path.join(self.outs[0], c["obstacle_files"][0]))
+            for p in (c["start"], c["goal"]):
+                self.assertGreaterEqual(passage.exact_clearance(mesh, p), 1.2 * c["robot"]["width"] / 2 - 1e-6, (name, p))
+
+    def test_robot_R_matches_softpath(self):
+        for name in CASES:
+            p = run([ARGS.binary, "validate", os.path.join(self.outs[0], "scenes", f"{name}.yaml")])
+            line = next(line for line in p.stdout.splitlines() if line.strip().startswith("robot:"))
+            R = float(line.split("radius")[1].split(",")[0])
+            self.assertAlmostEqual(self.corpus[name]["robot"]["R"], R, delta=0.02 * R, msg=name)
+
+    def test_robot_kinds(self):
+        import robots
+        for kind, subdivisions in (("ball_s1", 1), ("ball", 2), ("ball_s3", 3)):
+            shape, info = robots.robot(kind, 1.0, (0, 0, 1), self.tmp, "unused")
+            self.assertEqual(shape["icosphere"]["subdivisions"], subdivisions)
+            self.assertEqual(info["triangles"], 20 * 4 ** subdivisions)
+            self.assertTrue(0.9 * 0.5 < info["R"] < 0.5, info)
+        for kind, length in (("capsule_l4", 4.0), ("capsule_l6", 6.0)):
+            shape, info = robots.robot(kind, 1.0, (0, 0, 1), self.tmp, "unused")
+            self.assertAlmostEqual(shape["cylinder"]["length"], 0.5 * length)
+            self.assertTrue(shape["cylinder"]["round_ends"])
+            self.assertAlmostEqual(info["R"], 0.5 * (0.75 * (length - 2) + 1) ** (1 / 3), places=6)
+
     def test_configs_have_no_controller_keys(self):
         import yaml
         for name in CASES:
@@ -118,6 +176,53 @@ class Generator(unittest.TestCase):
             self.assertEqual(set(cfg), {"name", "seed", "workspace", "obstacles", "robot", "output"}, name)
             self.assertEqual(set(cfg["robot"]), {"shape", "start", "goal"}, name)
             self.assertEqual(set(cfg["output"]), {"frames_every"}, name)
+
+
+class CorpusDesign(unittest.TestCase):
+    """The committed corpus (experiments/benchmark/corpus.json) covers what it is meant to."""
+
+    @classmethod
+    def setUpClass(cls):
+        with open(os.path.join(ARGS.source, "experiments", "benchmark", "corpus.json")) as f:
+            cls.cases = json.load(f)["cases"]
+
+    def test_size_and_spreads(self):
+        c = self.cases
+        self.assertGreaterEqual(len(c), 30)
+        self.assertEqual(len({x["name"] for x in c}), len(c))
+        radii = [x["narrowest_passage"]["radius"] for x in c]
+        self.assertLessEqual(min(radii), 0.3)
+        self.assertGreaterEqual(max(radii), 2.4)
+        sizes = [x["scene_size"] for x in c]
+        self.assertLessEqual(min(sizes), 5)
+        self.assertGreaterEqual(max(sizes), 45)
+        R = [x["robot"]["R"] for x in c]
+        self.assertLessEqual(min(R), 0.35)
+        self.assertGreaterEqual(max(R), 1.9)
+        rigid = sum(x["fits_rigidly"] for x in c) / len(c)
+        self.assertTrue(0.25 <= rigid <= 0.36, rigid)
+        wide = [x for x in c if 0.4 <= x["ratio"] <= 0.7]
+        self.assertGreaterEqual(len({x["family"] for x in wide}), 5)
+        self.assertTrue(all(x["ratio"] <= 1.4 for x in c))
+
+    def test_robot_kinds_and_scale_pairs(self):
+        kinds = {x["robot"]["shape"] for x in self.cases}
+        self.assertTrue({"ball", "ball_s1", "ball_s3", "capsule", "capsule_l4", "capsule_l6", "ellipsoid", "peanut"} <= kinds,
+                        kinds)
+        by_name = {x["name"]: x for x in self.cases}
+        a, b = by_name["elbow_capsule"], by_name["elbow_capsule_x5"]
+        self.assertEqual((a["scale"], b["scale"], a["ratio"], a["robot"]["shape"]), (1.0, 5.0, b["ratio"], b["robot"]["shape"]))
+        self.assertAlmostEqual(b["robot"]["R"], 5 * a["robot"]["R"], delta=0.01 * b["robot"]["R"])
+        self.assertAlmostEqual(b["narrowest_passage"]["radius"], 5 * a["narrowest_passage"]["radius"],
+                               delta=b["narrowest_passage"]["grid_step"])
+
+    def test_grid_step_is_relative_to_the_passage(self):
+        for x in self.cases:
+            p = x["narrowest_passage"]
+            r = p["formula"] or p["radius"]
+            self.assertLessEqual(p["grid_step"], r / 7, x["name"])
+            if p["formula"] is not None:
+                self.assertTrue(p["agrees_with_formula"], x["name"])
 
 
 class FrameCheck(unittest.TestCase):
