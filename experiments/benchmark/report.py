@@ -41,7 +41,20 @@ def summarise(case, runs):
         "failures": dict(sorted(failures.items())), "prune_reasons": dict(sorted(prunes.items())),
         "roadmap_unconnected": sum(1 for r in ok if r.get("roadmap_connected") is False),
         "replans_median": statistics.median([r["replans"] for r in ok if r.get("replans") is not None] or [0]),
+        "scale": case.get("scale", 1.0), "scene_size": case.get("scene_size"), "R": case["robot"].get("R"),
+        "config": os.path.normpath(os.path.join("experiments", "benchmark", case["config"])),
+        "failed": [failed_run(r) for r in runs if r["error"] or not r["success"]],
     }
+
+
+def failed_run(r):
+    """One failed run: seed, stop reason (or error), whether the roadmap connected start and goal,
+    its pruned links by kind and its timings."""
+    if r["error"]:
+        return {"seed": r["seed"], "stopped": "error", "detail": r["error"]}
+    return {"seed": r["seed"], "stopped": r["stopped"], "roadmap_connected": r.get("roadmap_connected"),
+            "prunes": dict(sorted(Counter(prune_kind(p) for p in r.get("prune_reasons") or []).items())),
+            "replans": r.get("replans"), "total_s": r.get("total_s"), "steps": r.get("steps")}
 
 
 def totals(summaries, runs):
@@ -116,17 +129,41 @@ def frame_cell(s):
 
 
 def case_table(summaries):
-    head = ("| case | family | robot | ratio | fits rigidly | passage r (formula) | success | median time (s) | "
-            "max time (s) | peak strain | max volume error | frame check | failures (stop reason) | pruned links |")
+    head = ("| case | family | scale | scene size | robot | R | ratio | fits rigidly | passage r (formula) | success | "
+            "median time (s) | max time (s) | peak strain | max volume error | frame check | failures (stop reason) | "
+            "pruned links |")
     rows = [head, "|" + "---|" * (head.count("|") - 1)]
     for s in summaries:
         formula = f" ({s['formula']:.3f})" if s["formula"] is not None else ""
-        rows.append(f"| {s['case']}{' (paper)' if s['reference'] else ''} | {s['family']} | {s['robot']} {s['width']:.3f} | "
+        rows.append(f"| {s['case']}{' (paper)' if s['reference'] else ''} | {s['family']} | {num(s['scale'])} | "
+                    f"{num(s['scene_size'])} | {s['robot']} {s['width']:.3f} | {num(s['R'])} | "
                     f"{s['ratio']:.2f} | {'yes' if s['fits_rigidly'] else 'no'} | {s['passage_radius']:.3f}{formula} | "
                     f"{s['successes']}/{s['runs']} | {num(s['median_total_s'])} | {num(s['max_total_s'])} | "
                     f"{num(s['peak_strain'])} | {num(s['max_volume_error'])} | {frame_cell(s)} | {counts(s['failures'])} | "
                     f"{counts(s['prune_reasons'])} |")
     return rows
+
+
+def failure_list(summaries):
+    """Every case with failed runs: its seeds by stop reason, how many never had a connected
+    roadmap, the pruned links by kind, and the command that repeats the first failed seed."""
+    lines = []
+    for s in summaries:
+        if not s["failed"]:
+            continue
+        by_stop = {}
+        for f in s["failed"]:
+            by_stop.setdefault(f["stopped"], []).append(str(f["seed"]))
+        stops = "; ".join(f"{k}: seed{'s' if len(v) > 1 else ''} {', '.join(v)}" for k, v in sorted(by_stop.items()))
+        unconnected = sum(1 for f in s["failed"] if f.get("roadmap_connected") is False)
+        prunes = Counter()
+        for f in s["failed"]:
+            prunes.update(f.get("prunes", {}))
+        first = s["failed"][0]["seed"]
+        lines.append(f"- **{s['case']}** ({s['successes']}/{s['runs']}): {stops}; roadmap never connected in "
+                     f"{unconnected} of {len(s['failed'])}; pruned links of the failed runs: {counts(dict(sorted(prunes.items())))}. "
+                     f"Repeat: `softpath run {s['config']} --seed {first}`.")
+    return lines or ["- None."]
 
 
 def pct(a, b):
@@ -153,7 +190,9 @@ def write_markdown(path, summaries, t, meta, shown):
              "Cases of `experiments/benchmark/corpus.json` (scenes, robots and configs written by "
              "`experiments/benchmark/generate.py`; the paper's four scenes by reference to their configs), each run "
              f"for seeds {seed_text(meta['seeds'])} by `experiments/run_benchmark.py`. *ratio* is the robot's width over "
-             "the narrowest passage's diameter (2 r, r measured on a grid by the generator); *time* is result.json's "
+             "the narrowest passage's diameter (2 r, r measured on a grid by the generator); *scale* is the scene's "
+             "factor against its family's unit-scale build, *scene size* the workspace's longest side and *R* "
+             "softpath's robot size (the radius of the ball of the robot's volume), all in scene units; *time* is result.json's "
              "`timing.total_s`; *frame check* reads every written frame and tests every robot node against "
              "scene.obj (generalised winding number, exact distance), independently of the simulator: a run is "
              "clean when no node is deeper than its `resolved.contact_tolerance`. Generated configs set only "
@@ -163,7 +202,8 @@ def write_markdown(path, summaries, t, meta, shown):
              f"Machine: {meta['nproc']} CPUs (nproc), {meta['cpu']}; load average {', '.join(f'{x:.2f}' for x in meta['load_average'])} "
              f"at the start; {meta['date']}; repository commit {meta['commit'] or 'unknown'}, binary `{meta['binary']}`; "
              f"the whole benchmark took {meta['duration_s'] / 60:.1f} min.", "",
-             "## Cases", ""] + case_table(summaries) + ["", "## Totals", ""] + totals_list(t) + ["", "## Pictures", "",
+             "## Cases", ""] + case_table(summaries) + ["", "## Totals", ""] + totals_list(t) + [
+             "", "## Failed runs", ""] + failure_list(summaries) + ["", "## Pictures", "",
              "The scene with the robot at the start, half way and at the end (coloured by edge strain) and the path "
              "followed, from the first successful seed, else the first seed.", ""]
     for s in summaries:
