@@ -11,10 +11,14 @@ PRUNE_KINDS = ("max_strain", "max_pressure_change", "stalled", "volume", "penetr
 
 
 def prune_kind(reason):
-    """'274-401: max_strain' -> 'max_strain'; other reasons with their numbers replaced by N
-    ('stuck on the way back to milestone N')."""
+    """'274-401: max_strain' -> 'max_strain'; a link pruned because it passes where another one
+    failed ('5-8: passes where 400-300 failed (stalled)') -> 'passes a failed spot (stalled)';
+    other reasons with their numbers replaced by N ('stuck on the way back to milestone N')."""
     text = str(reason)
-    return next((k for k in PRUNE_KINDS if k in text), re.sub(r"\d+", "N", text)[:60] or "other")
+    kind = next((k for k in PRUNE_KINDS if k in text), None)
+    if "passes where" in text:
+        return f"passes a failed spot ({kind or 'other'})"
+    return kind or re.sub(r"\d+", "N", text)[:60] or "other"
 
 
 def summarise(case, runs):
@@ -65,6 +69,8 @@ def totals(summaries, runs):
     return {
         "runs": len(runs), "successes": sum(1 for r in ok if r["success"]),
         "rigid_runs": count(rigid, "runs"), "rigid_successes": count(rigid, "successes"),
+        "wide_runs": count([s for s in rigid if s["ratio"] <= 0.7], "runs"),
+        "wide_successes": count([s for s in rigid if s["ratio"] <= 0.7], "successes"),
         "squeeze_runs": count(squeeze, "runs"), "squeeze_successes": count(squeeze, "successes"),
         "reference_runs": count([s for s in summaries if s["reference"]], "runs"),
         "reference_successes": count([s for s in summaries if s["reference"]], "successes"),
@@ -172,7 +178,8 @@ def pct(a, b):
 
 def totals_list(t):
     return [f"- Success overall: {pct(t['successes'], t['runs'])}.",
-            f"- Cases that fit rigidly (ratio < 1): {pct(t['rigid_successes'], t['rigid_runs'])}; cases that must "
+            f"- Cases that fit rigidly (ratio < 1): {pct(t['rigid_successes'], t['rigid_runs'])}, of which the wide "
+            f"ones (ratio ≤ 0.7): {pct(t['wide_successes'], t['wide_runs'])}; cases that must "
             f"squeeze (ratio ≥ 1): {pct(t['squeeze_successes'], t['squeeze_runs'])}; the paper's four scenes: "
             f"{pct(t['reference_successes'], t['reference_runs'])}.",
             f"- Runs over 10 s (result.json `timing.total_s` or the process's wall time): {t['over_10s']} of {t['runs']}.",
