@@ -148,16 +148,22 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
     out_.prune_reasons.push_back(std::to_string(a) + "-" + std::to_string(b) + ": " + failure.reason);
     if (observer_) observer_->onPrune(a, b, failure.reason);
   }
-  // Links through the place where the robot failed would fail there too: prune them with it.
-  if (q_.params_.prune_radius > 0) {
-    const std::string why = "passes where " + std::to_string(a) + "-" + std::to_string(b) + " failed (" + failure.reason + ")";
-    for (const auto& [u, v] : q_.roadmap_.pruneNear(where, q_.params_.prune_radius, a)) {
-      out_.prune_reasons.push_back(std::to_string(u) + "-" + std::to_string(v) + ": " + why);
-      if (observer_) observer_->onPrune(u, v, why);
-    }
-  }
+  // Links through the place where the robot failed would fail there too: prune them with it,
+  // unless that leaves no path, when only the failing link stays pruned (the paper's rule).
+  std::vector<std::pair<int, int>> area;
+  if (q_.params_.prune_radius > 0) area = q_.roadmap_.pruneNear(where, q_.params_.prune_radius, a);
   ++out_.replans;
   std::vector<int> ids = plan(a);
+  if (ids.empty() && !area.empty()) {
+    q_.roadmap_.unprune(area);
+    area.clear();
+    ids = plan(a);
+  }
+  const std::string why = "passes where " + std::to_string(a) + "-" + std::to_string(b) + " failed (" + failure.reason + ")";
+  for (const auto& [u, v] : area) {
+    out_.prune_reasons.push_back(std::to_string(u) + "-" + std::to_string(v) + ": " + why);
+    if (observer_) observer_->onPrune(u, v, why);
+  }
   if (ids.empty()) return false;
   follow(std::move(ids), net_.centroid(X));
   drive_.restore();

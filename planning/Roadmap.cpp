@@ -117,6 +117,14 @@ std::vector<std::pair<int, int>> Roadmap::pruneNear(const Eigen::Vector3d& p, do
   return pruned;
 }
 
+void Roadmap::unprune(const std::vector<std::pair<int, int>>& pairs) {
+  for (const auto& [a, b] : pairs)
+    for (int id : adjacency_[a]) {
+      Link& l = links_[id];
+      if ((l.a == a && l.b == b) || (l.a == b && l.b == a)) l.pruned = false;
+    }
+}
+
 int Roadmap::numPruned() const {
   return static_cast<int>(
       std::count_if(links_.begin(), links_.end(), [](const Link& l) { return l.pruned; }));

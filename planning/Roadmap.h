@@ -52,6 +52,8 @@ class Roadmap {
   // milestone `origin` that come nearest to p at `origin` itself (they lead away from p).
   // Returns the (a, b) pairs pruned.
   std::vector<std::pair<int, int>> pruneNear(const Eigen::Vector3d& p, double radius, int origin);
+  // Makes the pruned links joining each pair usable again (undoes pruneNear).
+  void unprune(const std::vector<std::pair<int, int>>& pairs);
   int numPruned() const;
 
   // Dijkstra over usable links from `from` to `to`: the milestone ids, or empty if none.

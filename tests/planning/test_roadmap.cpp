@@ -502,5 +502,31 @@ TEST(RoadmapBuilder, ClearanceWeightKeepsThePathAwayFromTheObstacle) {
     EXPECT_NEAR(m.clearance, s.distanceToSolids(m.position), 1e-6);
 }
 
+// Pruning round a failure: links through a ball about the failure point go, the origin's links
+// that lead away from it stay, and unprune gives the others back.
+TEST(Roadmap, PruneNearTakesTheLinksThroughAPlaceAndUnpruneGivesThemBack) {
+  Roadmap g;
+  const int o = g.addMilestone({0, 0, 0});      // the origin, 0.5 before the failure point
+  const int f = g.addMilestone({1, 0, 0});      // beyond the failure point
+  const int s = g.addMilestone({0.5, 1, -0.1}); // a link from it to b passes the point
+  const int b = g.addMilestone({0.5, -1, 0.1});
+  const int back = g.addMilestone({-2, 0, 0});  // behind the origin
+  const int far = g.addMilestone({3, 3, 0});
+  g.addLink(o, f, 1);
+  g.addLink(s, b, 2);
+  g.addLink(o, back, 2);
+  g.addLink(f, far, 3);
+  const auto pruned = g.pruneNear({0.5, 0, 0}, 0.3, o);
+  EXPECT_EQ(pruned, (std::vector<std::pair<int, int>>{{o, f}, {s, b}}));
+  EXPECT_EQ(g.findLink(o, f), -1);
+  EXPECT_EQ(g.findLink(s, b), -1);
+  EXPECT_NE(g.findLink(o, back), -1) << "leads away from the failure";
+  EXPECT_NE(g.findLink(f, far), -1) << "passes 0.5 from it";
+  g.unprune(pruned);
+  EXPECT_NE(g.findLink(o, f), -1);
+  EXPECT_NE(g.findLink(s, b), -1);
+  EXPECT_EQ(g.numPruned(), 0);
+}
+
 }  // namespace
 }  // namespace softpath::planning
