@@ -29,6 +29,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// The prune reason of a link pruned only for passing near another link's failure.
+constexpr const char* kPassesWhere = "passes where ";
+
 // Why a link failed, for prune_reasons, and what kind of failure the policy sees.
 struct LinkFailure {
   LinkFailureKind kind;
@@ -71,6 +74,7 @@ class PathQuery::Run {
   std::vector<int> ids_, seg_of_;
   PathFollower follower_;
   int reached_ = 0;  // links of ids_ completed
+  std::vector<std::pair<int, int>> area_pruned_;  // links pruned only for passing near a failure
   double best_progress_ = -std::numeric_limits<double>::infinity(), progress_time_ = 0;
 };
 
@@ -149,21 +153,27 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
     if (observer_) observer_->onPrune(a, b, failure.reason);
   }
   // Links through the place where the robot failed would fail there too: prune them with it,
-  // unless that leaves no path, when only the failing link stays pruned (the paper's rule).
+  // unless that leaves no path, when every link pruned so far only for passing near a failure
+  // is given back and only the failing links stay pruned (the paper's rule).
   std::vector<std::pair<int, int>> area;
   if (q_.params_.prune_radius > 0) area = q_.roadmap_.pruneNear(where, q_.params_.prune_radius, a);
   ++out_.replans;
   std::vector<int> ids = plan(a);
-  if (ids.empty() && !area.empty()) {
+  if (ids.empty() && !(area.empty() && area_pruned_.empty())) {
     q_.roadmap_.unprune(area);
+    q_.roadmap_.unprune(area_pruned_);
     area.clear();
+    area_pruned_.clear();
+    std::erase_if(out_.prune_reasons,
+                  [](const std::string& r) { return r.find(": " + std::string(kPassesWhere)) != std::string::npos; });
     ids = plan(a);
   }
-  const std::string why = "passes where " + std::to_string(a) + "-" + std::to_string(b) + " failed (" + failure.reason + ")";
+  const std::string why = kPassesWhere + std::to_string(a) + "-" + std::to_string(b) + " failed (" + failure.reason + ")";
   for (const auto& [u, v] : area) {
     out_.prune_reasons.push_back(std::to_string(u) + "-" + std::to_string(v) + ": " + why);
     if (observer_) observer_->onPrune(u, v, why);
   }
+  area_pruned_.insert(area_pruned_.end(), area.begin(), area.end());
   if (ids.empty()) return false;
   follow(std::move(ids), net_.centroid(X));
   drive_.restore();
