@@ -30,14 +30,18 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 include(cmake/Dependencies.cmake)
 
 if(SOFTPATH_FUZZ)
-  # The fuzz build holds the input readers and nothing else, under ASan and UBSan.
+  # The fuzz build holds the input readers and the layers they need, under ASan and UBSan.
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "SOFTPATH_FUZZ=ON needs clang: -DCMAKE_CXX_COMPILER=clang++")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+  # The config loader takes its choice lists from the registries of the layers below it.
   add_subdirectory(core)
+  add_subdirectory(geometry)
+  add_subdirectory(solvers)
+  add_subdirectory(planning)
   add_subdirectory(tests/fuzz)
   return()
 endif()
