@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "core/Error.h"
+#include "core/Stopwatch.h"
 #include "core/Volume.h"
 #include "experiments/ConfigLoader.h"
 #include "experiments/OutputWriter.h"
@@ -21,8 +22,8 @@
 namespace softpath::experiments {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using core::Clock;
+using core::secondsSince;
 double orAuto(double value, double fallback) { return core::isAuto(value) ? fallback : value; }
 std::string vec(const Eigen::Vector3d& p) {
   char b[96];

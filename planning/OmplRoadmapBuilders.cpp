@@ -31,6 +31,7 @@
 #include <memory>
 
 #include "core/Error.h"
+#include "core/Stopwatch.h"
 #include "planning/RoadmapBuilder.h"
 
 namespace softpath::planning {
@@ -287,7 +288,7 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
   }
   q.start_component = out.componentSize(q.start);
   q.goal_component = out.componentSize(q.goal);
-  q.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  q.seconds = core::secondsSince(t0);
   return q;
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <optional>
 
+#include "core/Stopwatch.h"
 #include "planning/PathFollower.h"
 #include "planning/PathShortcut.h"
 #include "planning/ReplanPolicy.h"
@@ -26,8 +27,8 @@ std::string toString(QueryStop stop) {
 }
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using core::Clock;
+using core::secondsSince;
 
 // The prune reason of a link pruned only for passing near another link's failure.
 constexpr const char* kPassesWhere = "passes where ";
@@ -142,7 +143,6 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
   if (it != out_.followed.rend()) out_.followed.erase(it.base(), out_.followed.end());
 
   if (decision == ReplanPolicy::Decision::RetryGentler) {
-    ++out_.gentle_retries;
     std::vector<int> rest(ids_.begin() + seg, ids_.end());
     follow(std::move(rest), net_.centroid(X));
     drive_.soften();
@@ -157,7 +157,6 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
   // is given back and only the failing links stay pruned (the paper's rule).
   std::vector<std::pair<int, int>> area;
   if (q_.params_.prune_radius > 0) area = q_.roadmap_.pruneNear(where, q_.params_.prune_radius, a);
-  ++out_.replans;
   std::vector<int> ids = plan(a);
   if (ids.empty() && !(area.empty() && area_pruned_.empty())) {
     q_.roadmap_.unprune(area);
@@ -203,6 +202,8 @@ void PathQuery::Run::record(int step, const StepResult& r, const Eigen::VectorXd
 
 PathQueryOutcome PathQuery::Run::finish(QueryStop why, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
   out_.stopped = why;
+  out_.replans = policy_.replans();
+  out_.gentle_retries = policy_.gentleRetries();
   out_.success = why == QueryStop::Goal;
   out_.path_estimation_s = path_time_;
   out_.simulation_s = secondsSince(t_start_) - path_time_;

@@ -1,13 +1,14 @@
 #include "planning/StepPipeline.h"
 
-#include <chrono>
 #include <cmath>
+
+#include "core/Stopwatch.h"
 
 namespace softpath::planning {
 
 namespace {
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using core::Clock;
+using core::secondsSince;
 
 // A strain this many times the limit is no squeeze a real robot survives: only an unstable
 // integration stretches springs so far in one step.
