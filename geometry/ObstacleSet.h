@@ -76,7 +76,7 @@ class ObstacleSet {
   // First crossing of the segment a -> b from the outside of a triangle to its inside.
   std::optional<SurfaceHit> firstEntry(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
-  // Sharp features (dihedral angle above ~20 degrees, or boundary) inside `box`: vertex ids and
+  // Sharp features (isSharpDihedral in ObstacleFeatures.h, or boundary) inside `box`: vertex ids and
   // edges (vertex id pairs) of merged(). Used to keep obstacle features out of the robot.
   void sharpFeaturesIn(const Eigen::AlignedBox3d& box, std::vector<int>& vertices,
                        std::vector<std::pair<int, int>>& edges) const;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "geometry/ObstacleFeatures.h"
 #include "geometry/TriangleKernels.h"
 
 namespace softpath::solvers {
@@ -123,8 +124,9 @@ struct ContactResolver::Impl {
         n[s] = (v1 - v0).cross(v2 - v0).normalized();
         far[s] = (v0 + v1 + v2) / 3.0;
       }
-      // Convex: the second face lies behind the first one's plane.
-      if (n[0].dot(far[1] - pa) >= -eps || n[0].dot(n[1]) > 0.99) continue;
+      // Convex (the second face lies behind the first one's plane) and sharp by the obstacle
+      // set's own test, which chose these edges.
+      if (n[0].dot(far[1] - pa) >= -eps || !geometry::isSharpDihedral(n[0], n[1])) continue;
       ConvexEdge e{pa, pb, n[0], n[1], Eigen::AlignedBox3d(pa.cwiseMin(pb), pa.cwiseMax(pb))};
       e.box.min().array() -= fillet;
       e.box.max().array() += fillet;
