@@ -5,20 +5,11 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/Files.h"
 
 namespace softpath::experiments {
 
 namespace fs = std::filesystem;
-
-void writeFileAtomically(const std::string& path, const std::string& contents) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << contents;
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-  }
-  fs::rename(tmp, path);
-}
 
 std::string objText(const core::TriangleMesh& mesh) {
   std::string s;
@@ -52,13 +43,13 @@ OutputWriter::OutputWriter(std::string out_dir) : dir_(std::move(out_dir)) {
 }
 
 void OutputWriter::writeMesh(const std::string& name, const core::TriangleMesh& mesh) const {
-  writeFileAtomically((fs::path(dir_) / name).string(), objText(mesh));
+  core::writeFileAtomically((fs::path(dir_) / name).string(), objText(mesh));
 }
 
 void OutputWriter::writeFrame(int step, const core::TriangleMesh& surface) const {
   char name[32];
   std::snprintf(name, sizeof name, "frame_%06d.obj", step);
-  writeFileAtomically((fs::path(dir_) / "frames" / name).string(), objText(surface));
+  core::writeFileAtomically((fs::path(dir_) / "frames" / name).string(), objText(surface));
 }
 
 void OutputWriter::logStep(const planning::StepRecord& r) {
@@ -87,11 +78,11 @@ void OutputWriter::writeRoadmap(const planning::Roadmap& roadmap, int start, int
     ls.push_back({{"a", l.a}, {"b", l.b}, {"length", l.length}, {"weight", l.weight}, {"pruned", l.pruned},
                   {"checked", l.checked}, {"invalid", l.invalid}});
   j["paths"] = paths;  // every path estimate, in order: the first, then one per replan
-  writeFileAtomically((fs::path(dir_) / "roadmap.json").string(), j.dump(1));
+  core::writeFileAtomically((fs::path(dir_) / "roadmap.json").string(), j.dump(1));
 }
 
 void OutputWriter::writeResult(const nlohmann::json& result) const {
-  writeFileAtomically((fs::path(dir_) / "result.json").string(), result.dump(2) + "\n");
+  core::writeFileAtomically((fs::path(dir_) / "result.json").string(), result.dump(2) + "\n");
 }
 
 }  // namespace softpath::experiments

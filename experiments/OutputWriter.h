@@ -1,7 +1,7 @@
 #pragma once
-// Writes an experiment's output directory (CONTRACT.md): result.json, log.csv, rest.obj,
+// Writes an experiment's output directory (docs/design.md#output): result.json, log.csv, rest.obj,
 // frames/frame_NNNNNN.obj, scene.obj and roadmap.json. Files that describe a finished state are
-// written to a temporary name and renamed, so a reader never sees half a file.
+// written to a temporary name and renamed (core/Files.h), so a reader never sees half a file.
 #include <Eigen/Core>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,7 +14,6 @@
 
 namespace softpath::experiments {
 
-void writeFileAtomically(const std::string& path, const std::string& contents);
 std::string objText(const core::TriangleMesh& mesh);
 
 class OutputWriter {

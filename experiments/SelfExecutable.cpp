@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <stdexcept>
+
 namespace softpath::experiments {
 
 std::string selfExecutable() {
@@ -10,6 +12,12 @@ std::string selfExecutable() {
   if (n <= 0) return {};
   buf[n] = '\0';
   return buf;
+}
+
+std::string requireSelfExecutable() {
+  const std::string exe = selfExecutable();
+  if (exe.empty()) throw std::runtime_error("cannot find the softpath executable (/proc/self/exe)");
+  return exe;
 }
 
 }  // namespace softpath::experiments

@@ -9,4 +9,8 @@ namespace softpath::experiments {
 // /proc/self/exe resolved; "" when it cannot be read.
 std::string selfExecutable();
 
+// The same, for the commands that cannot go on without it: throws std::runtime_error when it
+// cannot be read.
+std::string requireSelfExecutable();
+
 }  // namespace softpath::experiments

@@ -1,7 +1,6 @@
 #include "experiments/SlurmArray.h"
 
 #include <fcntl.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -20,9 +19,10 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/Files.h"
+#include "core/Stopwatch.h"
+#include "experiments/Process.h"
 #include "experiments/SelfExecutable.h"
-
-extern char** environ;
 
 namespace softpath::experiments {
 namespace {
@@ -30,22 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using core::InputError;
 using Json = nlohmann::ordered_json;
-
-// The binary each run starts: this one.
-std::string runExecutable() {
-  const std::string exe = selfExecutable();
-  if (exe.empty()) throw std::runtime_error("cannot find the softpath executable (/proc/self/exe)");
-  return exe;
-}
-
-std::string isoNow() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%S", &tm);
-  return buf;
-}
 
 // A word for the shell: single quotes, with each ' written as '\''.
 std::string shellQuote(const std::string& s) {
@@ -80,20 +64,14 @@ Captured capture(const std::vector<std::string>& args) {
   Captured c;
   int fds[2];
   if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&fa, fds[1], STDERR_FILENO);
-  std::vector<std::string> a = args;
-  std::vector<char*> argv;
-  for (auto& s : a) argv.push_back(s.data());
-  argv.push_back(nullptr);
-  pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&fa);
+  SpawnSpec spec;
+  spec.argv = args;
+  spec.search_path = true;
+  spec.output_fd = fds[1];
+  int rc = 0;
+  const pid_t pid = spawnProcess(spec, &rc);
   close(fds[1]);
-  if (rc != 0) {
+  if (pid < 0) {
     close(fds[0]);
     c.output = args[0] + ": " + std::strerror(rc);
     return c;
@@ -110,9 +88,7 @@ Captured capture(const std::vector<std::string>& args) {
     }
   }
   close(fds[0]);
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+  const int status = waitForProcess(pid);
   c.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return c;
 }
@@ -131,14 +107,13 @@ std::string lastLine(const fs::path& file) {
   return last;
 }
 
+// The Slurm files go into the user's output directory: a failure to write is theirs to fix.
 void writeFileAtomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f.flush()) throw InputError(path.string() + ": cannot write");
+  try {
+    core::writeFileAtomically(path.string(), text);
+  } catch (const std::runtime_error&) {
+    throw InputError(path.string() + ": cannot write");
   }
-  fs::rename(tmp, path);
 }
 
 // Slurm's time formats: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS, or no limit.
@@ -235,7 +210,7 @@ int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::
                                               : ""));
     }
   }
-  const int rows = writeSweepTables(plan, out.string(), isoNow());
+  const int rows = writeSweepTables(plan, out.string(), core::localTimestamp());
 
   std::printf("merge %s: %zu runs in %d shard%s: %d complete (%d reached the goal, %d failed honestly), %d missing, "
               "%d failed -> %s (%d rows), %s\n",
@@ -440,7 +415,7 @@ int slurmSweep(const SlurmSweepRequest& req) {
     if (o.dry_run) return 0;
     return mergeShards(plan, req.sweep_file, out, shards);
   }
-  const std::string exe = req.executable.empty() ? runExecutable() : req.executable;
+  const std::string exe = req.executable.empty() ? requireSelfExecutable() : req.executable;
   const std::string script = slurmArrayScript(plan, sweep_abs, out.string(), exe, req.jobs, shards, tasks, o);
   if (o.dry_run) {
     std::fputs(script.c_str(), stdout);
@@ -475,7 +450,7 @@ int slurmSweep(const SlurmSweepRequest& req) {
   rec["script"] = script_path.string();
   rec["sweep"] = sweep_abs;
   rec["executable"] = exe;
-  rec["submitted_at"] = isoNow();
+  rec["submitted_at"] = core::localTimestamp();
   writeFileAtomically(arrayRecord(out), rec.dump(2) + "\n");
 
   int runs_todo = 0;

@@ -23,6 +23,8 @@
 #include <sstream>
 
 #include "core/Error.h"
+#include "core/Files.h"
+#include "experiments/Process.h"
 #include "experiments/OutputWriter.h"
 #include "experiments/SelfExecutable.h"
 
@@ -422,7 +424,7 @@ fs::path writeViewer(const fs::path& out_dir) {
                      ") is missing: softpath was built without npm; " + kBuildHint);
   const std::string bundle = readFile(*dir / kBundleName);
   const fs::path html = out_dir / "viewer.html";
-  writeFileAtomically(html.string(), viewerHtml(data, bundle));
+  core::writeFileAtomically(html.string(), viewerHtml(data, bundle));
   return html;
 }
 
@@ -532,22 +534,15 @@ int writeFigures(const fs::path& out_dir, const std::string& frames, const std::
                                    "--out", fs::absolute(fig_dir).string(), "--frames", idx, "--steps", steps,
                                    "--size", std::to_string(sz.width) + "x" + std::to_string(sz.height),
                                    "--chromium", chromium};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env_store;
+  SpawnSpec spec;
+  spec.argv = std::move(args);
+  spec.stdin_null = false;
   for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "NODE_PATH=", 10) != 0) env_store.emplace_back(*e);
-  env_store.push_back("NODE_PATH=" + modules.string());
-  std::vector<char*> envp;
-  for (auto& e : env_store) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  if (posix_spawn(&pid, node->c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0)
-    throw std::runtime_error("cannot start " + node->string());
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
+    if (std::strncmp(*e, "NODE_PATH=", 10) != 0) spec.environment.emplace_back(*e);
+  spec.environment.push_back("NODE_PATH=" + modules.string());
+  const pid_t pid = spawnProcess(spec);
+  if (pid < 0) throw std::runtime_error("cannot start " + node->string());
+  const int status = waitForProcess(pid);
   if (WIFEXITED(status)) return WEXITSTATUS(status) == 0 ? 0 : (WEXITSTATUS(status) == 2 ? 2 : 1);
   return 1;
 }

@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "experiments/Process.h"
 #include "support/Commands.h"
 
 extern char** environ;
@@ -71,32 +72,14 @@ void expectSameRun(const fs::path& a, const fs::path& b) {
 }
 
 // Starts `softpath ARGS...` with stdout and stderr into `log`; returns its pid.
-// With `blocked`, SIGINT and SIGTERM start blocked, as a sweep starts its runs (Sweep.cpp).
+// With `blocked`, SIGINT and SIGTERM start blocked, as a sweep starts its runs (SweepRunner.cpp).
 pid_t spawnSoftpath(std::vector<std::string> args, const fs::path& log, bool blocked = false) {
-  args.insert(args.begin(), SOFTPATH_BINARY);
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
-  if (blocked) {
-    sigset_t stop;
-    sigemptyset(&stop);
-    sigaddset(&stop, SIGINT);
-    sigaddset(&stop, SIGTERM);
-    posix_spawnattr_setsigmask(&attr, &stop);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
-  }
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, SOFTPATH_BINARY, &fa, &attr, argv.data(), environ);
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&fa);
-  return rc == 0 ? pid : -1;
+  softpath::experiments::SpawnSpec spec;
+  spec.argv = std::move(args);
+  spec.argv.insert(spec.argv.begin(), SOFTPATH_BINARY);
+  spec.output_file = log.string();
+  spec.block_stop_signals = blocked;
+  return softpath::experiments::spawnProcess(spec);
 }
 
 // Waits up to `limit` for `pid` to end; kills it and returns -1 if it does not, else its status.

@@ -1,0 +1,419 @@
+// `softpath sweep`, the sweep file: reading and validating it into a SweepPlan (docs/sweeps.md).
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+
+#include "core/Error.h"
+#include "experiments/ConfigLoader.h"
+#include "experiments/Sweep.h"
+#include "experiments/SweepInternal.h"
+
+namespace softpath::experiments {
+
+std::string sweep_detail::lastComponent(const std::string& key) {
+  const std::size_t dot = key.rfind('.');
+  std::string last = dot == std::string::npos ? key : key.substr(dot + 1);
+  const std::size_t bracket = last.find('[');
+  return bracket == std::string::npos ? last : last.substr(0, bracket);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+using core::InputError;
+using namespace sweep_detail;
+
+// `obstacles[0].cup.wall` -> `obstacles[].cup.wall`, the form knownKeys() lists.
+std::string schemaForm(const std::string& key) {
+  std::string out;
+  for (std::size_t i = 0; i < key.size(); ++i) {
+    out += key[i];
+    if (key[i] == '[') {
+      std::size_t j = i + 1;
+      while (j < key.size() && std::isdigit(static_cast<unsigned char>(key[j]))) ++j;
+      if (j < key.size() && key[j] == ']' && j > i + 1) i = j - 1;
+    }
+  }
+  return out;
+}
+
+// --------------------------------------------------------------------------------- sweep file
+const std::vector<std::string> kTopKeys = {"name", "base", "seeds", "parameters", "groups", "set", "exclude"};
+
+struct Source {
+  std::string file;
+  std::string at(const YAML::Node& n) const {
+    const YAML::Mark m = n.Mark();
+    return m.is_null() || m.line < 0 ? file : file + ":" + std::to_string(m.line + 1);
+  }
+  [[noreturn]] void fail(const YAML::Node& where, const std::string& msg) const {
+    throw InputError(at(where) + ": " + msg);
+  }
+};
+
+// A value as `--set` takes it: scalars as written, lists and maps in YAML flow style.
+std::string valueText(const YAML::Node& n) {
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsNull()) return "~";
+  YAML::Emitter e;
+  e.SetSeqFormat(YAML::Flow);
+  e.SetMapFormat(YAML::Flow);
+  e << n;
+  return e.c_str();
+}
+
+void checkConfigKey(const Source& src, const YAML::Node& key_node, const std::string& section,
+                    const std::vector<std::string>& known) {
+  const std::string key = key_node.Scalar();
+  if (std::find(known.begin(), known.end(), schemaForm(key)) != known.end()) return;
+  std::string hint;
+  if (auto guess = didYouMean(schemaForm(key), known)) {
+    hint = " (did you mean '" + *guess + "'?)";
+  } else {
+    for (const auto& k : known)
+      if (k.find('.') != std::string::npos && lastComponent(k) == lastComponent(key) &&
+          k.find("[]") == std::string::npos) {
+        hint = " (did you mean '" + k + "'?)";
+        break;
+      }
+    if (hint.empty()) hint = " (see docs/config-reference.md for the keys)";
+  }
+  src.fail(key_node, section + ": unknown config key '" + key + "'" + hint);
+}
+
+// One block of swept keys: key -> the value texts, in file order.
+using Block = std::vector<std::pair<std::string, std::vector<std::string>>>;
+
+Block readBlock(const Source& src, const YAML::Node& node, const std::string& section,
+                const std::vector<std::string>& known) {
+  if (!node.IsMap()) src.fail(node, section + ": must be a map of config keys to lists of values");
+  Block block;
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    const std::string where = section + "." + key;
+    checkConfigKey(src, it->first, section, known);
+    const YAML::Node values = it->second;
+    if (!values.IsSequence())
+      src.fail(it->first, where + ": must be a list of values (a fixed value goes under `set`)");
+    if (values.size() == 0) src.fail(it->first, where + ": empty list: it would drop every run");
+    std::vector<std::string> texts;
+    for (const auto& v : values) {
+      const std::string t = valueText(v);
+      if (std::find(texts.begin(), texts.end(), t) != texts.end()) src.fail(v, where + ": value '" + t + "' repeats");
+      texts.push_back(t);
+    }
+    block.emplace_back(key, std::move(texts));
+  }
+  return block;
+}
+
+bool hasKey(const Block& b, const std::string& key) {
+  return std::any_of(b.begin(), b.end(), [&](const auto& kv) { return kv.first == key; });
+}
+
+struct ExcludeRule {
+  std::vector<std::pair<std::string, std::vector<std::string>>> match;  // every key must take one of its values
+  bool matches(const std::vector<std::pair<std::string, std::string>>& combo) const {
+    for (const auto& [key, values] : match) {
+      auto it = std::find_if(combo.begin(), combo.end(), [&](const auto& kv) { return kv.first == key; });
+      if (it == combo.end() || std::find(values.begin(), values.end(), it->second) == values.end()) return false;
+    }
+    return true;
+  }
+};
+
+bool isFilenameChar(char c) {
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' || c == '=' || c == '+';
+}
+
+std::string sanitize(const std::string& s) {
+  std::string out = s;
+  for (auto& c : out)
+    if (!isFilenameChar(c)) c = '_';
+  return out;
+}
+
+std::string hashHex(const std::string& s) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a: stable across builds and machines
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+// Directory names stay well below the usual 255-byte limit, with room for the run's own files.
+constexpr std::size_t kMaxIdLength = 160;
+
+std::string shortenId(const std::string& id, const std::string& raw) {
+  if (id.size() <= kMaxIdLength) return id;
+  return id.substr(0, kMaxIdLength - 19) + "__" + hashHex(raw);
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------ loading
+SweepPlan loadSweep(const std::string& sweep_path) {
+  Source src{sweep_path};
+  std::error_code ec;
+  if (!fs::is_regular_file(sweep_path, ec)) throw InputError(sweep_path + ": sweep file not found");
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(sweep_path);
+  } catch (const YAML::Exception& e) {
+    const std::string line = e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1);
+    throw InputError(sweep_path + line + ": malformed YAML: " + e.msg);
+  }
+  if (!root.IsMap())
+    throw InputError(sweep_path + ": a sweep file is a map with `base` and `parameters` (docs/sweeps.md)");
+  for (auto it = root.begin(); it != root.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(kTopKeys.begin(), kTopKeys.end(), key) == kTopKeys.end()) {
+      const auto guess = didYouMean(key, kTopKeys);
+      src.fail(it->first, "unknown key '" + key + "'" + (guess ? " (did you mean '" + *guess + "'?)" : "") +
+                              " (a sweep file has: name, base, seeds, parameters, groups, set, exclude)");
+    }
+  }
+  const fs::path dir = fs::absolute(fs::path(sweep_path)).parent_path();
+  const std::vector<std::string> known = knownKeys();
+
+  SweepPlan plan;
+  plan.source = sweep_path;
+  plan.name = fs::path(sweep_path).stem().string();
+  if (root["name"]) {
+    if (!root["name"].IsScalar() || root["name"].Scalar().empty()) src.fail(root["name"], "name: must be a word");
+    plan.name = root["name"].Scalar();
+    for (char c : plan.name)
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+        src.fail(root["name"], "name: '" + plan.name + "' may hold only letters, digits, '_', '-' and '.'");
+    if (plan.name == "." || plan.name == "..") src.fail(root["name"], "name: '" + plan.name + "' is not a name");
+  }
+
+  // Base configs, relative to the sweep file.
+  const YAML::Node base = root["base"];
+  if (!base) throw InputError(sweep_path + ": base: required (the config files to sweep over)");
+  std::vector<YAML::Node> base_nodes;
+  if (base.IsScalar())
+    base_nodes.push_back(base);
+  else if (base.IsSequence())
+    for (const auto& b : base) base_nodes.push_back(b);
+  else
+    src.fail(base, "base: must be a config file or a list of them");
+  if (base_nodes.empty()) src.fail(base, "base: empty list: it would drop every run");
+  struct Base {
+    std::string written, abs, stem;
+  };
+  std::vector<Base> bases;
+  for (const auto& b : base_nodes) {
+    if (!b.IsScalar() || b.Scalar().empty()) src.fail(b, "base: every entry must be a config file path");
+    const fs::path p = fs::path(b.Scalar()).is_absolute() ? fs::path(b.Scalar()) : dir / b.Scalar();
+    if (!fs::is_regular_file(p, ec))
+      src.fail(b, "base: config '" + b.Scalar() + "' not found (looked for " + p.lexically_normal().string() + ")");
+    Base entry{b.Scalar(), p.lexically_normal().string(), p.stem().string()};
+    for (const auto& other : bases)
+      if (other.stem == entry.stem)
+        src.fail(b, "base: '" + entry.written + "' and '" + other.written + "' share the name '" + entry.stem +
+                        "', which starts their run ids: rename one");
+    bases.push_back(entry);
+  }
+
+  // Swept keys: `parameters` for every run, each of `groups` crossed with them separately.
+  Block common;
+  if (root["parameters"]) common = readBlock(src, root["parameters"], "parameters", known);
+  std::vector<Block> blocks;
+  if (const YAML::Node groups = root["groups"]) {
+    if (!groups.IsSequence()) src.fail(groups, "groups: must be a list of maps of config keys to lists of values");
+    if (groups.size() == 0) src.fail(groups, "groups: empty list: it would drop every run");
+    for (std::size_t g = 0; g < groups.size(); ++g) {
+      const std::string section = "groups[" + std::to_string(g) + "]";
+      Block group = readBlock(src, groups[g], section, known);
+      for (auto it = groups[g].begin(); it != groups[g].end(); ++it)
+        if (hasKey(common, it->first.Scalar()))
+          src.fail(it->first, section + "." + it->first.Scalar() + ": already swept under `parameters`");
+      // The group's keys pick the method, so they lead; the shared parameters vary inside it.
+      group.insert(group.end(), common.begin(), common.end());
+      blocks.push_back(std::move(group));
+    }
+  } else {
+    blocks.push_back(common);
+  }
+  if (const YAML::Node seeds = root["seeds"]) {
+    if (!seeds.IsSequence()) src.fail(seeds, "seeds: must be a list of non-negative integers");
+    if (seeds.size() == 0) src.fail(seeds, "seeds: empty list: it would drop every run");
+    for (const auto& b : blocks)
+      if (hasKey(b, "seed")) src.fail(seeds, "seeds: `seed` is swept under parameters too: give it once");
+    std::vector<std::string> texts;
+    for (const auto& s : seeds) {
+      long long v = -1;
+      try {
+        v = s.as<long long>();
+      } catch (const YAML::Exception&) {
+      }
+      if (!s.IsScalar() || v < 0) src.fail(s, "seeds: '" + valueText(s) + "' is not a non-negative integer");
+      const std::string t = std::to_string(v);
+      if (std::find(texts.begin(), texts.end(), t) != texts.end()) src.fail(s, "seeds: " + t + " repeats");
+      texts.push_back(t);
+    }
+    for (auto& b : blocks) b.emplace_back("seed", texts);
+  }
+  // Columns in file order: a key first seen in a later group goes right after the key before it
+  // there, so that `integrator, linear_solver, dt` stays in that order beside a group without a solver.
+  for (const auto& b : blocks)
+    for (std::size_t j = 0; j < b.size(); ++j) {
+      auto& cols = plan.columns;
+      if (std::find(cols.begin(), cols.end(), b[j].first) != cols.end()) continue;
+      auto at = j == 0 ? cols.end() : std::find(cols.begin(), cols.end(), b[j - 1].first) + 1;
+      cols.insert(at, b[j].first);
+    }
+  // Seeds vary fastest in the run order but are listed last among the columns either way.
+  if (auto it = std::find(plan.columns.begin(), plan.columns.end(), "seed"); it != plan.columns.end()) {
+    plan.columns.erase(it);
+    plan.columns.push_back("seed");
+  }
+
+  // Fixed overrides.
+  std::vector<std::string> fixed;
+  if (const YAML::Node set = root["set"]) {
+    if (!set.IsMap()) src.fail(set, "set: must be a map of config keys to values");
+    for (auto it = set.begin(); it != set.end(); ++it) {
+      const std::string key = it->first.Scalar();
+      checkConfigKey(src, it->first, "set", known);
+      if (std::find(plan.columns.begin(), plan.columns.end(), key) != plan.columns.end())
+        src.fail(it->first, "set." + key + ": also swept: give it in one place");
+      fixed.push_back(key + "=" + valueText(it->second));
+    }
+  }
+
+  // Exclusion rules: a combination that matches every key of a rule is dropped.
+  std::vector<ExcludeRule> rules;
+  if (const YAML::Node exclude = root["exclude"]) {
+    if (!exclude.IsSequence())
+      src.fail(exclude, "exclude: must be a list of rules such as {simulation.integrator: explicit}");
+    for (std::size_t r = 0; r < exclude.size(); ++r) {
+      const YAML::Node rule = exclude[r];
+      const std::string section = "exclude[" + std::to_string(r) + "]";
+      if (!rule.IsMap() || rule.size() == 0)
+        src.fail(rule, section + ": must be a map of swept keys to a value or a list of values");
+      ExcludeRule er;
+      for (auto it = rule.begin(); it != rule.end(); ++it) {
+        const std::string key = it->first.Scalar();
+        if (std::find(plan.columns.begin(), plan.columns.end(), key) == plan.columns.end()) {
+          const auto guess = didYouMean(key, plan.columns);
+          src.fail(it->first,
+                   section + "." + key + ": not a swept key" + (guess ? " (did you mean '" + *guess + "'?)" : ""));
+        }
+        std::set<std::string> swept;
+        for (const auto& b : blocks)
+          for (const auto& [k, v] : b)
+            if (k == key) swept.insert(v.begin(), v.end());
+        std::vector<std::string> values;
+        const YAML::Node vs = it->second;
+        if (vs.IsSequence())
+          for (const auto& v : vs) values.push_back(valueText(v));
+        else
+          values.push_back(valueText(vs));
+        if (values.empty()) src.fail(it->first, section + "." + key + ": empty list: the rule would match nothing");
+        for (const auto& v : values)
+          if (!swept.count(v))
+            src.fail(it->first, section + "." + key + ": '" + v + "' is not one of the swept values");
+        er.match.emplace_back(key, values);
+      }
+      rules.push_back(std::move(er));
+    }
+  }
+
+  // Expand: per base, per block, the cross product in file order with the last key fastest.
+  std::set<std::string> raw_ids;
+  for (const auto& b : bases) {
+    for (const auto& block : blocks) {
+      std::vector<std::size_t> idx(block.size(), 0);
+      for (bool more = true; more;) {
+        std::vector<std::pair<std::string, std::string>> combo;
+        for (const auto& col : plan.columns)
+          for (std::size_t k = 0; k < block.size(); ++k)
+            if (block[k].first == col) combo.emplace_back(col, block[k].second[idx[k]]);
+        if (std::none_of(rules.begin(), rules.end(), [&](const ExcludeRule& r) { return r.matches(combo); })) {
+          SweepRun run;
+          run.base = b.written;
+          run.base_path = b.abs;
+          run.parameters = combo;
+          run.overrides = fixed;
+          std::string raw = b.stem;
+          for (const auto& [k, v] : combo) {
+            run.overrides.push_back(k + "=" + v);
+            raw += "__" + k + "=" + v;
+          }
+          if (!raw_ids.insert(raw).second)
+            throw InputError(sweep_path + ": the run " + raw +
+                             " comes twice (groups overlap): drop it from one of them");
+          run.id = raw;
+          plan.runs.push_back(std::move(run));
+        }
+        // Odometer: the last key varies fastest.
+        more = false;
+        for (std::size_t k = block.size(); k-- > 0;) {
+          if (++idx[k] < block[k].second.size()) {
+            more = true;
+            break;
+          }
+          idx[k] = 0;
+        }
+      }
+    }
+  }
+  if (plan.runs.empty()) throw InputError(sweep_path + ": exclude: every combination is excluded: nothing to run");
+
+  // Readable ids where they can be, made unique and short by a hash of the full id where not.
+  std::vector<std::string> raw(plan.runs.size());
+  std::map<std::string, int> uses;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    raw[i] = plan.runs[i].id;
+    plan.runs[i].id = shortenId(sanitize(raw[i]), raw[i]);
+    ++uses[plan.runs[i].id];
+  }
+  for (std::size_t i = 0; i < plan.runs.size(); ++i)
+    if (uses[plan.runs[i].id] > 1) {
+      const std::string s = sanitize(raw[i]);
+      plan.runs[i].id = s.substr(0, std::min(s.size(), kMaxIdLength - 19)) + "__" + hashHex(raw[i]);
+    }
+
+  // Every run's config, in-process: a bad combination stops the sweep before anything runs.
+  for (const auto& r : plan.runs) {
+    try {
+      loadConfig(r.base_path, r.overrides);
+    } catch (const InputError& e) {
+      throw InputError(sweep_path + ": run " + r.id + ": " + e.what());
+    }
+  }
+  return plan;
+}
+
+Shard parseShard(const std::string& text) {
+  const std::string usage = "--shard '" + text + "': expected K/N with 1 <= K <= N, e.g. --shard 2/4";
+  const std::size_t slash = text.find('/');
+  if (slash == std::string::npos) throw InputError(usage);
+  auto number = [&](const std::string& s) {
+    if (s.empty() || s.size() > 9 ||
+        !std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
+      throw InputError(usage);
+    return std::stoi(s);
+  };
+  Shard s{number(text.substr(0, slash)), number(text.substr(slash + 1))};
+  if (s.count < 1) throw InputError("--shard '" + text + "': N must be at least 1");
+  if (s.index < 1) throw InputError("--shard '" + text + "': K counts from 1");
+  if (s.index > s.count)
+    throw InputError("--shard '" + text + "': K must not exceed N (expected K/N with 1 <= K <= N, e.g. --shard " +
+                     std::to_string(s.count) + "/" + std::to_string(s.count) + ")");
+  return s;
+}
+
+}  // namespace softpath::experiments
