@@ -1,8 +1,8 @@
 #pragma once
-// Experiment configuration: one struct per section of the YAML file (CONTRACT.md). Defaults live
-// here; experiments/ConfigLoader fills these from YAML and validates every key. Keys that scale
-// with the robot hold NaN for "auto" and are resolved by experiments::prepareExperiment() once
-// the robot is built.
+// Experiment configuration: one struct per section of the YAML file (docs/config-reference.md).
+// Defaults live here; experiments/ConfigLoader fills these from YAML and validates every key.
+// Keys that scale with the robot hold NaN for "auto" and are resolved by
+// experiments::prepareExperiment() once the robot is built.
 #include <Eigen/Core>
 #include <cmath>
 #include <limits>

@@ -1,5 +1,5 @@
 #pragma once
-// Experiment config files (CONTRACT.md, docs/config-reference.md): YAML -> core::ExperimentConfig,
+// Experiment config files (docs/config-reference.md): YAML -> core::ExperimentConfig,
 // every key validated, and back to JSON/YAML with every default spelled out, so that a run can be
 // repeated from the config stored in its result.json.
 #include <nlohmann/json.hpp>

@@ -57,7 +57,8 @@ struct RunSummary {
   std::string line;  // one-line summary
 };
 
-// Runs roadmap, path estimate, simulation; writes the output directory (CONTRACT.md).
+// Runs roadmap, path estimate, simulation; writes the output directory
+// (docs/design.md#output).
 RunSummary runExperiment(PreparedExperiment& experiment, const RunOptions& options);
 
 }  // namespace softpath::experiments

@@ -1,4 +1,4 @@
-// softpath: the command line (CONTRACT.md). Bad input of any kind ends with one message and exit
+// softpath: the command line (docs/usage.md). Bad input of any kind ends with one message and exit
 // code 2; planning outcomes are 0 (goal reached) or 1 (honest failure).
 #include <CLI/CLI.hpp>
 #include <unistd.h>
@@ -18,6 +18,7 @@
 #include "experiments/Sweep.h"
 #include "experiments/Viewer.h"
 #include "geometry/ExactVolume.h"
+#include "solvers/ThreadPinning.h"
 
 namespace {
 
@@ -131,10 +132,10 @@ int cmdScenes() {
   return 0;
 }
 
-// SIGINT and SIGTERM end a run at its next step (CONTRACT.md). They are caught from the start of
+// SIGINT and SIGTERM end a run at its next step (docs/usage.md). They are caught from the start of
 // main(), so that one arriving while the config loads or the roadmap grows still ends the run
 // with its output. They stay blocked across the thread-pinning restart below, and a sweep starts
-// its runs with them blocked (Sweep.cpp): one arriving before the handler exists stays pending
+// its runs with them blocked (SweepRunner.cpp): one arriving before the handler exists stays pending
 // and is delivered here, instead of killing the process before it has written anything.
 sigset_t stopSignals() {
   sigset_t s;
@@ -161,15 +162,10 @@ void defaultStopSignals() {
   if (g_interrupted.load()) std::raise(SIGTERM);
 }
 
-// OpenBLAS and OpenMP size their thread pools when the libraries load, before main: with two
-// threads on small systems their spinning workers cost more than they give (PERF-NOTES.md).
-// Restart once with one thread each unless the user chose otherwise.
+// OpenBLAS and OpenMP size their thread pools when the libraries load, before main: restart once
+// with one thread each unless the user chose otherwise (solvers/ThreadPinning.h).
 void pinLibraryThreads(char** argv) {
-  if (std::getenv("SOFTPATH_THREADS_SET")) return;
-  setenv("SOFTPATH_THREADS_SET", "1", 1);
-  setenv("OPENBLAS_NUM_THREADS", "1", 0);
-  setenv("OMP_NUM_THREADS", "1", 0);
-  setenv("OMP_THREAD_LIMIT", "1", 0);  // CHOLMOD asks for its own thread count in places
+  if (!solvers::pinThreadsInEnvironment()) return;
   const std::string self = experiments::selfExecutable();
   if (self.empty()) return;
   execv(self.c_str(), argv);  // returns only on failure: then run as we are

@@ -1,35 +1,22 @@
 // CHOLMOD (SuiteSparse) Cholesky: symbolic analysis once per pattern, numeric factorisation per
 // new values. BLAS and OpenMP are pinned to one thread: on small systems and shared cores their
-// default thread pools made factorisations 4 to 7 times slower (PERF-NOTES.md).
+// default thread pools made factorisations 4 to 7 times slower
+// (docs/performance.md#threads).
 #include <cholmod.h>
-#include <dlfcn.h>
 
 #include <stdexcept>
 
 #include "solvers/LinearSolver.h"
-
-extern "C" void omp_set_num_threads(int);
+#include "solvers/ThreadPinning.h"
 
 namespace softpath::solvers {
 
 namespace {
 
-// Debian's BLAS and LAPACK alternatives are separate copies of OpenBLAS, each with its own
-// thread pool: pin every copy that is loaded, not just the one this binary links.
-void pinBlasThreads() {
-  for (const char* lib : {"libopenblas.so.0", "libblas.so.3", "liblapack.so.3"}) {
-    void* handle = dlopen(lib, RTLD_LAZY | RTLD_NOLOAD);
-    if (!handle) continue;
-    if (auto set = reinterpret_cast<void (*)(int)>(dlsym(handle, "openblas_set_num_threads"))) set(1);
-    dlclose(handle);
-  }
-  omp_set_num_threads(1);
-}
-
 class CholmodSolver final : public LinearSolver {
  public:
   explicit CholmodSolver(const std::string& mode) {
-    pinBlasThreads();
+    pinLoadedLibraryThreads();
     cholmod_start(&common_);
     common_.print = 0;
     common_.error_handler = nullptr;  // failures are reported through return values

@@ -1,47 +1,12 @@
 // CVODE (SUNDIALS 6.4): variable-order, variable-step BDF with Newton iteration on the
-// first-order system y = (x, v), x' = v, M v' = F(x, v) + F_ext (FirstOrderSystem.h), F_ext held
-// constant over the step. Error control: relative tolerance rtol, absolute tolerance atol on
-// positions and atol / h on velocities: a velocity error that moves a node by atol within the
-// step. Per-step accuracy is what the path query needs, since it corrects the state after every
-// step; the same atol per second on velocities would take three times the internal steps on
-// Ball in Cup. The analytic Jacobian reaches CVODE's Newton systems (I - gamma J) z = r by one
-// of two routes, chosen by simulation.linear_solver:
-//  - cholmod (also ldlt, cg): a matrix-free SUNLinearSolver of our own (no SUNMatrix) that
-//    reduces the 6N system to the 3N SPD system M + gamma C + gamma^2 K and solves it with a
-//    softpath LinearSolver, gas term exactly by Sherman-Morrison (ReducedNewtonSolver, where
-//    the reduction is written out). CVODE calls a matrix-free solver's setup only when a
-//    preconditioner setup function is attached, and a matrix-free solver must be of the
-//    iterative type (SUNDIALS 6.4's matrix-embedded type gets no setup call at all). So the
-//    solver declares itself iterative, its setup runs CVODE's preconditioner-setup callback,
-//    which hands over gamma (the value CVodeGetCurrentGamma reports), the state y and whether
-//    the last linearisation may be reused, and its solve is a direct solve. A failed
-//    factorisation is returned as a recoverable error, as sunlinsol_klu does, so CVODE retries
-//    with a smaller step.
-//  - klu: SUNDIALS' compressed-column SUNSparseMatrix and SUNLinSol_KLU on the full 6N system,
-//    J filled by the Jacobian callback. The gas term -M^-1 kappa g g^T is left out of this J: it
-//    is a dense 3N x 3N block (236,196 entries at 162 nodes, twenty times the 11,556 of the rest
-//    of J) that KLU would factorise densely. Without it J is an approximation and Newton
-//    converges linearly instead of quadratically, at a rate of about gamma^2 kappa |g|^2 / m
-//    against the rest of the Newton matrix, which is small at the internal steps CVODE takes
-//    (Ball in Cup: 956 Newton iterations against 959 with the exact J of the cholmod route). The
-//    residual is exact, so the converged steps and the error control are those of the exact J,
-//    and CVODE re-evaluates J or shrinks the step if Newton stalls.
-// Contacts are discontinuities of the state: the contact resolver moves nodes and removes
-// velocity between steps. So a call whose (X, V) differ from what the last call returned
-// integrates its planner step h as a CVODE problem of its own: CVodeReInit from the corrected
-// (X, V) at t = 0, then CVode in CV_NORMAL mode to tout = h; nothing but the symbolic
-// factorisations is carried over, so such a step is that of a new integrator. A call from
-// exactly the state the last one returned (no contact, no volume correction: most of a run away
-// from the obstacles) goes on from where CVODE stands to the next tout, keeping its order, step
-// size and Newton matrix. CVODE returns y(tout) interpolated from internal steps that may end
-// past tout; no stop time is set, because stopping at every tout shortens the step before it
-// and changes gamma enough to refactorise on most planner steps (measured on Ball in Cup: 109
-// factorisations in 185 steps with the stop, 44 without). What that costs: when CVODE goes on,
-// the part of its last internal step past tout was taken with the previous step's external
-// force, so the path force reaches the dynamics up to one internal step late. The internal step
-// is capped at the planner step h, so the lag is at most h, the delay a planner step has anyway.
-// No exception leaves a C callback: each one catches, stores the exception and reports an
-// unrecoverable failure; doStep rethrows it once CVode has returned.
+// first-order system y = (x, v) (FirstOrderSystem.h). The Newton systems go either through a
+// matrix-free SUNLinearSolver of our own that reduces them to the 3N SPD system (cholmod, ldlt,
+// cg) or through SUNDIALS' sparse matrix and KLU (klu, without the dense gas term). A call whose
+// state the contact resolver changed restarts CVODE; an untouched one goes on from where CVODE
+// stands, with no stop time. Why each of these choices, with the measurements behind them:
+// docs/performance.md#the-cvode-integrator. No exception leaves a C callback: each one catches,
+// stores the exception and reports an unrecoverable failure; doStep rethrows it once CVode has
+// returned.
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "solvers/ShermanMorrison.h"
+
 namespace softpath::solvers {
 
 FirstOrderSystem::FirstOrderSystem(const RobotDynamics& dynamics) : dyn_(dynamics), n_(dynamics.numDofs()) {}
@@ -96,7 +98,7 @@ bool ReducedNewtonSolver::solve(const FirstOrderSystem& system, const double* r,
   const RobotDynamics& dyn = system.dynamics();
   b_ = dyn.massDiagonal().cwiseProduct(rv) - gamma_ * (K * rx + (system.gasStiffness() * g.dot(rx)) * g);
   if (!solver_->solve(b_, y_)) return false;
-  if (gas_) y_ -= w_ * (g.dot(y_) / (1.0 + g.dot(w_)));
+  if (gas_) applyShermanMorrison(y_, g, w_);
   // r_x is read before z_x is written, element by element, so r and z may alias.
   Eigen::Map<Eigen::VectorXd> zx(z, n), zv(z + n, n);
   zx = rx + gamma_ * y_;

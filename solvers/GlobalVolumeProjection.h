@@ -1,5 +1,5 @@
 #pragma once
-// The problem behind volume.method: global_nlopt (DESIGN.md "Volume preservation, two ways"):
+// The problem behind volume.method: global_nlopt (docs/design.md#volume-preservation-two-ways):
 // after the dynamic step and contact resolution, the predicted positions X~ are projected onto
 // the hard constraints by
 //   min_X  E(X) + 1/2 (X - X~)^T (M / h^2) (X - X~)

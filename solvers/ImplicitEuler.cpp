@@ -1,49 +1,19 @@
 // Linearised backward Euler, one Newton step (Baraff and Witkin 1998):
 //   (M + h C + h^2 K) dV = h (F(X, V) - h K V),  V += dV,  X += h V,
-// with K = -dF/dX (Baraff and Witkin write it with dF/dX, hence their plus sign), C = damping * M,
-// K = K_springs (SPD-projected per spring) + kappa g g^T, the gas term
-// (kappa = nRT / V^2, g = dV/dX). The gas term is dense but rank one, so it is applied with the
-// Sherman-Morrison formula: one extra solve with the sparse factorisation. Treating it
-// implicitly is what keeps large steps stable with a stiff gas (PHYSICS-NOTES.md). The symbolic
-// analysis of the sparse matrix is done once. The numeric factorisation is redone every step
-// (refactor: every_step), or only when needed (when_needed, the default): the last factor then
-// preconditions conjugate gradients on the current system, gas term included, which converges
-// in a few iterations while the matrix changes slowly; when it needs more than
-// kMaxReuseIterations the matrix is refactored. Either way the current system is solved to
-// kReuseTolerance, so the policy changes the cost, not the answer.
-//
-// refactor: never (Liu, Bargteil, O'Brien and Kavan 2013, "Fast Simulation of Mass-Spring
-// Systems"): one constant matrix per robot and h, factorised once,
-//   A_c = (M + h C + h^2 L) (x) I_3,   L = sum_s k_s (e_i - e_j)(e_i - e_j)^T,
-// the springs' graph Laplacian. It is an N x N matrix (the three axes decouple), so its factor is
-// about 27 times cheaper to compute than the 3N one and its solves 3 times cheaper. L (x) I_3 is
-// not the rest-state Hessian (k d0 d0^T per spring) but bounds every spring Hessian from above at
-// any state, rotated or stretched; the rest-state Hessian does not: once the robot turns or its
-// springs stretch, the current stiffness acts along directions where the rest-state matrix has
-// only mass, and a chord iteration on it can amplify errors by up to about h^2 k / m per
-// iteration, far above 1 at large steps (the argument for L; not measured here). With A_c >= A(x) the iteration is a majorise-minimise descent on the
-// step's incremental potential and converges at any h (slowly for the modes that L stiffens but
-// the robot does not resist, the small-scale bending of the skin).
-// The step is backward Euler on the nonlinear system, residual exact at the current iterate:
-//   r(W) = h (F(X + h W, W) + F_ext) - M (W - V),  W the new velocity, from W = V (or W = 0,
-// whichever has the lower incremental potential Psi below; r = -grad Psi). Each iteration
-// applies the constant matrix, the gas's rank-one term c g g^T (c = h^2 nRT / V^2, g = dV/dX at
-// the starting point) by Sherman-Morrison, to the residual: the chord (fixed-Jacobian) step.
-// Plain chord steps converge slowly in the modes that L stiffens but the robot hardly resists
-// (small-scale bending of the skin, h^2 k / m large on fine meshes), so the steps are conjugated
-// (preconditioned nonlinear CG, Polak-Ribiere, secant step length), and every iterate keeps Psi
-// at or below its start, which makes the step dissipative whatever the gas does. Up to
-// kMaxChordIterations, until the update is below kChordTolerance of the velocity. Against the
-// step solved to round-off (bench_scaling.cpp, BM_StepAccuracy; docs/performance.md) the
-// conjugated iteration lands within 6e-5 of the velocity change on the 162-node ball at h = 1/240
-// (plain chord steps: 0.14, worse than one linearised Newton step's 0.016) and 7e-3 at 642 nodes
-// (0.31), but from 2562 nodes on it ends at the cap 0.1 to 0.2 off, no better than every_step.
+// K = K_springs (SPD-projected per spring) + kappa g g^T, the gas term applied by
+// Sherman-Morrison (rank one: one extra solve). The gas is implicit because explicit pressure
+// made large steps blow up with a stiff gas. refactor: every_step refactorises each step;
+// when_needed (the default) reuses the last factor as the CG preconditioner until CG needs more
+// than kMaxReuseIterations; never solves the nonlinear step with one constant Laplacian matrix
+// (Liu et al. 2013) by conjugated chord iterations. The derivation and the accuracy measured for
+// each policy: docs/performance.md#the-implicit-euler-step.
 #include <algorithm>
 
 #include "core/Error.h"
 
 #include "solvers/Integrator.h"
 #include "solvers/LinearSolver.h"
+#include "solvers/ShermanMorrison.h"
 
 namespace softpath::solvers {
 
@@ -89,13 +59,13 @@ class ImplicitEuler final : public Integrator {
     }
     stats.solver_iterations = solver_->lastIterations();
     if (kappa > 0) {
-      // (A + c g g^T)^-1 b = y - z (g.y) / (1 + g.z), y = A^-1 b, z = A^-1 (c g), c = h^2 kappa.
+      // (A + c g g^T)^-1 b by Sherman-Morrison, c = h^2 kappa.
       if (!solver_->solve(h2 * kappa * g, z_)) {
         stats.ok = false;
         return stats;
       }
       stats.solver_iterations += solver_->lastIterations();
-      dv_ -= z_ * (g.dot(dv_) / (1.0 + g.dot(z_)));
+      applyShermanMorrison(dv_, g, z_);
     }
     factored_ = true;
     V += dv_;
@@ -192,7 +162,7 @@ class ImplicitEuler final : public Integrator {
         stats.ok = false;
         return stats;
       }
-      if (c > 0) pz_ -= z_ * (gas_g_.dot(pz_) / (1.0 + gz));
+      if (c > 0) applyShermanMorrison(pz_, gas_g_, z_, gz);
       if (!pz_.allFinite()) {
         stats.ok = false;
         return stats;

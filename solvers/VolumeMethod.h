@@ -1,7 +1,8 @@
 #pragma once
-// Extension point: how the hard volume-preservation constraint is kept (DESIGN.md "Volume
-// preservation, two ways"). Applied after the dynamic step and contact resolution of every
-// path-query step; registered by config name (volume.method) in VolumeMethod.cpp.
+// Extension point: how the hard volume-preservation constraint is kept
+// (docs/design.md#volume-preservation-two-ways). Applied after the dynamic step and contact
+// resolution of every path-query step; registered by config name (volume.method) in
+// VolumeMethod.cpp.
 //  - local_pressure (the paper): the gas pressure is part of the dynamics and the local limits
 //    (strain, pressure change) are checked by the path query; this method changes nothing.
 //  - global_nlopt: projects the step's positions onto |V(X) - V0| <= eps V0 by a constrained

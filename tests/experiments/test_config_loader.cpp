@@ -56,7 +56,7 @@ const fs::path& scratch() {
   return s.dir();
 }
 
-// Verbatim from CONTRACT.md.
+// The example config of docs/design.md#the-config-file, verbatim.
 const char* const kContractExample = R"(name: ball_in_cup                  # required
 seed: 1
 workspace: {min: [-5, -5, -1], max: [5, 5, 8]}    # required: roadmap sampling bounds

@@ -15,6 +15,7 @@
 
 #include "solvers/LinearSolver.h"
 #include "solvers/RobotDynamics.h"
+#include "solvers/ShermanMorrison.h"
 
 namespace softpath::test_support {
 
@@ -57,7 +58,7 @@ inline ConvergedStep convergedBackwardEuler(const solvers::RobotDynamics& dyn, c
     if (kappa > 0) {
       const Eigen::VectorXd g = e.volume_gradient;
       if (!solver->solve(h * h * kappa * g, z)) return out;
-      dW -= z * (g.dot(dW) / (1.0 + g.dot(z)));
+      solvers::applyShermanMorrison(dW, g, z);
     }
     // Backtrack on Psi; near the answer Psi's change drowns in round-off, so a step that lowers
     // the residual is accepted too.
