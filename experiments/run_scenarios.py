@@ -196,6 +196,51 @@ def shown_path(path):
     return path if rel.startswith("..") else rel
 
 
+def shown_binary(path):
+    """The executable as the page names it: relative to the repository when inside it; else
+    relative to its CMake build tree, written BUILD/..., so that no page names a folder of the
+    machine that made it."""
+    rel = os.path.relpath(os.path.abspath(path), ROOT)
+    if not rel.startswith(".."):
+        return rel
+    d = os.path.dirname(os.path.abspath(path))
+    for _ in range(3):
+        if os.path.isfile(os.path.join(d, "CMakeCache.txt")):
+            return os.path.join("BUILD", os.path.relpath(os.path.abspath(path), d))
+        d = os.path.dirname(d)
+    return os.path.basename(path)
+
+
+def shown_out(path):
+    """A run's output folder: relative to the repository when inside it, else OUT/<scenario>/seed_S."""
+    rel = os.path.relpath(path, ROOT)
+    if not rel.startswith(".."):
+        return rel
+    parts = os.path.normpath(path).split(os.sep)
+    return os.path.join("OUT", *parts[-2:])
+
+
+def shown_command(argv, binary):
+    """The command line with every path outside the repository named as on the page: the
+    executable by shown_binary, --out as OUT, any other file by its name."""
+    def shown(option, value):
+        if os.path.relpath(os.path.abspath(value), ROOT).startswith(".."):
+            return shown_binary(value) if option == "--binary" else ("OUT" if option == "--out" else os.path.basename(value))
+        return os.path.relpath(os.path.abspath(value), ROOT) if os.path.isabs(value) else value
+    out, i = [], 0
+    while i < len(argv):
+        a = argv[i]
+        if a.startswith("--") and "=" in a:
+            option, value = a.split("=", 1)
+            out.append(option + "=" + (shown(option, value) if os.sep in value else value))
+        elif a.startswith("--") or os.sep not in a:
+            out.append(a)
+        else:
+            out.append(shown(argv[i - 1] if i else "", a))
+        i += 1
+    return out
+
+
 def run_row(run, scenario):
     """One flat row per run (the CSV and the per-run list of the JSON)."""
     r = run["result"] or {}
@@ -217,7 +262,7 @@ def run_row(run, scenario):
         "max_penetration": get(r, "physics", "max_penetration"),
         "contact_tolerance": contact_tolerance(r),
         "final_goal_distance": get(r, "physics", "final_goal_distance"),
-        "out": shown_path(run["out"]),
+        "out": shown_out(run["out"]),
     }
 
 
@@ -491,8 +536,8 @@ def write_markdown(path, summaries, meta):
     flags = b.get("CMAKE_CXX_FLAGS_RELEASE", "")
     L.append(f"- compiler: {compiler}; build type {build_type}" + (f" ({flags})" if build_type == "Release" and flags else ""))
     at_a_time = "one run at a time" if meta["jobs"] == 1 else f"{meta['jobs']} runs at a time"
-    real = os.path.realpath(b["binary"])
-    L.append(f"- executable: `{shown_path(b['binary'])}`" + (f" (that is `{real}`)" if real != b["binary"] else ""))
+    shown = shown_binary(b["binary"])
+    L.append(f"- executable: `{shown}`" + (" (a build tree outside the repository)" if shown.startswith("BUILD/") else ""))
     L.append(f"- date: {meta['date']}; {at_a_time}; load average (1, 5, 15 min) {meta['load_before']} "
              f"before, {meta['load_after']} after")
     L.append(f"- git commit: {meta['commit']}")
@@ -606,9 +651,8 @@ def main(argv):
         summaries.append(summarise(stem, srows))
 
     base = os.path.splitext(os.path.abspath(args.results_md))[0]
-    command = shlex.join([sys.executable, os.path.relpath(os.path.abspath(sys.argv[0]), os.getcwd())] + argv)
-    if os.path.abspath(os.getcwd()) != ROOT:
-        command = f"cd {shlex.quote(os.getcwd())} && {command}"
+    script = os.path.relpath(os.path.abspath(sys.argv[0]), ROOT)
+    command = shlex.join(["python3", script] + shown_command(argv, binary))
     meta = {"date": date, "load_before": load_before, "load_after": load_after, "jobs": args.jobs,
             "seeds": seeds, "seeds_text": f"{seeds[0]}–{seeds[-1]}" if seeds == list(range(seeds[0], seeds[-1] + 1)) and len(seeds) > 1 else ", ".join(map(str, seeds)),
             "machine": machine(), "build": build_info(binary), "commit": git_commit(), "command": command,
@@ -617,6 +661,7 @@ def main(argv):
     with open(meta["json"], "w") as f:
         meta_out = {k: v for k, v in meta.items() if k not in ("json", "csv")}
         meta_out["skipped"] = [os.path.relpath(p, ROOT) for p in skipped]
+        meta_out["build"] = dict(meta_out["build"], binary=shown_binary(binary))
         json.dump(finite({"meta": meta_out,
                           "goals": {"total_s_below": GOAL_TOTAL_S, "step_factor_below_paper": GOAL_STEP_FACTOR,
                                     "success_fraction": GOAL_SUCCESS_FRACTION},

@@ -33,6 +33,8 @@ struct PathQueryParams {
   double stall_time = 1.0;
   double stall_distance = 0.02;  // progress that counts, as a length
   double max_wall_s = 3600;  // what is left of the run's budget when the query starts
+  // Links pruned before the query gives up: the paper's scenarios replan at most a few times
+  // (none at all in docs/results.md), so only a roadmap that leads nowhere reaches this.
   int max_replans = 100;
   bool shortcut = true;  // straighten each path estimate through visible milestones
   bool center = true;    // move each path estimate away from the obstacles (needs setObstacles)

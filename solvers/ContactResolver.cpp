@@ -13,6 +13,16 @@ namespace softpath::solvers {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Projected and stopped nodes land this fraction of the contact tolerance outside the surface:
+// clear of round-off, so the next step's inside test does not catch them again, yet deep inside
+// the band that counts as contact.
+constexpr double kPushFraction = 0.1;
+// Radius of the rounding of convex sharp edges (filletNormal), in robot edge lengths: wide
+// enough that a node beside the edge feels it, small against the robot.
+constexpr double kFilletFraction = 0.25;
+// Swept-test restarts per node and step: an entry, a slide and a second entry cover a node
+// moving into a concave corner; more would only chase round-off.
+constexpr int kMaxBounces = 3;
 
 struct CellKey {
   static std::int64_t of(const Eigen::Vector3d& p, double inv_cell) {
@@ -59,9 +69,9 @@ struct ContactResolver::Impl {
   Impl(const geometry::ObstacleSet& o, const core::SpringNetwork& r, double tol) : obstacles(o), robot(r) {
     cell = r.longestRestEdge();
     inv_cell = 1.0 / cell;
-    push = 0.1 * tol;       // projected nodes land this far outside, clear of round-off
+    push = kPushFraction * tol;
     margin = std::max(2.0 * tol, cell);  // nodes this close look for obstacle features
-    fillet = 0.25 * cell;
+    fillet = kFilletFraction * cell;
     buildFeatures();
     buildConvexEdges();
     buildTopology();
@@ -370,7 +380,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
     auto v = V.segment<3>(3 * i);
     // 1. Swept test: stop at the entry and slide along the tangent plane (a few bounces at most).
     Eigen::Vector3d from = X_prev.segment<3>(3 * i);
-    for (int bounce = 0; bounce < 3; ++bounce) {
+    for (int bounce = 0; bounce < kMaxBounces; ++bounce) {
       const auto hit = m.obstacles.firstEntry(from, x);
       if (!hit) break;
       ++stats.swept_entries;

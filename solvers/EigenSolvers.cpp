@@ -30,9 +30,14 @@ class LdltSolver final : public LinearSolver {
 
 class ConjugateGradientSolver final : public LinearSolver {
  public:
+  // A bound, not a budget: Jacobi-preconditioned CG needed 21 to 218 iterations on the step
+  // matrices of robots of 162 to 10242 nodes (docs/performance.md#cg-iterations); far more means
+  // the matrix is not the SPD one it should be, and the solve reports failure.
+  static constexpr int kMaxIterations = 1000;
+
   explicit ConjugateGradientSolver(double tolerance) {
     cg_.setTolerance(tolerance);
-    cg_.setMaxIterations(1000);
+    cg_.setMaxIterations(kMaxIterations);
   }
   std::string name() const override { return "cg"; }
   LinearSolverCaps caps() const override { return {false, false}; }

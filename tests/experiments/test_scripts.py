@@ -149,6 +149,7 @@ class Scripts(unittest.TestCase):
         self.assertTrue(math.isclose(float(ratio.split()[0].rstrip("×")), 15.0 / (1e3 * t["mean_step_s"]), rel_tol=0.02, abs_tol=0.5),
                         ratio)
         self.assertIn("--seeds 1 --configs", text)  # the command that made it
+        self.assertNotIn(self.tmp, text)  # folders of this machine are not named
         # The machine-readable copies beside it.
         with open(os.path.join(self.tmp, "results.json")) as f:
             j = json.load(f)

@@ -20,10 +20,16 @@ inline nlohmann::json checkReachedGoal(const std::filesystem::path& out, const G
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_TRUE(r["success"].get<bool>()) << r["stopped"] << " " << r["path"]["prune_reasons"];
   EXPECT_EQ(r["stopped"], "goal");
-  if (expect.robot_triangles >= 0) EXPECT_EQ(r["robot_triangles"], expect.robot_triangles);
-  if (expect.obstacle_triangles >= 0) EXPECT_EQ(r["obstacle_triangles"], expect.obstacle_triangles);
+  if (expect.robot_triangles >= 0) {
+    EXPECT_EQ(r["robot_triangles"], expect.robot_triangles);
+  }
+  if (expect.obstacle_triangles >= 0) {
+    EXPECT_EQ(r["obstacle_triangles"], expect.obstacle_triangles);
+  }
   const double tolerance = r["resolved"]["contact_tolerance"];
-  if (expect.features_within_tolerance) EXPECT_LE(r["physics"]["max_penetration"].get<double>(), tolerance);
+  if (expect.features_within_tolerance) {
+    EXPECT_LE(r["physics"]["max_penetration"].get<double>(), tolerance);
+  }
   const auto& limits = r["config"]["robot"]["limits"];
   EXPECT_LE(r["physics"]["max_strain"].get<double>(), limits["max_strain"].get<double>());
   EXPECT_LE(r["physics"]["max_pressure_change"].get<double>(), limits["max_pressure_change"].get<double>());
