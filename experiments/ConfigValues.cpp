@@ -79,7 +79,10 @@ std::string fmt(double v) {
 }
 
 std::string fmt(const Eigen::Vector3d& v) {
-  return "[" + fmt(v.x()) + ", " + fmt(v.y()) + ", " + fmt(v.z()) + "]";
+  // Appended piece by piece: g++ 12 warns falsely (-Wrestrict) on `"[" + string` inlined here.
+  std::string s = "[";
+  s.append(fmt(v.x())).append(", ").append(fmt(v.y())).append(", ").append(fmt(v.z())).append("]");
+  return s;
 }
 
 // --------------------------------------------------------------------------------- scalars

@@ -117,8 +117,9 @@ std::string resultsCsv(const std::vector<Row>& rows, const std::vector<std::stri
       if (seen.insert(k).second) result_cols.push_back(k);
   }
   std::string out = "run_id,base";
-  for (const auto& c : param_cols) out += "," + csvCell(c);
-  for (const auto& c : result_cols) out += "," + csvCell(c);
+  // Appended piece by piece: g++ 12 warns falsely (-Wrestrict) on `"," + string` inlined here.
+  for (const auto& c : param_cols) out.append(",").append(csvCell(c));
+  for (const auto& c : result_cols) out.append(",").append(csvCell(c));
   out += ",exit_code\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = rows[i];
