@@ -11,4 +11,11 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Output that could not be written (a full disk, a file size limit, permissions lost): the message
+// names the path and the system's reason. The CLI turns it into exit code 1, as for a failed run.
+class IoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace softpath::core

@@ -1,21 +1,36 @@
 #include "core/Files.h"
 
+#include <fcntl.h>
 #include <unistd.h>
 
-#include <filesystem>
-#include <fstream>
-#include <stdexcept>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
+#include "core/Error.h"
 
 namespace softpath::core {
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp" + std::to_string(getpid());
-  {
-    std::ofstream f(tmp, std::ios::binary);
-    f << text;
-    if (!f.flush()) throw std::runtime_error("cannot write " + tmp);
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw IoError("cannot write " + tmp + ": " + std::strerror(errno));
+  int err = 0;
+  for (std::size_t off = 0; off < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) {
+      err = errno;
+      break;
+    }
+    off += static_cast<std::size_t>(n);
   }
-  std::filesystem::rename(tmp, path);
+  if (::close(fd) != 0 && err == 0) err = errno;
+  if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
+  if (err != 0) {
+    ::unlink(tmp.c_str());  // half a file helps nobody, and on a full disk it holds the space
+    throw IoError("cannot write " + path + ": " + std::strerror(err));
+  }
 }
 
 }  // namespace softpath::core

@@ -5,8 +5,9 @@
 namespace softpath::core {
 
 // Writes `text` to a temporary name of this process's own (so that shards writing into one
-// directory do not clash), then renames it over `path`. Throws std::runtime_error when the
-// write fails.
+// directory do not clash), then renames it over `path`. Throws core::IoError (Error.h) naming the
+// path and the system's reason (a full disk: "No space left on device") when the write fails,
+// with the temporary file removed.
 void writeFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace softpath::core

@@ -1,6 +1,6 @@
 include(GNUInstallDirs)
 file(GLOB SOFTPATH_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM SOFTPATH_EXPERIMENTS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+list(REMOVE_ITEM SOFTPATH_EXPERIMENTS_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp ${CMAKE_CURRENT_SOURCE_DIR}/launch.cpp)
 add_library(softpath_experiments STATIC ${SOFTPATH_EXPERIMENTS_SOURCES})
 target_link_libraries(softpath_experiments PUBLIC softpath_planning nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp softpath_warnings)
@@ -8,7 +8,20 @@ target_compile_definitions(softpath_experiments PRIVATE SOFTPATH_SOURCE_DIR="${P
                            SOFTPATH_VERSION="${PROJECT_VERSION}"
                            SOFTPATH_VIEWER_BUILD_DIR="${PROJECT_BINARY_DIR}/viewer")
 
-add_executable(softpath main.cpp)
-target_link_libraries(softpath PRIVATE softpath_experiments CLI11::CLI11 softpath_warnings)
-target_compile_definitions(softpath PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-install(TARGETS softpath RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# softpath-core is the program; softpath, the command users and tests call, is a launcher that
+# needs only the C library, so that it blocks the stop signals before the core's many shared
+# libraries load (launch.cpp).
+add_executable(softpath-core main.cpp)
+target_link_libraries(softpath-core PRIVATE softpath_experiments CLI11::CLI11 softpath_warnings)
+target_compile_definitions(softpath-core PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(softpath launch.cpp)
+target_link_libraries(softpath PRIVATE softpath_warnings)
+target_include_directories(softpath PRIVATE ${PROJECT_SOURCE_DIR})
+# Static: no dynamic loader runs before its first instruction (ASan cannot link statically).
+if(SOFTPATH_SANITIZE)
+  target_link_options(softpath PRIVATE -static-libstdc++ -static-libgcc)
+else()
+  target_link_options(softpath PRIVATE -static)
+endif()
+add_dependencies(softpath softpath-core)
+install(TARGETS softpath softpath-core RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -11,6 +11,7 @@
 #include "core/Stopwatch.h"
 #include "core/Volume.h"
 #include "experiments/ConfigLoader.h"
+#include "experiments/InputLimits.h"
 #include "experiments/OutputWriter.h"
 #include "geometry/ExactVolume.h"
 #include "planning/RoadmapBuilder.h"
@@ -117,7 +118,11 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
 PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   PreparedExperiment e;
   e.config = cfg;
+  checkConfigMagnitudes(cfg);
   e.scene = buildScene(cfg);
+  checkSceneMagnitudes(cfg, e.scene);
+  if (e.scene.robot.V.size() > 0)
+    checkRobotFitsWorkspace(cfg, (e.scene.robot.V.colwise().maxCoeff() - e.scene.robot.V.colwise().minCoeff()).transpose());
   for (const auto& r : e.scene.reports)
     for (const auto& w : r.warnings) e.warnings.push_back(w.rfind(r.path, 0) == 0 ? w : r.path + ": " + w);
 
@@ -383,6 +388,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   j["warnings"] = e.warnings;
   j["config"] = configToJson(cfg);
   out.writeResult(j);
+  out.commit();
 
   RunSummary s;
   s.exit_code = r.success ? 0 : 1;

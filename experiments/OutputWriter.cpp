@@ -1,6 +1,12 @@
 #include "experiments/OutputWriter.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -26,30 +32,63 @@ std::string objText(const core::TriangleMesh& mesh) {
   return s;
 }
 
+namespace {
+// The frame files a run writes (frame_%06d.obj, and their temporary names): the only files of
+// DIR/frames a run replaces.
+bool isRunFrame(const std::string& name) {
+  std::string base = name;
+  const std::size_t tmp = base.rfind(".tmp");  // core/Files.h's temporary name, .tmp<pid>
+  if (tmp != std::string::npos && base.find_first_not_of("0123456789", tmp + 4) == std::string::npos) base.resize(tmp);
+  if (base.size() < 16 || base.rfind("frame_", 0) != 0 || base.compare(base.size() - 4, 4, ".obj") != 0) return false;
+  for (std::size_t i = 6; i + 4 < base.size(); ++i)
+    if (base[i] < '0' || base[i] > '9') return false;
+  return true;
+}
+}  // namespace
+
 OutputWriter::OutputWriter(std::string out_dir) : dir_(std::move(out_dir)) {
   std::error_code ec;
   fs::create_directories(fs::path(dir_) / "frames", ec);
-  if (ec) throw core::InputError("--out " + dir_ + ": cannot create the output directory: " + ec.message());
-  // Frames of an earlier run in the same directory would mix with this run's.
-  for (const auto& entry : fs::directory_iterator(fs::path(dir_) / "frames")) fs::remove(entry.path());
-  // So do an earlier run's result and log: the directory never pairs one run's result with
-  // another's frames, even when this run is killed before it ends.
-  fs::remove(fs::path(dir_) / "result.json", ec);
-  fs::remove(fs::path(dir_) / "log.csv", ec);
-  // The log grows under a temporary name and gets its own when the run ends (flush()).
-  log_.open(fs::path(dir_) / "log.csv.tmp");
-  if (!log_) throw core::InputError("--out " + dir_ + ": cannot write log.csv");
+  // "output directory", not "--out": with no --out it is out/<name>, which the user never typed.
+  if (ec) throw core::InputError("output directory " + dir_ + ": cannot create it: " + ec.message());
+  lock_ = std::make_unique<RunLock>(dir_);
+  // A staging directory left here was a killed run's: the lock says no run is using it.
+  staging_ = (fs::path(dir_) / ".softpath-staging").string();
+  fs::remove_all(staging_, ec);
+  fs::create_directories(fs::path(staging_) / "frames", ec);
+  if (ec) throw core::InputError("output directory " + dir_ + ": cannot create " + staging_ + ": " + ec.message());
+  log_.open(staged("log.csv"));
+  if (!log_)
+    throw core::InputError("output directory " + dir_ + ": cannot write " + staged("log.csv") + ": " + std::strerror(errno));
+  files_.push_back("log.csv");
   log_ << "step,t,cx,cy,cz,volume,energy,max_strain,min_clearance,target_milestone,drive_scale,penetration\n";
 }
 
-void OutputWriter::writeMesh(const std::string& name, const core::TriangleMesh& mesh) const {
-  core::writeFileAtomically((fs::path(dir_) / name).string(), objText(mesh));
+OutputWriter::~OutputWriter() {
+  // After an I/O failure the staged files are incomplete and hold the space a full disk lacks;
+  // otherwise (a bug ended the run) they stay for a look. DIR keeps the previous run either way.
+  std::error_code ec;
+  if (!committed_ && failed_) fs::remove_all(staging_, ec);
 }
 
-void OutputWriter::writeFrame(int step, const core::TriangleMesh& surface) const {
-  char name[32];
-  std::snprintf(name, sizeof name, "frame_%06d.obj", step);
-  core::writeFileAtomically((fs::path(dir_) / "frames" / name).string(), objText(surface));
+std::string OutputWriter::staged(const std::string& name) const { return (fs::path(staging_) / name).string(); }
+
+void OutputWriter::write(const std::string& name, const std::string& contents) {
+  try {
+    core::writeFileAtomically(staged(name), contents);
+  } catch (const core::IoError&) {
+    failed_ = true;
+    throw;
+  }
+  if (std::find(files_.begin(), files_.end(), name) == files_.end()) files_.push_back(name);
+}
+
+void OutputWriter::writeMesh(const std::string& name, const core::TriangleMesh& mesh) { write(name, objText(mesh)); }
+
+void OutputWriter::writeFrame(int step, const core::TriangleMesh& surface) {
+  char name[40];
+  std::snprintf(name, sizeof name, "frames/frame_%06d.obj", step);
+  write(name, objText(surface));
 }
 
 void OutputWriter::logStep(const planning::StepRecord& r) {
@@ -58,16 +97,22 @@ void OutputWriter::logStep(const planning::StepRecord& r) {
                 r.centroid.y(), r.centroid.z(), r.volume, r.energy, r.max_strain, r.min_clearance, r.target_milestone,
                 r.drive_scale, r.penetration);
   log_ << buf;
+  if (!log_) {
+    failed_ = true;
+    throw core::IoError("cannot write " + staged("log.csv") + ": " + std::strerror(errno));
+  }
 }
 
 void OutputWriter::flush() {
   log_.close();
-  if (!log_) throw std::runtime_error("cannot write " + dir_ + "/log.csv.tmp");
-  fs::rename(fs::path(dir_) / "log.csv.tmp", fs::path(dir_) / "log.csv");
+  if (!log_) {
+    failed_ = true;
+    throw core::IoError("cannot write " + staged("log.csv") + ": " + std::strerror(errno));
+  }
 }
 
 void OutputWriter::writeRoadmap(const planning::Roadmap& roadmap, int start, int goal,
-                                const std::vector<std::vector<int>>& paths) const {
+                                const std::vector<std::vector<int>>& paths) {
   nlohmann::json j;
   j["start"] = start;
   j["goal"] = goal;
@@ -78,11 +123,31 @@ void OutputWriter::writeRoadmap(const planning::Roadmap& roadmap, int start, int
     ls.push_back({{"a", l.a}, {"b", l.b}, {"length", l.length}, {"weight", l.weight}, {"pruned", l.pruned},
                   {"checked", l.checked}, {"invalid", l.invalid}});
   j["paths"] = paths;  // every path estimate, in order: the first, then one per replan
-  core::writeFileAtomically((fs::path(dir_) / "roadmap.json").string(), j.dump(1));
+  write("roadmap.json", j.dump(1));
 }
 
-void OutputWriter::writeResult(const nlohmann::json& result) const {
-  core::writeFileAtomically((fs::path(dir_) / "result.json").string(), result.dump(2) + "\n");
+void OutputWriter::writeResult(const nlohmann::json& result) { write("result.json", result.dump(2) + "\n"); }
+
+void OutputWriter::commit() {
+  const DirLock hold(dir_, true);  // readers that lock DIR wait for the whole move
+  const fs::path d(dir_);
+  std::error_code ec;
+  // result.json goes first and comes last: without it DIR is visibly incomplete meanwhile.
+  fs::remove(d / "result.json", ec);
+  for (const auto& e : fs::directory_iterator(d / "frames", ec))
+    if (isRunFrame(e.path().filename().string())) fs::remove(e.path(), ec);
+  fs::remove(d / "log.csv.tmp", ec);  // an earlier version's killed run
+  std::vector<std::string> order;
+  for (const auto& f : files_)
+    if (f != "result.json") order.push_back(f);
+  order.push_back("result.json");
+  for (const auto& f : order)
+    if (std::rename(staged(f).c_str(), (d / f).c_str()) != 0) {
+      failed_ = true;
+      throw core::IoError("cannot move " + staged(f) + " to " + (d / f).string() + ": " + std::strerror(errno));
+    }
+  committed_ = true;
+  fs::remove_all(staging_, ec);
 }
 
 }  // namespace softpath::experiments

@@ -40,6 +40,7 @@ pid_t spawnProcess(const SpawnSpec& spec, int* error) {
     sigemptyset(&stop);
     sigaddset(&stop, SIGINT);
     sigaddset(&stop, SIGTERM);
+    sigaddset(&stop, SIGHUP);
     posix_spawnattr_setsigmask(&attr, &stop);
     posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
   }
@@ -53,11 +54,21 @@ pid_t spawnProcess(const SpawnSpec& spec, int* error) {
   return rc == 0 ? pid : -1;
 }
 
-int waitForProcess(pid_t pid) {
+int waitForProcess(pid_t pid, const std::atomic<bool>* stop) {
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  bool stopped = false;
+  // With a stop flag, look at it every 20 ms: a signal that came just before waitpid would not
+  // interrupt it.
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, stop ? WNOHANG : 0);
+    if (w == pid || (w < 0 && errno != EINTR)) return status;
+    if (!stop) continue;
+    if (stop->load() && !stopped) {
+      kill(pid, SIGTERM);
+      stopped = true;
+    }
+    usleep(20000);
   }
-  return status;
 }
 
 }  // namespace softpath::experiments

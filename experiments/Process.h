@@ -3,6 +3,7 @@
 // renderer and the tests (posix_spawn, so that nothing runs between fork and exec).
 #include <sys/types.h>
 
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -14,7 +15,7 @@ struct SpawnSpec {
   bool stdin_null = true;         // stdin from /dev/null; false: inherited
   std::string output_file;        // stdout and stderr into this file (truncated); empty: see output_fd
   int output_fd = -1;             // stdout and stderr onto this descriptor; -1 with no file: inherited
-  // The run starts with SIGINT and SIGTERM blocked and unblocks them once it catches them
+  // The run starts with SIGINT, SIGTERM and SIGHUP blocked and unblocks them once it catches them
   // (experiments/main.cpp): a SIGTERM that comes while the child is still starting stays pending
   // and ends it with its output, instead of killing it.
   bool block_stop_signals = false;
@@ -25,6 +26,7 @@ struct SpawnSpec {
 pid_t spawnProcess(const SpawnSpec& spec, int* error = nullptr);
 
 // Waits for pid to end (retrying when a signal interrupts the wait); returns its wait status.
-int waitForProcess(pid_t pid);
+// With `stop`, the child gets SIGTERM (once) as soon as *stop is set, and is waited for.
+int waitForProcess(pid_t pid, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace softpath::experiments

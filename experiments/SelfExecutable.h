@@ -6,7 +6,8 @@
 
 namespace softpath::experiments {
 
-// /proc/self/exe resolved; "" when it cannot be read.
+// /proc/self/exe resolved, or the launcher beside it (softpath) when this is softpath-core;
+// "" when it cannot be read.
 std::string selfExecutable();
 
 // The same, for the commands that cannot go on without it: throws std::runtime_error when it

@@ -6,6 +6,7 @@
 #include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
+#include <csignal>
 #include <unistd.h>
 
 #include <algorithm>
@@ -24,6 +25,8 @@
 
 #include "core/Error.h"
 #include "core/Files.h"
+#include "core/InputLimits.h"
+#include "experiments/OutputLock.h"
 #include "experiments/Process.h"
 #include "experiments/OutputWriter.h"
 #include "experiments/SelfExecutable.h"
@@ -42,6 +45,12 @@ constexpr const char* kBundleName = "softpath-viewer.js";
 constexpr const char* kBuildHint =
     "build it with nodejs and npm installed (apt-get install nodejs npm, or bash scripts/install-deps.sh), "
     "then reconfigure and rebuild: cmake -S . -B build && cmake --build build";
+
+// What a run writes is far below these; a file above them is not a run's, and would take
+// gigabytes once inlined into viewer.html (docs/failure-modes.md#limits).
+constexpr std::uintmax_t kMaxRunFileBytes = 256 * core::kMiB;  // rest.obj, frames, scene.obj, log.csv, roadmap.json
+constexpr std::uintmax_t kMaxResultBytes = 64 * core::kMiB;    // result.json
+constexpr int kMaxJsonDepth = 256;
 
 std::string readFile(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -97,15 +106,26 @@ struct Obj {
   std::vector<std::uint32_t> f;   // 0-based triangle indices
 };
 
+// The statements an OBJ file may hold; anything else (random bytes, a binary file) is not one.
+bool objStatement(const std::string& line) {
+  if (line.find('\0') != std::string::npos) return false;
+  const std::size_t a = line.find_first_not_of(" \t\r");
+  if (a == std::string::npos || line[a] == '#') return true;
+  const std::string kw = line.substr(a, line.find_first_of(" \t\r", a) - a);
+  static const char* const known[] = {"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib"};
+  return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return kw == k; });
+}
+
 Obj readObj(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw InputError(p.string() + ": cannot read");
+  std::istringstream in(core::readInputFile(p.string(), kMaxRunFileBytes, "OBJ file"));
   Obj o;
   std::string line;
   int line_no = 0;
   std::vector<long> poly;
   while (std::getline(in, line)) {
     ++line_no;
+    if (!objStatement(line))
+      throw InputError(p.string() + ":" + std::to_string(line_no) + ": not OBJ text (a line that is no OBJ statement)");
     if (line.size() < 2) continue;
     if (line[0] == 'v' && line[1] == ' ') {
       const char* s = line.c_str() + 2;
@@ -208,8 +228,9 @@ json framesJson(const fs::path& out_dir, const Obj& rest) {
 // ---- log.csv --------------------------------------------------------------------------------
 
 json logJson(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) return nullptr;
+  std::error_code ec;
+  if (!fs::exists(fs::symlink_status(p, ec))) return nullptr;
+  std::istringstream in(core::readInputFile(p.string(), kMaxRunFileBytes, "log file"));
   std::string header;
   if (!std::getline(in, header)) return nullptr;
   std::vector<std::string> names;
@@ -259,11 +280,13 @@ json logJson(const fs::path& p) {
   return j;
 }
 
-json readJson(const fs::path& p) {
+json readJson(const fs::path& p, std::uintmax_t max_bytes) {
   std::error_code ec;
-  if (!fs::exists(p, ec)) return nullptr;
+  if (!fs::exists(fs::symlink_status(p, ec))) return nullptr;
+  const std::string text = core::readInputFile(p.string(), max_bytes, "JSON file");
+  core::checkJsonDepth(text, kMaxJsonDepth, p.string());
   try {
-    return json::parse(readFile(p));
+    return json::parse(text);
   } catch (const json::exception& e) {
     throw InputError(p.string() + ": not valid JSON: " + e.what());
   }
@@ -357,11 +380,11 @@ json viewerData(const fs::path& out_dir) {
   d["format"] = 1;
   d["rest"] = meshJson(rest);
   d["frames"] = framesJson(out_dir, rest);
-  d["result"] = readJson(out_dir / "result.json");
-  d["roadmap"] = readJson(out_dir / "roadmap.json");
+  d["result"] = readJson(out_dir / "result.json", kMaxResultBytes);
+  d["roadmap"] = readJson(out_dir / "roadmap.json", kMaxRunFileBytes);
   d["log"] = logJson(out_dir / "log.csv");
   const fs::path scene_path = out_dir / "scene.obj";
-  d["scene"] = fs::exists(scene_path, ec) ? meshJson(readObj(scene_path)) : json(nullptr);
+  d["scene"] = fs::exists(fs::symlink_status(scene_path, ec)) ? meshJson(readObj(scene_path)) : json(nullptr);
   std::string name = fs::absolute(out_dir).lexically_normal().filename().string();
   if (d["result"].is_object() && d["result"].contains("name") && d["result"]["name"].is_string())
     name = d["result"]["name"].get<std::string>();
@@ -417,7 +440,11 @@ std::string viewerHtml(const json& data, const std::string& bundle_js) {
 }
 
 fs::path writeViewer(const fs::path& out_dir) {
-  json data = viewerData(out_dir);  // bad input first: it is the user's to fix either way
+  json data;
+  {
+    const DirLock reading(out_dir.string(), false);  // a run moving its files in finishes first
+    data = viewerData(out_dir);  // bad input first: it is the user's to fix either way
+  }
   const auto dir = findViewerDir();
   if (!dir)
     throw InputError(std::string("the viewer bundle (") + kBundleName +
@@ -501,7 +528,8 @@ ImageSize parseImageSize(const std::string& text) {
   return s;
 }
 
-int writeFigures(const fs::path& out_dir, const std::string& frames, const std::string& size) {
+int writeFigures(const fs::path& out_dir, const std::string& frames, const std::string& size,
+                 const std::atomic<bool>* stop) {
   const ImageSize sz = parseImageSize(size);
   const fs::path html = writeViewer(out_dir);
   const auto frames_found = listFrames(out_dir / "frames");
@@ -542,7 +570,12 @@ int writeFigures(const fs::path& out_dir, const std::string& frames, const std::
   spec.environment.push_back("NODE_PATH=" + modules.string());
   const pid_t pid = spawnProcess(spec);
   if (pid < 0) throw std::runtime_error("cannot start " + node->string());
-  const int status = waitForProcess(pid);
+  const int status = waitForProcess(pid, stop);
+  if (stop && stop->load()) {
+    std::fprintf(stderr, "interrupted: %s is complete, figures in %s may be missing\n", html.string().c_str(),
+                 fig_dir.string().c_str());
+    return 1;
+  }
   if (WIFEXITED(status)) return WEXITSTATUS(status) == 0 ? 0 : (WEXITSTATUS(status) == 2 ? 2 : 1);
   return 1;
 }

@@ -47,6 +47,8 @@ ImageSize parseImageSize(const std::string& text);
 
 // `softpath figures`: writes viewer.html, then OUT_DIR/figures/frame_<step>.png for each chosen
 // frame and OUT_DIR/figures/sequence.png with the robot at all of them. Returns the exit code.
-int writeFigures(const std::filesystem::path& out_dir, const std::string& frames, const std::string& size);
+// When *stop is set meanwhile, the renderer gets SIGTERM and the exit code is 1.
+int writeFigures(const std::filesystem::path& out_dir, const std::string& frames, const std::string& size,
+                 const std::atomic<bool>* stop = nullptr);
 
 }  // namespace softpath::experiments

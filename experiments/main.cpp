@@ -3,12 +3,14 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
@@ -25,6 +27,63 @@ namespace {
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSignal(int) { g_interrupted.store(true); }
 
+// SIGINT, SIGTERM and SIGHUP blocked before anything else runs, the shared libraries'
+// initialisers included (a preinit function of the executable runs first): one that arrives in
+// the first milliseconds stays pending until main() catches it, instead of killing the process
+// before it has written anything.
+extern "C" void blockStopSignalsEarly(int, char**, char**) {
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGINT);
+  sigaddset(&s, SIGTERM);
+  sigaddset(&s, SIGHUP);
+  sigprocmask(SIG_BLOCK, &s, nullptr);
+}
+__attribute__((section(".preinit_array"), used)) void (*kBlockStopSignalsEarly)(int, char**, char**) =
+    blockStopSignalsEarly;
+
+// SIGINT, SIGTERM and SIGHUP end a run at its next step (docs/usage.md). They are blocked from the
+// first instruction (the launcher, launch.cpp, and blockStopSignalsEarly above) across the
+// thread-pinning restart below, and a sweep starts its runs with them blocked (SweepRunner.cpp): one
+// that arrives before a command takes it stays pending instead of killing the process before it
+// has written anything.
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+sigset_t stopSignals() {
+  sigset_t s;
+  sigemptyset(&s);
+  for (int sig : kStopSignals) sigaddset(&s, sig);
+  return s;
+}
+// restart: with SA_RESTART, so that file writes go on undisturbed; without, so that a signal
+// wakes a wait (for runs, children, connections) to look at g_interrupted.
+void catchStopSignals(bool restart) {
+  struct sigaction sa {};
+  sa.sa_handler = onSignal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = restart ? SA_RESTART : 0;
+  for (int sig : kStopSignals) sigaction(sig, &sa, nullptr);
+  const sigset_t s = stopSignals();
+  sigprocmask(SIG_UNBLOCK, &s, nullptr);
+}
+// `run` keeps them blocked in every thread and takes them in a thread of its own (sigwait): no
+// library can catch them then. METIS, under CHOLMOD's ordering, installs its own SIGTERM handler
+// around every analysis and restores ours with System V semantics (reset after one signal), so a
+// handler alone lost the signal, or the process, in those moments.
+void watchStopSignals() {
+  std::thread([] {
+    const sigset_t s = stopSignals();
+    for (int sig = 0;;)
+      if (sigwait(&s, &sig) == 0) g_interrupted.store(true);
+  }).detach();
+}
+// validate, scenes and --slurm have no partial output to save: the default action, and a signal
+// that came meanwhile ends the process as it would have.
+void defaultStopSignals() {
+  for (int sig : kStopSignals) std::signal(sig, SIG_DFL);
+  const sigset_t s = stopSignals();
+  sigprocmask(SIG_UNBLOCK, &s, nullptr);
+}
+
 namespace fs = std::filesystem;
 using namespace softpath;
 
@@ -33,17 +92,27 @@ fs::path scenesDir() {
   return fs::path(SOFTPATH_SOURCE_DIR) / "experiments";
 }
 
-int cmdRun(const std::string& config_path, const std::string& out, int seed, const std::vector<std::string>& sets,
-           bool quiet) {
+// --seed as the config's `seed` takes it: a decimal integer in [0, 2147483647], so that
+// `--seed 0x10` and `--set seed=0x10` are both refused, with the real range in the message.
+std::string checkedSeed(const std::string& text) {
+  const bool digits = !text.empty() && text.size() <= 10 &&
+                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits || std::stoll(text) > 2147483647LL)
+    throw core::InputError("--seed '" + text + "': expected a decimal integer in [0, 2147483647]");
+  return text;
+}
+
+int cmdRun(const std::string& config_path, const std::string& out, const std::string& seed,
+           const std::vector<std::string>& sets, bool quiet) {
   std::vector<std::string> overrides = sets;
-  if (seed >= 0) overrides.push_back("seed=" + std::to_string(seed));
+  if (!seed.empty()) overrides.push_back("seed=" + checkedSeed(seed));
   core::ExperimentConfig cfg = experiments::loadConfig(config_path, overrides);
   experiments::PreparedExperiment e = experiments::prepareExperiment(cfg);
   for (const auto& w : e.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
   experiments::RunOptions opt;
   opt.out_dir = out.empty() ? (fs::path("out") / cfg.name).string() : out;
   opt.progress = !quiet && isatty(STDOUT_FILENO);
-  opt.interrupt = &g_interrupted;  // caught since main() started (catchStopSignals)
+  opt.interrupt = &g_interrupted;  // pending since the first instruction, taken by watchStopSignals
   const experiments::RunSummary s = experiments::runExperiment(e, opt);
   std::printf("%s\n", s.line.c_str());
   return s.exit_code;
@@ -59,27 +128,24 @@ int cmdSweep(const std::string& sweep_path, const std::string& out, const std::s
   opt.out_dir = out;
   opt.progress = !quiet && isatty(STDOUT_FILENO);
   opt.interrupt = &g_interrupted;
-  // Without SA_RESTART, so that Ctrl-C wakes the sweep from waiting for its runs.
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  catchStopSignals(false);  // so that Ctrl-C wakes the sweep from waiting for its runs
   const experiments::SweepSummary s = experiments::runSweep(plan, opt);
   std::printf("%s\n", s.line.c_str());
   return s.exit_code;
 }
 
+// A signal while viewer.html is written lets it finish (it is written whole or not at all) and
+// then ends with exit 1; while serving, it is the way to stop, and ends with exit 0 (docs/viewer.md).
 int cmdView(const std::string& dir, bool serve, int port) {
+  catchStopSignals(true);
   const fs::path html = experiments::writeViewer(dir);
   std::printf("wrote %s\n", html.string().c_str());
+  if (g_interrupted.load()) {
+    std::fprintf(stderr, "interrupted\n");
+    return 1;
+  }
   if (!serve) return 0;
-  // Without SA_RESTART, so that Ctrl-C wakes the server from waiting for a connection.
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  catchStopSignals(false);  // so that Ctrl-C wakes the server from waiting for a connection
   experiments::serveFile(html, port, &g_interrupted);
   return 0;
 }
@@ -132,35 +198,6 @@ int cmdScenes() {
   return 0;
 }
 
-// SIGINT and SIGTERM end a run at its next step (docs/usage.md). They are caught from the start of
-// main(), so that one arriving while the config loads or the roadmap grows still ends the run
-// with its output. They stay blocked across the thread-pinning restart below, and a sweep starts
-// its runs with them blocked (SweepRunner.cpp): one arriving before the handler exists stays pending
-// and is delivered here, instead of killing the process before it has written anything.
-sigset_t stopSignals() {
-  sigset_t s;
-  sigemptyset(&s);
-  sigaddset(&s, SIGINT);
-  sigaddset(&s, SIGTERM);
-  return s;
-}
-void catchStopSignals() {
-  struct sigaction sa {};
-  sa.sa_handler = onSignal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;  // file writes of the run go on undisturbed
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  const sigset_t s = stopSignals();
-  sigprocmask(SIG_UNBLOCK, &s, nullptr);
-}
-// The commands that do not stop at a step boundary: the default action again, and a signal that
-// came while parsing ends the process as it would have.
-void defaultStopSignals() {
-  std::signal(SIGINT, SIG_DFL);
-  std::signal(SIGTERM, SIG_DFL);
-  if (g_interrupted.load()) std::raise(SIGTERM);
-}
 
 // OpenBLAS and OpenMP size their thread pools when the libraries load, before main: restart once
 // with one thread each unless the user chose otherwise (solvers/ThreadPinning.h).
@@ -173,22 +210,37 @@ void pinLibraryThreads(char** argv) {
 
 }  // namespace
 
+// CLI11 reads an unknown first word as an extra argument and says only "A subcommand is
+// required": name the word and the subcommands instead.
+void checkSubcommand(CLI::App& app, int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return;
+  const std::string word = argv[1];
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) {
+    if (sub->get_name() == word) return;
+    names += (names.empty() ? "" : ", ") + sub->get_name();
+  }
+  throw core::InputError("unknown subcommand '" + word + "'; one of: " + names + " (softpath --help)");
+}
+
 int main(int argc, char** argv) {
   const sigset_t stop = stopSignals();
   sigprocmask(SIG_BLOCK, &stop, nullptr);
   pinLibraryThreads(argv);
-  catchStopSignals();
+  // A file size limit (ulimit -f) then fails the write with EFBIG, reported like a full disk,
+  // instead of killing the process.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"softpath: constraint-based motion planning of deformable robots"};
   app.require_subcommand(1);
   std::string config_path, out;
-  int seed = -1;
+  std::string seed;
   std::vector<std::string> sets;
   bool quiet = false;
 
   auto* run = app.add_subcommand("run", "run one experiment: roadmap, path estimate, simulation, output");
   run->add_option("config", config_path, "experiment config (YAML)")->required();
   run->add_option("--out", out, "output directory (default out/<name>)");
-  run->add_option("--seed", seed, "random seed (overrides the config's seed)")->check(CLI::NonNegativeNumber);
+  run->add_option("--seed", seed, "random seed in [0, 2147483647] (overrides the config's seed)");
   run->add_option("--set", sets, "override a config key: --set simulation.dt=0.001 (repeatable)");
   run->add_flag("--quiet", quiet, "no progress line");
 
@@ -228,24 +280,37 @@ int main(int argc, char** argv) {
   figures->add_option("--size", fig_size, "image size WIDTHxHEIGHT (default 1200x800)");
 
   try {
+    checkSubcommand(app, argc, argv);
     app.parse(argc, argv);
+  } catch (const core::InputError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 2;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
   try {
-    if (!run->parsed() && !sweep->parsed()) defaultStopSignals();
-    if (run->parsed()) return cmdRun(config_path, out, seed, sets, quiet);
+    if (run->parsed()) {
+      watchStopSignals();
+      return cmdRun(config_path, out, seed, sets, quiet);
+    }
+    if (!(sweep->parsed() && !slurm.any()) && !view->parsed() && !figures->parsed()) defaultStopSignals();
     if (validate->parsed()) return cmdValidate(config_path);
     if (sweep->parsed() && slurm.any())
       return experiments::slurmSweep({config_path, out, shard, jobs, "", slurm});
     if (sweep->parsed()) return cmdSweep(config_path, out, shard, jobs, quiet);
     if (view->parsed()) return cmdView(out, serve, port);
-    if (figures->parsed()) return experiments::writeFigures(out, fig_frames, fig_size);
+    if (figures->parsed()) {
+      catchStopSignals(false);  // so that a signal wakes the wait for the renderer
+      return experiments::writeFigures(out, fig_frames, fig_size, &g_interrupted);
+    }
     return cmdScenes();
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
+  } catch (const core::IoError& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());
     return 3;

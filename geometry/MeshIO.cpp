@@ -31,6 +31,8 @@
 #include <vector>
 
 #include "core/Error.h"
+#include "core/InputLimits.h"
+#include "geometry/MeshChecks.h"
 
 namespace softpath::geometry {
 namespace {
@@ -521,6 +523,10 @@ bool sameCyclicOrder(const std::array<std::size_t, 3>& t, const std::array<std::
   return false;
 }
 
+// CGAL holds a mesh in about ten times its file's size: 256 MiB of OBJ (about 3 million
+// triangles) is already 2 GB of memory.
+constexpr std::uintmax_t kMaxMeshBytes = 256 * core::kMiB;
+
 core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& rep) {
   const std::string ext = lowerExtension(path);
   if (ext != ".obj" && ext != ".off" && ext != ".stl" && ext != ".ply")
@@ -528,11 +534,13 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": mesh file not found");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
+  core::checkInputFile(path, kMaxMeshBytes, "mesh file");
   if (!std::ifstream(path)) throw InputError(path + ": cannot open mesh file: " + std::strerror(errno));
   const std::uintmax_t fileSize = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path + ": cannot read mesh file size: " + ec.message());
   if (fileSize == 0) throw InputError(path + ": mesh file is empty");
   checkDeclaredCounts(path, ext, fileSize);
+  if (ext == ".obj") checkObjFaceIndices(path);
   if (ext == ".stl") checkBinaryStlFinite(path, fileSize);
 
   std::vector<Point> points;
@@ -562,6 +570,7 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
     const Point& p = points[i];
     if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.z()))
       throw InputError(path + ": vertex " + std::to_string(i + 1) + " has a non-finite coordinate");
+    checkCoordinate(path, i, p.x(), p.y(), p.z());
   }
   for (std::size_t f = 0; f < polygons.size(); ++f)
     for (std::size_t v : polygons[f])

@@ -21,10 +21,8 @@
 #include <thread>
 #include <vector>
 
-#include "experiments/Process.h"
 #include "support/Commands.h"
-
-extern char** environ;
+#include "support/Processes.h"
 
 namespace fs = std::filesystem;
 
@@ -37,6 +35,9 @@ struct Scratch : softpath::test_support::ScratchDir {
 };
 
 using softpath::test_support::readFile;
+using softpath::test_support::objVertices;
+using softpath::test_support::spawnSoftpath;
+using softpath::test_support::waitOrKill;
 
 int runSoftpath(const std::string& args, const fs::path& log) {
   const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > " + log.string() + " 2>&1 < /dev/null";
@@ -71,43 +72,9 @@ void expectSameRun(const fs::path& a, const fs::path& b) {
   }
 }
 
-// Starts `softpath ARGS...` with stdout and stderr into `log`; returns its pid.
-// With `blocked`, SIGINT and SIGTERM start blocked, as a sweep starts its runs (SweepRunner.cpp).
-pid_t spawnSoftpath(std::vector<std::string> args, const fs::path& log, bool blocked = false) {
-  softpath::experiments::SpawnSpec spec;
-  spec.argv = std::move(args);
-  spec.argv.insert(spec.argv.begin(), SOFTPATH_BINARY);
-  spec.output_file = log.string();
-  spec.block_stop_signals = blocked;
-  return softpath::experiments::spawnProcess(spec);
-}
-
-// Waits up to `limit` for `pid` to end; kills it and returns -1 if it does not, else its status.
-int waitOrKill(pid_t pid, std::chrono::seconds limit) {
-  int status = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  pid_t w = 0;
-  while ((w = waitpid(pid, &status, WNOHANG)) == 0 && std::chrono::steady_clock::now() - t0 < limit)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  if (w == 0) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-    return -1;
-  }
-  return status;
-}
-
 int lineCount(const fs::path& p) {
   const std::string text = readFile(p);
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
-}
-
-// The vertex rows of an OBJ file, as text.
-int objVertices(const fs::path& p) {
-  std::ifstream in(p);
-  int n = 0;
-  for (std::string line; std::getline(in, line);) n += line.rfind("v ", 0) == 0;
-  return n;
 }
 
 // A run that ended early (interrupted or out of wall clock) left a complete output directory:
@@ -258,7 +225,7 @@ class RunSignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(RunSignal, EndsTheRunAtAStepBoundaryWithCompleteOutput) {
   const int sig = GetParam();
-  const Scratch s(std::string("run_") + (sig == SIGINT ? "int" : "term"));
+  const Scratch s(std::string("run_") + (sig == SIGINT ? "int" : sig == SIGTERM ? "term" : "hup"));
   const fs::path out = s.path / "out", log = s.path / "run.log";
   std::vector<std::string> args = {"run", kBallInCup, "--out", out.string()};
   args.insert(args.end(), kLongRun.begin(), kLongRun.end());
@@ -269,7 +236,8 @@ TEST_P(RunSignal, EndsTheRunAtAStepBoundaryWithCompleteOutput) {
   std::error_code ec;
   int early = 0;
   pid_t ended = 0;
-  while (!(fs::file_size(out / "log.csv.tmp", ec) > 0 && !ec) &&
+  // (into the staging directory, moved into out/ when the run ends: OutputLock.h)
+  while (!(fs::file_size(out / ".softpath-staging" / "log.csv", ec) > 0 && !ec) &&
          std::chrono::steady_clock::now() - t0 < std::chrono::seconds(300) &&
          (ended = waitpid(pid, &early, WNOHANG)) == 0)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -284,9 +252,9 @@ TEST_P(RunSignal, EndsTheRunAtAStepBoundaryWithCompleteOutput) {
   EXPECT_NE(readFile(log).find("interrupted"), std::string::npos) << "the summary line says how the run ended";
 }
 
-INSTANTIATE_TEST_SUITE_P(Interruption, RunSignal, ::testing::Values(SIGINT, SIGTERM),
+INSTANTIATE_TEST_SUITE_P(Interruption, RunSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
                          [](const ::testing::TestParamInfo<int>& info) {
-                           return std::string(info.param == SIGINT ? "Sigint" : "Sigterm");
+                           return std::string(info.param == SIGINT ? "Sigint" : info.param == SIGTERM ? "Sigterm" : "Sighup");
                          });
 
 // A sweep's SIGTERM can reach a run before it has caught the signal: the run starts with it
@@ -374,9 +342,9 @@ TEST(Interruption, SigintDuringTheRoadmapBuildEndsTheRunWithAResult) {
   args.insert(args.end(), kHugeRoadmap.begin(), kHugeRoadmap.end());
   const pid_t pid = spawnSoftpath(args, log);
   ASSERT_GT(pid, 0);
-  // scene.obj is written just before the roadmap build starts.
+  // scene.obj is written (staged) just before the roadmap build starts.
   const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(out / "scene.obj") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+  while (!fs::exists(out / ".softpath-staging" / "scene.obj") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(kill(pid, SIGINT), 0) << readFile(log);
