@@ -105,6 +105,12 @@ struct RoadmapConfig {
   int milestones = 400;
   int neighbors = 10;
   double clearance_weight = 0.0;
+  // Links are charged for the squeezing they ask of the robot: along a link, every length where
+  // the clearance c is below squeeze_radius costs 1 + squeeze_weight * (squeeze_radius / c - 1)
+  // per unit instead of 1, so the path goes round a gap narrower than the robot when a wider
+  // way exists, and through the least narrow one when none does. 0 weighs plain lengths.
+  double squeeze_weight = 8.0;
+  double squeeze_radius = kAuto;  // auto = the robot's half thickness
   // Memory guard on growth (a milestone costs about 1 kB); the time budget ends growth first.
   int max_milestones = 1000000;
   double max_time_s = 10.0;  // wall-clock budget of the growth while start and goal are apart

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
 #include "core/SpringKernels.h"
@@ -109,6 +110,25 @@ Eigen::Vector3d SpringNetwork::centroid(const Eigen::Ref<const Eigen::VectorXd>&
   Eigen::Vector3d c = Eigen::Vector3d::Zero();
   for (int i = 0; i < numNodes(); ++i) c += masses_[i] * X.segment<3>(3 * i);
   return c / masses_.sum();
+}
+
+double SpringNetwork::halfThickness() const {
+  const int n = numNodes();
+  if (n == 0) return 0;
+  const Eigen::Vector3d c = centroid(rest_);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Eigen::Vector3d d = rest_.segment<3>(3 * i) - c;
+    cov += masses_[i] * d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d thinnest = eig.eigenvectors().col(0);  // eigenvalues ascend
+  double lo = 0, hi = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = (rest_.segment<3>(3 * i) - c).dot(thinnest);
+    lo = std::min(lo, t), hi = std::max(hi, t);
+  }
+  return 0.5 * (hi - lo);
 }
 
 }  // namespace softpath::core

@@ -46,6 +46,10 @@ class SpringNetwork {
   double restVolume() const { return rest_volume_; }
   // Radius of the sphere of the rest volume: the length every auto default scales with.
   double characteristicRadius() const { return radius_; }
+  // Half the rest shape's extent along its thinnest principal axis (of the nodes' mass-weighted
+  // covariance): the radius of a ball, of a capsule's cross-section, of an ellipsoid's shortest
+  // axis; the largest hole the robot passes undeformed has about this radius.
+  double halfThickness() const;
   double longestRestEdge() const { return longest_edge_; }
   double totalMass() const { return masses_.sum(); }
 

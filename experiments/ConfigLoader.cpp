@@ -285,6 +285,8 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   rm.numberOrAuto("sampler_distance", cfg.roadmap.sampler_distance, Bound::Positive);
   rm.boolean("retract", cfg.roadmap.retract);
   rm.numberOrAuto("retract_distance", cfg.roadmap.retract_distance, Bound::Positive);
+  rm.number("squeeze_weight", cfg.roadmap.squeeze_weight, Bound::NonNegative);
+  rm.numberOrAuto("squeeze_radius", cfg.roadmap.squeeze_radius, Bound::Positive);
 
   const Section sim = top.sub("simulation");
   auto& sc = cfg.simulation;

@@ -96,6 +96,8 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   rm["sampler_distance"] = orAuto(c.roadmap.sampler_distance);
   rm["retract"] = c.roadmap.retract;
   rm["retract_distance"] = orAuto(c.roadmap.retract_distance);
+  rm["squeeze_weight"] = c.roadmap.squeeze_weight;
+  rm["squeeze_radius"] = orAuto(c.roadmap.squeeze_radius);
   auto& sim = j["simulation"];
   const auto& s = c.simulation;
   sim["integrator"] = s.integrator;

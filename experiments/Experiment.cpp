@@ -86,7 +86,8 @@ nlohmann::json ResolvedParameters::toJson() const {
           {"centering_distance", centering_distance},
           {"prune_radius", prune_radius},
           {"sampler_distance", sampler_distance},
-          {"retract_distance", retract_distance}};
+          {"retract_distance", retract_distance},
+          {"squeeze_radius", squeeze_radius}};
 }
 
 planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
@@ -153,6 +154,9 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   // no longer push the path, so milestones need no more clearance than that.
   e.resolved.sampler_distance = orAuto(cfg.roadmap.sampler_distance, 2.0 * R);
   e.resolved.retract_distance = orAuto(cfg.roadmap.retract_distance, e.resolved.centering_distance);
+  // A passage is narrow for the robot when it is narrower than the robot's thinnest width (the
+  // radius of a capsule, not the larger radius of the ball of its volume).
+  e.resolved.squeeze_radius = orAuto(cfg.roadmap.squeeze_radius, e.robot->halfThickness());
 
   // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
   // (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
@@ -280,6 +284,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   core::RoadmapConfig roadmap_cfg = cfg.roadmap;
   roadmap_cfg.sampler_distance = e.resolved.sampler_distance;
   roadmap_cfg.retract_distance = e.resolved.retract_distance;
+  roadmap_cfg.squeeze_radius = e.resolved.squeeze_radius;
   const planning::RoadmapQuery query =
       builder->build(e.obstacles, cfg.workspace, roadmap_cfg, cfg.robot.start, cfg.robot.goal,
                      static_cast<std::uint32_t>(cfg.seed), roadmap, stop);

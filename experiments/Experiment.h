@@ -28,6 +28,7 @@ struct ResolvedParameters {
   double prune_radius = 0;       // simulation.prune_radius
   double sampler_distance = 0;   // roadmap.sampler_distance
   double retract_distance = 0;   // roadmap.retract_distance
+  double squeeze_radius = 0;     // roadmap.squeeze_radius (auto: the robot's half thickness)
   nlohmann::json toJson() const;
 };
 

@@ -263,9 +263,11 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
   const ob::PlannerTerminationCondition time_up = ob::timedPlannerTerminationCondition(cfg.max_time_s);
   const ob::PlannerTerminationCondition budget = ob::plannerOrTerminationCondition(
       time_up, ob::PlannerTerminationCondition([&] { return stopped = stopped || (stop && stop()); }));
-  // Rounds check connectivity on plain lengths; clearance weights are computed once, at the end.
+  // Rounds check connectivity on plain lengths; clearance and squeeze weights are computed once,
+  // at the end.
   core::RoadmapConfig unweighted = cfg;
   unweighted.clearance_weight = 0;
+  unweighted.squeeze_weight = 0;
   const auto cap = static_cast<unsigned long>(cfg.max_milestones);
   auto target = static_cast<unsigned long>(cfg.milestones);
   RoadmapQuery q;
@@ -282,7 +284,7 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
     // Not connected yet: grow by half again (the samples so far are kept), then re-export.
     target = std::min(cap, target + std::max(1ul, target / 2));
   }
-  if (cfg.clearance_weight > 0) {
+  if (cfg.clearance_weight > 0 || cfg.squeeze_weight > 0) {
     const RoadmapQuery weighted = queryRoadmap(planner, obstacles, workspace, cfg, start, goal, stopped, out);
     q.connected = weighted.connected;
   }

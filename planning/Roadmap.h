@@ -16,10 +16,12 @@ struct Milestone {
 struct Link {
   int a = -1, b = -1;
   double length = 0;
-  // Dijkstra cost. Builders set weight = length * (1 + w * s / (c + 1e-3 * s)), where
+  // Dijkstra cost. Builders set weight = (length + q) * (1 + w * s / (c + 1e-3 * s)), where q
+  // = RoadmapBuilder::squeezeCost (roadmap.squeeze_weight times the integral of
+  // squeeze_radius / clearance - 1 where the clearance is below roadmap.squeeze_radius),
   // w = roadmap.clearance_weight, s = workspace diagonal / 100 (so w is scale free), and c is the
   // smallest obstacle clearance at 5 evenly spaced points of the link, ends included; the 1e-3 s
-  // keeps links that graze an obstacle finite. With w = 0 the weight is the length.
+  // keeps links that graze an obstacle finite. With both weights 0 the weight is the length.
   double weight = 0;
   bool checked = true;   // false for lazy planners until validated
   bool pruned = false;   // removed during the path query (constraints failed along it)

@@ -47,6 +47,10 @@ void checkQueryPoint(const geometry::ObstacleSet& obstacles,
     throw core::InputError(std::string(key) + ": " + format(p) + " is inside an obstacle");
 }
 
+// Smallest clearance, as a fraction of the squeeze radius, that squeezeCost charges for: links
+// that graze an obstacle cost at most 19 times the squeeze weight per unit length.
+constexpr double kSqueezeFloor = 0.05;
+
 // Obstacle-free distance, with "no obstacle at all" (infinite or NaN) as plain distance.
 double finiteClearance(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& p) {
   const double c = obstacles.clearance(p);
@@ -76,11 +80,14 @@ RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
                            std::to_string(cfg.max_milestones));
   if (!std::isfinite(cfg.clearance_weight) || cfg.clearance_weight < 0)
     throw core::InputError("roadmap.clearance_weight: must be a finite number >= 0");
+  if (!std::isfinite(cfg.squeeze_weight) || cfg.squeeze_weight < 0)
+    throw core::InputError("roadmap.squeeze_weight: must be a finite number >= 0");
   if (!std::isfinite(cfg.max_time_s) || cfg.max_time_s <= 0)
     throw core::InputError("roadmap.max_time_s: must be a finite number of seconds > 0, got " +
                            std::to_string(cfg.max_time_s));
   for (const auto& [key, value] : {std::pair{"roadmap.sampler_distance", cfg.sampler_distance},
-                                   std::pair{"roadmap.retract_distance", cfg.retract_distance}})
+                                   std::pair{"roadmap.retract_distance", cfg.retract_distance},
+                                   std::pair{"roadmap.squeeze_radius", cfg.squeeze_radius}})
     if (!core::isAuto(value) && !(std::isfinite(value) && value > 0))
       throw core::InputError(std::string(key) + ": must be a length > 0 or auto, got " +
                              std::to_string(value));
@@ -106,13 +113,40 @@ double RoadmapBuilder::linkWeight(const geometry::ObstacleSet& obstacles,
                                   const core::RoadmapConfig& cfg, const Milestone& a,
                                   const Milestone& b) {
   const double length = (a.position - b.position).norm();
-  if (cfg.clearance_weight <= 0) return length;
+  // An unresolved auto radius (a builder called without the robot) leaves the squeeze term out.
+  const double squeeze_radius = core::isAuto(cfg.squeeze_radius) ? 0.0 : cfg.squeeze_radius;
+  const double squeezed =
+      length + squeezeCost(obstacles, a.position, b.position, squeeze_radius, cfg.squeeze_weight);
+  if (cfg.clearance_weight <= 0) return squeezed;
   const double scale = (workspace.max - workspace.min).norm() / 100.0;
   double c = std::min(a.clearance, b.clearance);
   for (double t : {0.25, 0.5, 0.75})
     c = std::min(c, finiteClearance(obstacles, a.position + t * (b.position - a.position)));
-  if (!std::isfinite(c)) return length;
-  return length * (1.0 + cfg.clearance_weight * scale / (c + 1e-3 * scale));
+  if (!std::isfinite(c)) return squeezed;
+  return squeezed * (1.0 + cfg.clearance_weight * scale / (c + 1e-3 * scale));
+}
+
+double RoadmapBuilder::squeezeCost(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& a,
+                                   const Eigen::Vector3d& b, double radius, double weight) {
+  const double length = (b - a).norm();
+  if (!(weight > 0) || !(radius > 0) || !(length > 0)) return 0;
+  const Eigen::Vector3d dir = (b - a) / length;
+  const double piece = radius / 2;
+  double cost = 0;
+  for (double s = 0; s < length;) {
+    const double ds = std::min(piece, length - s);
+    const double c = finiteClearance(obstacles, a + (s + 0.5 * ds) * dir);
+    // Clearance is 1-Lipschitz: from the piece's middle on, the next c - radius stay clear.
+    if (c - radius >= 0.5 * ds) {
+      s += 0.5 * ds + (c - radius);
+      continue;
+    }
+    // radius / c - 1: zero at the robot's size, 1 where the gap is half of it, and rising fast
+    // as it closes (held finite by the floor at a twentieth of the radius).
+    cost += std::max(0.0, radius / std::max(c, kSqueezeFloor * radius) - 1.0) * ds;
+    s += ds;
+  }
+  return weight * cost;
 }
 
 RoadmapQuery RoadmapBuilder::addQueryMilestones(const geometry::ObstacleSet& obstacles,

@@ -60,9 +60,21 @@ class RoadmapBuilder {
   static double milestoneClearance(const geometry::ObstacleSet& obstacles,
                                    const core::RoadmapConfig& cfg, const Eigen::Vector3d& p);
   // Link weight between two milestones whose clearances are filled (formula at Link::weight).
+  // Public for its tests.
+ public:
   static double linkWeight(const geometry::ObstacleSet& obstacles,
                            const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
                            const Milestone& a, const Milestone& b);
+  // The squeeze term of a link's weight: weight times the integral over the segment ab of
+  // max(0, radius / c - 1), c the obstacle clearance (at least radius / 20), by the midpoint
+  // rule on pieces of
+  // radius / 2; where the clearance at a piece's middle shows a stretch to be at least radius
+  // away (clearance changes no faster than distance), the stretch is skipped. 0 when weight or
+  // radius is 0.
+  static double squeezeCost(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& b, double radius, double weight);
+
+ protected:
   // Adds start, then goal, as milestones, each linked (exactly checked) to its cfg.neighbors
   // nearest milestones with a collision-free segment; connected is over usable links.
   static RoadmapQuery addQueryMilestones(const geometry::ObstacleSet& obstacles,

@@ -56,12 +56,33 @@ TEST(Generality, TheTunnelNeedsTheAdaptiveDriveAtTheDefaultGain) {
   fs::remove_all(adaptive);
 }
 
+TEST(Generality, TheRobotTakesTheWayItFitsWithoutAFailedLink) {
+  // The squeeze term of the link weights (roadmap.squeeze_weight) charges the hole for the
+  // squeezing it asks of the ball: the first path already goes round the plate.
+  const fs::path dir = scratch("hole_or_gap_defaults");
+  fs::create_directories(dir);
+  std::ofstream(dir / "hole_or_gap.yaml") << kHoleOrGap;
+  const fs::path out = dir / "out";
+  ASSERT_EQ(runSoftpath("run " + (dir / "hole_or_gap.yaml").string() + " --out " + out.string()), 0);
+  const nlohmann::json r = checkReachedGoal(out, {320, -1, false});
+  EXPECT_EQ(r["path"]["replans"], 0);
+  EXPECT_EQ(r["path"]["pruned_links"], 0);
+  EXPECT_LT(r["physics"]["max_strain"].get<double>(), 0.05);
+  double max_y = -1e9;
+  for (const auto& m : r["path"]["milestones"]) max_y = std::max(max_y, m[1].get<double>());
+  EXPECT_GT(max_y, 3.0);
+  fs::remove_all(dir);
+}
+
 TEST(Generality, AFailedFirstLinkIsBackedOutOfAndTheGoalReachedAnotherWay) {
   const fs::path dir = scratch("hole_or_gap");
   fs::create_directories(dir);
   std::ofstream(dir / "hole_or_gap.yaml") << kHoleOrGap;
   const fs::path out = dir / "out";
-  ASSERT_EQ(runSoftpath("run " + (dir / "hole_or_gap.yaml").string() + " --out " + out.string()), 0);
+  // Plain link lengths, so that the first path is the straight one through the hole.
+  ASSERT_EQ(runSoftpath("run " + (dir / "hole_or_gap.yaml").string() + " --out " + out.string() +
+                        " --set roadmap.squeeze_weight=0"),
+            0);
   // Obstacle edges pressed into the skin at the hole are contact's business; the nodes are
   // checked in every frame.
   const nlohmann::json r = checkReachedGoal(out, {320, -1, false});
