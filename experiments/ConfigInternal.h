@@ -10,9 +10,11 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/Config.h"
+#include "core/ConfigFields.h"
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
 
@@ -66,7 +68,7 @@ std::string fmt(const Eigen::Vector3d& v);
 std::optional<double> parseNumber(const std::string& s);
 std::string describe(const YAML::Node& n);
 
-enum class Bound { Any, Positive, NonNegative, OpenUnit };
+using Bound = core::Bound;
 
 // `loc` is the node whose line is reported: the value itself, or its key for an empty value
 // (yaml-cpp marks an empty value at the next token, which may be lines further down).
@@ -176,12 +178,65 @@ class Section {
     return present[0];
   }
 
+  const Ctx& ctx() const { return ctx_; }
+
  private:
   const Ctx& ctx_;
   YAML::Node node_;
   std::string path_;
   YAML::Node loc_;
 };
+
+// Reads every key of a table-driven section (core/ConfigFields.h) into `obj`.
+template <class S>
+void parseFields(const Section& s, S& obj, const core::FieldTable<S>& table) {
+  for (const core::Field<S>& f : table.fields) {
+    if (auto m = std::get_if<double S::*>(&f.member)) {
+      if (f.allow_auto)
+        s.numberOrAuto(f.name, obj.*(*m), f.bound);
+      else
+        s.number(f.name, obj.*(*m), f.bound);
+    } else if (auto mi = std::get_if<int S::*>(&f.member)) {
+      s.integer(f.name, obj.*(*mi), f.lo, f.hi);
+    } else if (auto mb = std::get_if<bool S::*>(&f.member)) {
+      s.boolean(f.name, obj.*(*mb));
+    } else if (auto ms = std::get_if<std::string S::*>(&f.member)) {
+      if (f.choices) {
+        s.choice(f.name, obj.*(*ms), f.choices());
+      } else if (s.has(f.name)) {
+        obj.*(*ms) = toString(s.ctx(), s.at(f.name), s.path(f.name), s.where(f.name));
+      }
+    }
+  }
+}
+
+// The schema node of a table-driven section: its last path component, with one leaf per key.
+template <class S>
+KeySpec tableSpec(const core::FieldTable<S>& table) {
+  const std::size_t dot = table.path.rfind('.');
+  KeySpec spec{dot == std::string::npos ? table.path : table.path.substr(dot + 1), {}, false};
+  for (const auto& f : table.fields) spec.children.push_back({f.name, {}, false});
+  return spec;
+}
+
+// A table-driven section as JSON, keys in table order; auto values as the string "auto".
+template <class S>
+OrderedJson tableJson(const S& obj, const core::FieldTable<S>& table) {
+  OrderedJson j = OrderedJson::object();
+  for (const auto& f : table.fields) {
+    if (auto m = std::get_if<double S::*>(&f.member)) {
+      const double v = obj.*(*m);
+      j[f.name] = f.allow_auto && core::isAuto(v) ? OrderedJson("auto") : OrderedJson(v);
+    } else if (auto mi = std::get_if<int S::*>(&f.member)) {
+      j[f.name] = obj.*(*mi);
+    } else if (auto mb = std::get_if<bool S::*>(&f.member)) {
+      j[f.name] = obj.*(*mb);
+    } else if (auto ms = std::get_if<std::string S::*>(&f.member)) {
+      j[f.name] = obj.*(*ms);
+    }
+  }
+  return j;
+}
 
 // ----------------------------------------------------------------------------------- --set
 // Applies one `--set key.path=value` to the YAML tree, recording it in ctx.overrides.

@@ -20,8 +20,8 @@
 #include <system_error>
 
 #include "core/Error.h"
-#include "planning/MilestoneSamplers.h"
-#include "planning/RoadmapBuilder.h"
+#include "planning/ConfigFields.h"
+#include "solvers/ConfigFields.h"
 
 
 namespace softpath::experiments {
@@ -260,38 +260,14 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   checkInWorkspace(ctx, robot, "start", r.start, cfg.workspace);
   checkInWorkspace(ctx, robot, "goal", r.goal, cfg.workspace);
   robot.number("mass", r.mass, Bound::Positive);
-  const Section springs = robot.sub("springs");
-  springs.number("stiffness", r.springs.stiffness, Bound::Positive);
-  springs.number("damping", r.springs.damping, Bound::NonNegative);
-  springs.number("bending", r.springs.bending, Bound::NonNegative);
-  const Section pressure = robot.sub("pressure");
-  pressure.numberOrAuto("nRT", r.pressure.nRT, Bound::Positive);
-  pressure.number("bulk_ratio", r.pressure.bulk_ratio, Bound::Positive);
-  const Section limits = robot.sub("limits");
-  limits.number("max_strain", r.limits.max_strain, Bound::Positive);
-  limits.number("max_pressure_change", r.limits.max_pressure_change, Bound::Positive);
-
-  const Section rm = top.sub("roadmap");
-  rm.choice("planner", cfg.roadmap.planner, planning::RoadmapBuilder::names());
-  rm.integer("milestones", cfg.roadmap.milestones, 1);
-  rm.integer("neighbors", cfg.roadmap.neighbors, 1);
-  rm.number("clearance_weight", cfg.roadmap.clearance_weight, Bound::NonNegative);
-  rm.integer("max_milestones", cfg.roadmap.max_milestones, 1);
-  rm.boolean("shortcut", cfg.roadmap.shortcut);
-  rm.boolean("centering", cfg.roadmap.centering);
-  rm.numberOrAuto("centering_distance", cfg.roadmap.centering_distance, Bound::Positive);
-  rm.number("max_time_s", cfg.roadmap.max_time_s, Bound::Positive);
-  rm.choice("sampler", cfg.roadmap.sampler, planning::milestoneSamplerNames());
-  rm.numberOrAuto("sampler_distance", cfg.roadmap.sampler_distance, Bound::Positive);
-  rm.boolean("retract", cfg.roadmap.retract);
-  rm.numberOrAuto("retract_distance", cfg.roadmap.retract_distance, Bound::Positive);
-  rm.number("squeeze_weight", cfg.roadmap.squeeze_weight, Bound::NonNegative);
-  rm.numberOrAuto("squeeze_radius", cfg.roadmap.squeeze_radius, Bound::Positive);
+  parseFields(robot.sub("springs"), r.springs, core::springsFields());
+  parseFields(robot.sub("pressure"), r.pressure, core::pressureFields());
+  parseFields(robot.sub("limits"), r.limits, core::limitsFields());
+  parseFields(top.sub("roadmap"), cfg.roadmap, planning::roadmapFields());
 
   const Section sim = top.sub("simulation");
   auto& sc = cfg.simulation;
-  sim.choice("integrator", sc.integrator, {"explicit", "implicit_euler", "cvode"});
-  sim.choice("linear_solver", sc.linear_solver, {"cholmod", "ldlt", "cg", "klu"});
+  parseFields(sim, sc, planning::simulationFields());
   // KLU factorises CVODE's full 6N Newton matrix; the other integrators solve 3N SPD systems.
   if (sc.linear_solver == "klu" && sc.integrator != "cvode")
     failAt(ctx, sim.path("linear_solver"), sim.where("linear_solver"),
@@ -299,39 +275,15 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
                (sc.integrator == "explicit" ? std::string("explicit uses no linear solver")
                                             : sc.integrator + " takes cholmod, ldlt or cg"),
            {sim.path("integrator")});
-  sim.choice("refactor", sc.refactor, {"every_step", "when_needed", "never"}, {});
   // never factorises one constant matrix; cg has no factor to keep.
   if (sc.refactor == "never" && sc.integrator == "implicit_euler" && sc.linear_solver == "cg")
     failAt(ctx, sim.path("refactor"), sim.where("refactor"),
            "'never' needs a direct solver (simulation.linear_solver: cholmod or ldlt): it factorises one constant matrix",
            {sim.path("linear_solver")});
-  sim.choice("cholmod", sc.cholmod, {"auto", "supernodal", "simplicial"}, {});
-  sim.number("cg_tolerance", sc.cg_tolerance, Bound::OpenUnit);
-  sim.number("rtol", sc.rtol, Bound::OpenUnit);
-  sim.numberOrAuto("atol", sc.atol, Bound::Positive);
-  sim.number("dt", sc.dt, Bound::Positive);
-  sim.integer("max_steps", sc.max_steps, 1);
-  sim.numberOrAuto("goal_tolerance", sc.goal_tolerance, Bound::Positive);
-  sim.number("path_gain", sc.path_gain, Bound::NonNegative);
-  sim.numberOrAuto("path_damping", sc.path_damping, Bound::NonNegative);
-  sim.numberOrAuto("lookahead", sc.lookahead, Bound::Positive);
-  sim.number("stall_time", sc.stall_time, Bound::Positive);
-  sim.number("max_wall_s", sc.max_wall_s, Bound::Positive);
-  sim.boolean("adaptive_drive", sc.adaptive_drive);
-  sim.integer("gentle_retries", sc.gentle_retries, 0, 100);
-  sim.numberOrAuto("prune_radius", sc.prune_radius, Bound::NonNegative);
 
-  const Section vol = top.sub("volume");
-  vol.choice("method", cfg.volume.method, {"local_pressure", "global_nlopt"});
-  vol.number("tolerance", cfg.volume.tolerance, Bound::OpenUnit);
-  vol.choice("algorithm", cfg.volume.algorithm, {"slsqp", "auglag_lbfgs", "ccsaq"});
-  vol.number("xtol_rel", cfg.volume.xtol_rel, Bound::OpenUnit);
-  vol.integer("max_iterations", cfg.volume.max_iterations, 1);
-
-  auto contact = top.sub("contact");
-  contact.numberOrAuto("tolerance", cfg.contact.tolerance, Bound::NonNegative);
-  contact.number("penalty", cfg.contact.penalty, Bound::NonNegative);
-  top.sub("output").integer("frames_every", cfg.output.frames_every, 0);
+  parseFields(top.sub("volume"), cfg.volume, solvers::volumeFields());
+  parseFields(top.sub("contact"), cfg.contact, solvers::contactFields());
+  parseFields(top.sub("output"), cfg.output, core::outputFields());
   return cfg;
 }
 

@@ -3,13 +3,14 @@
 #include <algorithm>
 
 #include "experiments/ConfigInternal.h"
+#include "planning/ConfigFields.h"
+#include "solvers/ConfigFields.h"
 
 namespace softpath::experiments {
 namespace config_detail {
 namespace {
 
 OrderedJson vec(const Eigen::Vector3d& v) { return OrderedJson::array({v.x(), v.y(), v.z()}); }
-OrderedJson orAuto(double v) { return core::isAuto(v) ? OrderedJson("auto") : OrderedJson(v); }
 
 }  // namespace
 
@@ -75,57 +76,14 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   robot["start"] = vec(r.start);
   robot["goal"] = vec(r.goal);
   robot["mass"] = r.mass;
-  robot["springs"]["stiffness"] = r.springs.stiffness;
-  robot["springs"]["damping"] = r.springs.damping;
-  robot["springs"]["bending"] = r.springs.bending;
-  robot["pressure"]["nRT"] = orAuto(r.pressure.nRT);
-  robot["pressure"]["bulk_ratio"] = r.pressure.bulk_ratio;
-  robot["limits"]["max_strain"] = r.limits.max_strain;
-  robot["limits"]["max_pressure_change"] = r.limits.max_pressure_change;
-  auto& rm = j["roadmap"];
-  rm["planner"] = c.roadmap.planner;
-  rm["milestones"] = c.roadmap.milestones;
-  rm["neighbors"] = c.roadmap.neighbors;
-  rm["clearance_weight"] = c.roadmap.clearance_weight;
-  rm["max_milestones"] = c.roadmap.max_milestones;
-  rm["shortcut"] = c.roadmap.shortcut;
-  rm["centering"] = c.roadmap.centering;
-  rm["centering_distance"] = orAuto(c.roadmap.centering_distance);
-  rm["max_time_s"] = c.roadmap.max_time_s;
-  rm["sampler"] = c.roadmap.sampler;
-  rm["sampler_distance"] = orAuto(c.roadmap.sampler_distance);
-  rm["retract"] = c.roadmap.retract;
-  rm["retract_distance"] = orAuto(c.roadmap.retract_distance);
-  rm["squeeze_weight"] = c.roadmap.squeeze_weight;
-  rm["squeeze_radius"] = orAuto(c.roadmap.squeeze_radius);
-  auto& sim = j["simulation"];
-  const auto& s = c.simulation;
-  sim["integrator"] = s.integrator;
-  sim["linear_solver"] = s.linear_solver;
-  sim["refactor"] = s.refactor;
-  sim["cholmod"] = s.cholmod;
-  sim["cg_tolerance"] = s.cg_tolerance;
-  sim["rtol"] = s.rtol;
-  sim["atol"] = orAuto(s.atol);
-  sim["dt"] = s.dt;
-  sim["max_steps"] = s.max_steps;
-  sim["goal_tolerance"] = orAuto(s.goal_tolerance);
-  sim["path_gain"] = s.path_gain;
-  sim["path_damping"] = orAuto(s.path_damping);
-  sim["lookahead"] = orAuto(s.lookahead);
-  sim["stall_time"] = s.stall_time;
-  sim["max_wall_s"] = s.max_wall_s;
-  sim["adaptive_drive"] = s.adaptive_drive;
-  sim["gentle_retries"] = s.gentle_retries;
-  sim["prune_radius"] = orAuto(s.prune_radius);
-  j["volume"]["method"] = c.volume.method;
-  j["volume"]["tolerance"] = c.volume.tolerance;
-  j["volume"]["algorithm"] = c.volume.algorithm;
-  j["volume"]["xtol_rel"] = c.volume.xtol_rel;
-  j["volume"]["max_iterations"] = c.volume.max_iterations;
-  j["contact"]["tolerance"] = orAuto(c.contact.tolerance);
-  j["contact"]["penalty"] = c.contact.penalty;
-  j["output"]["frames_every"] = c.output.frames_every;
+  robot["springs"] = tableJson(r.springs, core::springsFields());
+  robot["pressure"] = tableJson(r.pressure, core::pressureFields());
+  robot["limits"] = tableJson(r.limits, core::limitsFields());
+  j["roadmap"] = tableJson(c.roadmap, planning::roadmapFields());
+  j["simulation"] = tableJson(c.simulation, planning::simulationFields());
+  j["volume"] = tableJson(c.volume, solvers::volumeFields());
+  j["contact"] = tableJson(c.contact, solvers::contactFields());
+  j["output"] = tableJson(c.output, core::outputFields());
   return j;
 }
 

@@ -3,6 +3,8 @@
 #include <cctype>
 
 #include "experiments/ConfigInternal.h"
+#include "planning/ConfigFields.h"
+#include "solvers/ConfigFields.h"
 
 namespace softpath::experiments {
 
@@ -76,25 +78,11 @@ const KeySpec& schema() {
                                                   leaf("rings"), leaf("axis"), leaf("round_ends")}),
                              leaf("mesh")}),
                     leaf("start"), leaf("goal"), leaf("mass"),
-                    section("springs", {leaf("stiffness"), leaf("damping"), leaf("bending")}),
-                    section("pressure", {leaf("nRT"), leaf("bulk_ratio")}),
-                    section("limits", {leaf("max_strain"), leaf("max_pressure_change")})}),
-           section("roadmap", {leaf("planner"), leaf("milestones"), leaf("neighbors"),
-                               leaf("clearance_weight"), leaf("max_milestones"), leaf("shortcut"),
-                               leaf("centering"), leaf("centering_distance"), leaf("max_time_s"),
-                               leaf("sampler"), leaf("sampler_distance"), leaf("retract"),
-                               leaf("retract_distance"), leaf("squeeze_weight"),
-                               leaf("squeeze_radius")}),
-           section("simulation",
-                   {leaf("integrator"), leaf("linear_solver"), leaf("refactor"), leaf("cholmod"), leaf("cg_tolerance"),
-                    leaf("rtol"), leaf("atol"),
-                    leaf("dt"), leaf("max_steps"),
-                    leaf("goal_tolerance"), leaf("path_gain"), leaf("path_damping"),
-                    leaf("lookahead"), leaf("stall_time"), leaf("max_wall_s"),
-                    leaf("adaptive_drive"), leaf("gentle_retries"), leaf("prune_radius")}),
-           section("volume", {leaf("method"), leaf("tolerance"), leaf("algorithm"), leaf("xtol_rel"),
-                               leaf("max_iterations")}),
-           section("contact", {leaf("tolerance"), leaf("penalty")}), section("output", {leaf("frames_every")})});
+                    tableSpec(core::springsFields()), tableSpec(core::pressureFields()),
+                    tableSpec(core::limitsFields())}),
+           tableSpec(planning::roadmapFields()),
+           tableSpec(planning::simulationFields()), tableSpec(solvers::volumeFields()),
+           tableSpec(solvers::contactFields()), tableSpec(core::outputFields())});
   return root;
 }
 

@@ -18,34 +18,8 @@ bool pathCovers(const std::string& prefix, const std::string& key) {
   return key.size() == prefix.size() || key[prefix.size()] == '.' || key[prefix.size()] == '[';
 }
 
-std::string expectedText(Bound b) {
-
-  switch (b) {
-    case Bound::Positive:
-      return "a positive number";
-    case Bound::NonNegative:
-      return "a number >= 0";
-    case Bound::OpenUnit:
-      return "a number strictly between 0 and 1";
-    case Bound::Any:
-      break;
-  }
-  return "a number";
-}
-
-bool within(Bound b, double v) {
-  switch (b) {
-    case Bound::Positive:
-      return v > 0.0;
-    case Bound::NonNegative:
-      return v >= 0.0;
-    case Bound::OpenUnit:
-      return v > 0.0 && v < 1.0;
-    case Bound::Any:
-      break;
-  }
-  return true;
-}
+std::string expectedText(Bound b) { return core::boundText(b); }
+bool within(Bound b, double v) { return core::withinBound(b, v); }
 
 }  // namespace
 
@@ -134,10 +108,7 @@ double toNumber(const Ctx& ctx, const YAML::Node& n, const std::string& key, Bou
 
 int toInteger(const Ctx& ctx, const YAML::Node& n, const std::string& key, long long lo,
               long long hi, const YAML::Node& loc) {
-  const std::string expected = hi == INT_MAX && lo == 1   ? "a positive integer"
-                               : hi == INT_MAX && lo == 0 ? "an integer >= 0"
-                                                          : "an integer in " + std::to_string(lo) +
-                                                                ".." + std::to_string(hi);
+  const std::string expected = core::integerText(lo, hi);
   if (!n.IsScalar()) failAt(ctx, key, loc, "expected " + expected + ", got " + describe(n));
   const auto v = parseNumber(n.Scalar());
   if (!v) failAt(ctx, key, loc, "expected " + expected + ", got " + describe(n));

@@ -173,12 +173,10 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   if (!e.obstacles.empty() && !e.obstacles.closed())
     e.warnings.push_back("obstacles are not all closed: inside tests fall back to surface distance");
 
-  if (e.obstacles.isInside(rc.start))
-    throw core::InputError(cfg.where("robot.start") + ": " + vec(rc.start) +
-                           " is inside an obstacle; move the start into free space");
-  if (e.obstacles.isInside(rc.goal))
-    throw core::InputError(cfg.where("robot.goal") + ": " + vec(rc.goal) +
-                           " is inside an obstacle; move the goal into free space");
+  planning::checkQueryPoint(e.obstacles, cfg.workspace, rc.start, cfg.where("robot.start"),
+                            "move the start into free space");
+  planning::checkQueryPoint(e.obstacles, cfg.workspace, rc.goal, cfg.where("robot.goal"),
+                            "move the goal into free space");
   const Eigen::VectorXd& X0 = e.robot->restPositions();
   for (int i = 0; i < e.robot->numNodes(); ++i)
     if (e.obstacles.isInside(X0.segment<3>(3 * i)))

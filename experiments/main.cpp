@@ -14,6 +14,7 @@
 
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
+#include "experiments/ConfigReference.h"
 #include "experiments/Experiment.h"
 #include "experiments/SelfExecutable.h"
 #include "experiments/SlurmArray.h"
@@ -218,6 +219,7 @@ void checkSubcommand(CLI::App& app, int argc, char** argv) {
   std::string names;
   for (const CLI::App* sub : app.get_subcommands({})) {
     if (sub->get_name() == word) return;
+    if (sub->get_description().empty()) continue;  // hidden: config-reference
     names += (names.empty() ? "" : ", ") + sub->get_name();
   }
   throw core::InputError("unknown subcommand '" + word + "'; one of: " + names + " (softpath --help)");
@@ -279,6 +281,12 @@ int main(int argc, char** argv) {
   figures->add_option("--frames", fig_frames, "frame indices or percentages along the frames (default 0,25%,50%,75%,100%)");
   figures->add_option("--size", fig_size, "image size WIDTHxHEIGHT (default 1200x800)");
 
+  // Hidden (no help text): docs/config-reference.md's generated tables, checked or rewritten.
+  bool write_reference = false;
+  auto* reference = app.add_subcommand("config-reference", "");
+  reference->add_option("page", config_path, "the config reference page")->required();
+  reference->add_flag("--write", write_reference, "regenerate its tables");
+
   try {
     checkSubcommand(app, argc, argv);
     app.parse(argc, argv);
@@ -304,6 +312,7 @@ int main(int argc, char** argv) {
       catchStopSignals(false);  // so that a signal wakes the wait for the renderer
       return experiments::writeFigures(out, fig_frames, fig_size, &g_interrupted);
     }
+    if (reference->parsed()) return experiments::configReferenceCommand(config_path, write_reference);
     return cmdScenes();
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());

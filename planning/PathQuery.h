@@ -25,14 +25,16 @@
 
 namespace softpath::planning {
 
+// Defaults that have a config key are the config's (core/Config.h); the others are the
+// resolved "auto" values of a unit robot.
 struct PathQueryParams {
-  double dt = 0.005;
-  int max_steps = 20000;
+  double dt = core::SimulationConfig{}.dt;
+  int max_steps = core::SimulationConfig{}.max_steps;
   double goal_tolerance = 0.1;
   double path_gain = 600, path_damping = 49, lookahead = 1;
-  double stall_time = 1.0;
+  double stall_time = core::SimulationConfig{}.stall_time;
   double stall_distance = 0.02;  // progress that counts, as a length
-  double max_wall_s = 3600;  // what is left of the run's budget when the query starts
+  double max_wall_s = core::SimulationConfig{}.max_wall_s;  // what is left of the run's budget when it starts
   // Links pruned before the query gives up: the paper's scenarios replan at most a few times
   // (none at all in docs/results.md), so only a roadmap that leads nowhere reaches this.
   int max_replans = 100;

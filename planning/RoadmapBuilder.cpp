@@ -8,6 +8,7 @@
 
 #include "core/Error.h"
 #include "core/Registry.h"
+#include "planning/ConfigFields.h"
 #include "planning/MilestoneSamplers.h"
 
 namespace softpath::planning {
@@ -36,17 +37,6 @@ std::string format(const Eigen::Vector3d& p) {
   return s.str();
 }
 
-void checkQueryPoint(const geometry::ObstacleSet& obstacles,
-                     const core::WorkspaceConfig& workspace, const Eigen::Vector3d& p,
-                     const char* key) {
-  if (!p.allFinite() || (p.array() < workspace.min.array()).any() ||
-      (p.array() > workspace.max.array()).any())
-    throw core::InputError(std::string(key) + ": " + format(p) + " is outside the workspace " +
-                           format(workspace.min) + " - " + format(workspace.max));
-  if (obstacles.isInside(p))
-    throw core::InputError(std::string(key) + ": " + format(p) + " is inside an obstacle");
-}
-
 // Smallest clearance, as a fraction of the squeeze radius, that squeezeCost charges for: links
 // that graze an obstacle cost at most 19 times the squeeze weight per unit length.
 constexpr double kSqueezeFloor = 0.05;
@@ -59,6 +49,16 @@ double finiteClearance(const geometry::ObstacleSet& obstacles, const Eigen::Vect
 
 }  // namespace
 
+void checkQueryPoint(const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
+                     const Eigen::Vector3d& p, const std::string& key, const std::string& hint) {
+  const std::string tail = hint.empty() ? "" : "; " + hint;
+  if (!p.allFinite() || (p.array() < workspace.min.array()).any() ||
+      (p.array() > workspace.max.array()).any())
+    throw core::InputError(key + ": " + format(p) + " is outside the workspace " + format(workspace.min) +
+                           " - " + format(workspace.max) + tail);
+  if (obstacles.isInside(p)) throw core::InputError(key + ": " + format(p) + " is inside an obstacle" + tail);
+}
+
 RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
                                    const core::WorkspaceConfig& workspace,
                                    const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
@@ -68,29 +68,11 @@ RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
       (workspace.min.array() >= workspace.max.array()).any())
     throw core::InputError("workspace: min " + format(workspace.min) +
                            " must be below max " + format(workspace.max) + " on every axis");
-  if (cfg.milestones < 1)
-    throw core::InputError("roadmap.milestones: must be >= 1, got " +
-                           std::to_string(cfg.milestones));
-  if (cfg.neighbors < 1)
-    throw core::InputError("roadmap.neighbors: must be >= 1, got " +
-                           std::to_string(cfg.neighbors));
+  core::checkFields(cfg, roadmapFields());  // the bounds the config loader applies
   if (cfg.max_milestones < cfg.milestones)
     throw core::InputError("roadmap.max_milestones: must be >= roadmap.milestones (" +
                            std::to_string(cfg.milestones) + "), got " +
                            std::to_string(cfg.max_milestones));
-  if (!std::isfinite(cfg.clearance_weight) || cfg.clearance_weight < 0)
-    throw core::InputError("roadmap.clearance_weight: must be a finite number >= 0");
-  if (!std::isfinite(cfg.squeeze_weight) || cfg.squeeze_weight < 0)
-    throw core::InputError("roadmap.squeeze_weight: must be a finite number >= 0");
-  if (!std::isfinite(cfg.max_time_s) || cfg.max_time_s <= 0)
-    throw core::InputError("roadmap.max_time_s: must be a finite number of seconds > 0, got " +
-                           std::to_string(cfg.max_time_s));
-  for (const auto& [key, value] : {std::pair{"roadmap.sampler_distance", cfg.sampler_distance},
-                                   std::pair{"roadmap.retract_distance", cfg.retract_distance},
-                                   std::pair{"roadmap.squeeze_radius", cfg.squeeze_radius}})
-    if (!core::isAuto(value) && !(std::isfinite(value) && value > 0))
-      throw core::InputError(std::string(key) + ": must be a length > 0 or auto, got " +
-                             std::to_string(value));
   checkMilestoneSampler(cfg.sampler);
   checkQueryPoint(obstacles, workspace, start, "robot.start");
   checkQueryPoint(obstacles, workspace, goal, "robot.goal");

@@ -27,6 +27,12 @@ struct RoadmapQuery {
 // Asked between samples whether to stop growing (an interrupt, or the run's wall-clock budget).
 using StopRequest = std::function<bool()>;
 
+// The one check of a start or goal point, for the experiment's setup and the roadmap build:
+// throws core::InputError "KEY: (x, y, z) is outside the workspace ..." or "... is inside an
+// obstacle", followed by "; HINT" when a hint is given.
+void checkQueryPoint(const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
+                     const Eigen::Vector3d& p, const std::string& key, const std::string& hint = "");
+
 class RoadmapBuilder {
  public:
   virtual ~RoadmapBuilder() = default;

@@ -72,8 +72,13 @@ struct ContactResolver::Impl {
     push = kPushFraction * tol;
     margin = std::max(2.0 * tol, cell);  // nodes this close look for obstacle features
     fillet = kFilletFraction * cell;
-    buildFeatures();
-    buildConvexEdges();
+    if (!o.empty()) {
+      std::vector<int> verts;
+      std::vector<std::pair<int, int>> edges;
+      o.sharpFeaturesIn(o.bounds(), verts, edges);
+      buildFeatures(verts, edges);
+      buildConvexEdges(edges);
+    }
     buildTopology();
     feature_stamp.assign(features.size(), -1);
     face_stamp.assign(r.faces().rows(), -1);
@@ -81,12 +86,9 @@ struct ContactResolver::Impl {
     feature_nodes.resize(features.size());
   }
 
-  void buildFeatures() {
-    if (obstacles.empty()) return;
+  // Feature points: the sharp vertices, and points along the sharp edges at half a cell.
+  void buildFeatures(const std::vector<int>& verts, const std::vector<std::pair<int, int>>& edges) {
     const auto& mesh = obstacles.merged();
-    std::vector<int> verts;
-    std::vector<std::pair<int, int>> edges;
-    obstacles.sharpFeaturesIn(obstacles.bounds(), verts, edges);
     for (int v : verts) features.push_back(mesh.vertex(v));
     const double spacing = 0.5 * cell;
     for (const auto& [a, b] : edges) {
@@ -101,12 +103,8 @@ struct ContactResolver::Impl {
   // The convex sharp edges with their two faces' normals (faces matched by vertex position, so
   // that parts welded or split by the obstacle set do not matter); edges with other than two
   // faces, or concave ones, are left out.
-  void buildConvexEdges() {
-    if (obstacles.empty()) return;
+  void buildConvexEdges(const std::vector<std::pair<int, int>>& edges) {
     const auto& mesh = obstacles.merged();
-    std::vector<int> verts;
-    std::vector<std::pair<int, int>> edges;
-    obstacles.sharpFeaturesIn(obstacles.bounds(), verts, edges);
     std::unordered_map<std::int64_t, std::vector<int>> faces_at;  // faces by the cell of each vertex
     const double inv = inv_cell;
     for (int f = 0; f < mesh.numFaces(); ++f)

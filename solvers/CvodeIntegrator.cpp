@@ -21,6 +21,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/ConfigFields.h"
 #include "core/Error.h"
 #include "solvers/FirstOrderSystem.h"
 #include "solvers/Integrator.h"
@@ -67,9 +68,10 @@ class CvodeIntegrator final : public Integrator {
   explicit CvodeIntegrator(const IntegratorOptions& o)
       : linear_solver_(o.linear_solver), solver_options_(o.solver), klu_(o.linear_solver == "klu"), rtol_(o.rtol),
         atol_(o.atol) {
-    if (!(rtol_ > 0 && rtol_ < 1))
-      throw core::InputError("simulation.rtol: must be a number strictly between 0 and 1, got " + std::to_string(rtol_));
-    if (!(atol_ > 0)) throw core::InputError("simulation.atol: must be a positive number, got " + std::to_string(atol_));
+    // The simulation table's bounds (planning/ConfigFields.cpp), for options built by hand; atol
+    // arrives resolved, never auto.
+    core::checkNumber("simulation.rtol", rtol_, core::Bound::OpenUnit);
+    core::checkNumber("simulation.atol", atol_, core::Bound::Positive);
     if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_, solver_options_);  // unknown names fail here
   }
   // SUNDIALS holds pointers to this object (user data, the linear solver's content).
@@ -96,7 +98,7 @@ class CvodeIntegrator final : public Integrator {
       std::fill(a, a + n, atol_);
       std::fill(a + n, a + 2 * n, atol_ / h);
       check(CVodeSVtolerances(mem, rtol_, abstol_.get()), "CVodeSVtolerances");
-      // See the top of the file: an internal step spans at most one planner step.
+      // An internal step spans at most one planner step (docs/performance.md#the-cvode-integrator).
       check(CVodeSetMaxStep(mem, h), "CVodeSetMaxStep");
       tolerance_h_ = h;
     }

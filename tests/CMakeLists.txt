@@ -35,6 +35,11 @@ if(bench_sources)
   target_include_directories(softpath_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
+# docs/config-reference.md's generated tables against the field tables (also test_config_fields.cpp).
+add_test(NAME experiments_config_reference
+         COMMAND $<TARGET_FILE:softpath> config-reference ${PROJECT_SOURCE_DIR}/docs/config-reference.md)
+set_tests_properties(experiments_config_reference PROPERTIES LABELS experiments)
+
 # The Python tools of experiments/ (plot_run.py, run_scenarios.py) on a real Ball in Cup run, with
 # the system interpreter their shebang names; skipped (77) without matplotlib and numpy.
 if(EXISTS /usr/bin/python3)

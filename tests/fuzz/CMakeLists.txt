@@ -4,6 +4,10 @@
 # Run them with tests/fuzz/run.sh (docs/failure-modes.md).
 add_library(softpath_fuzz_inputs STATIC
   ${PROJECT_SOURCE_DIR}/experiments/ConfigLoader.cpp
+  ${PROJECT_SOURCE_DIR}/experiments/ConfigOutput.cpp
+  ${PROJECT_SOURCE_DIR}/experiments/ConfigOverrides.cpp
+  ${PROJECT_SOURCE_DIR}/experiments/ConfigSchema.cpp
+  ${PROJECT_SOURCE_DIR}/experiments/ConfigValues.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/FuzzTargets.cpp)
 target_include_directories(softpath_fuzz_inputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(softpath_fuzz_inputs PUBLIC softpath_planning softpath_geometry softpath_core nlohmann_json::nlohmann_json
