@@ -25,8 +25,6 @@ std::vector<std::string> linearSolverChoices() {
   names.push_back("klu");
   return names;
 }
-std::vector<std::string> refactorPolicies() { return {"every_step", "when_needed", "never"}; }
-std::vector<std::string> cholmodMethods() { return {"auto", "supernodal", "simplicial"}; }
 }  // namespace
 
 const FieldTable<RoadmapConfig>& roadmapFields() {
@@ -75,9 +73,9 @@ const FieldTable<SimulationConfig>& simulationFields() {
               "Time integrator. `cvode` is SUNDIALS CVODE: variable-order, variable-step BDF with Newton iterations and an analytic Jacobian, error-controlled by `simulation.rtol` and `simulation.atol`; a step of `dt` from a state the contact resolver or the volume method changed is integrated as its own CVODE problem, restarted from that state; otherwise CVODE goes on from the last step, internal steps capped at `dt` (docs/algorithm.md)."),
           choiceField<SimulationConfig>("linear_solver", &SimulationConfig::linear_solver, linearSolverChoices,
               "Sparse solver of the implicit step. With `cvode`, `cholmod`, `ldlt` and `cg` solve CVODE's Newton systems reduced to the 3N SPD system M + γC + γ²K (gas term exact), as for `implicit_euler`; `klu` factorises CVODE's full 6N Newton matrix with SUNDIALS' KLU (gas term left out of its Jacobian). `klu` is rejected with any other integrator."),
-          choiceField<SimulationConfig>("refactor", &SimulationConfig::refactor, refactorPolicies,
+          choiceField<SimulationConfig>("refactor", &SimulationConfig::refactor, solvers::Integrator::refactorPolicies,
               "When the implicit step refactorises its matrix. *every_step*: one Newton step of backward Euler linearised at the current state (Baraff and Witkin), a fresh factorisation each step. *when_needed*: the last factorisation preconditions conjugate gradients on the current system (gas term included) and the matrix is refactored only when that needs more than 8 iterations; the current system is then solved to a relative residual of 1e-8, so the policy changes the cost, not the result. *never*: one constant matrix per robot and `dt`, factorised once (Liu et al. 2013, \"Fast Simulation of Mass-Spring Systems\"): (M + dt C + dt² L) ⊗ I₃ with L the springs' weighted graph Laplacian, which bounds the spring stiffness from above at any state, turned or stretched; each step minimises the step's incremental potential (the exact nonlinear backward-Euler residual) by preconditioned nonlinear conjugate gradients, the constant factor as preconditioner (the gas's rank-one term by Sherman–Morrison against it), every iterate keeping the incremental potential at or below its start, until the update is below 1e-5 of the velocity or for at most 20 iterations. Stable and dissipative at any `dt`. On small robots it converges to the nonlinear backward-Euler step (within 6e-5 of the velocity change on the 162-node ball at dt 1/240); from about 2500 nodes the cap ends it 10–20% off, no closer than *every_step*; and on Ball in Cup at 10 times the default stiffness it does not reach the goal where *when_needed* does (docs/performance.md). *never* needs a direct solver (`cholmod` or `ldlt`). *when_needed* and *every_step* with `cg` both solve afresh. Not used by `explicit` or by `cvode`, which sets up its Newton matrix when CVODE's own heuristics ask for it. `timing.factorizations` in result.json counts the factorisations (one per run with *never*)."),
-          choiceField<SimulationConfig>("cholmod", &SimulationConfig::cholmod, cholmodMethods,
+          choiceField<SimulationConfig>("cholmod", &SimulationConfig::cholmod, solvers::LinearSolver::cholmodModes,
               "CHOLMOD's factorisation method (`linear_solver: cholmod`): *auto* lets CHOLMOD choose by the flops per non-zero of the factor; the others force one, for solver ablations."),
           numberField<SimulationConfig>("cg_tolerance", &SimulationConfig::cg_tolerance, Bound::OpenUnit, "",
               "Relative residual at which the `cg` solver (Jacobi-preconditioned, warm-started) stops."),

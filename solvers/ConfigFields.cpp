@@ -9,11 +9,6 @@ using core::FieldTable;
 using core::ContactConfig;
 using core::VolumeConfig;
 
-namespace {
-// NLopt's algorithms that global_nlopt drives (GlobalVolumeProjection.cpp).
-std::vector<std::string> nloptAlgorithms() { return {"slsqp", "auglag_lbfgs", "ccsaq"}; }
-}  // namespace
-
 const FieldTable<VolumeConfig>& volumeFields() {
   static const FieldTable<VolumeConfig> table{
       "volume", "Volume preservation.",
@@ -22,7 +17,7 @@ const FieldTable<VolumeConfig>& volumeFields() {
               "How the volume is kept. `local_pressure` (the paper): the gas pressure of `robot.pressure` resists volume change and `robot.limits.max_pressure_change` bounds it. `global_nlopt`: after each step's integration and contact resolution the positions X̃ are projected onto \\|V − V0\\| ≤ ε V0 and the contact planes by minimising E(X) + ½ (X − X̃)ᵀ (M/h²) (X − X̃) with NLopt; velocities follow the correction, V += (X − X̃)/h. Each coordinate moves at most 0.05 R per projection. Steps already inside the band are left alone. A projection that fails (NLopt error, or a constraint still violated afterwards) prunes the link being followed, like a broken limit. See docs/volume.md."),
           core::numberField<VolumeConfig>("tolerance", &VolumeConfig::tolerance, Bound::OpenUnit, "",
               "ε, the relative volume band \\|V − V0\\| / V0 ≤ ε of `global_nlopt` (ignored by `local_pressure`)."),
-          core::choiceField<VolumeConfig>("algorithm", &VolumeConfig::algorithm, nloptAlgorithms,
+          core::choiceField<VolumeConfig>("algorithm", &VolumeConfig::algorithm, globalNloptAlgorithms,
               "NLopt algorithm of `global_nlopt`: `auglag_lbfgs` (augmented Lagrangian around L-BFGS; the fastest on Ball in Cup), `ccsaq` (conservative convex separable quadratic approximations; fewest evaluations, about 2 to 3 times slower per run), `slsqp` (sequential quadratic programming, dense: O(n³) per iteration on the 3N positions, about a second per projection for the 162-node ball, so for small robots only)."),
           core::numberField<VolumeConfig>("xtol_rel", &VolumeConfig::xtol_rel, Bound::OpenUnit, "",
               "Stopping tolerance of `global_nlopt`: relative change of the positions between iterations (with the same fraction of R as an absolute floor, so that coordinates near zero converge too). Looser values (1e-4, 1e-5) stop further from the minimum; on Ball in Cup the skin then strains more, links are pruned for `max_strain` and the run takes 5 to 13 times as many steps."),

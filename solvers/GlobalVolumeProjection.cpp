@@ -10,6 +10,7 @@
 
 #include "core/Error.h"
 #include "core/Volume.h"
+#include "solvers/ConfigFields.h"
 #include "solvers/VolumeMethod.h"
 
 namespace softpath::solvers {
@@ -222,14 +223,14 @@ class GlobalNlopt final : public VolumeMethod {
 
 }  // namespace
 
+std::vector<std::string> globalNloptAlgorithms() {
+  std::vector<std::string> names;
+  for (const auto& a : kAlgorithms) names.push_back(a.name);
+  return names;
+}
+
 std::unique_ptr<VolumeMethod> makeGlobalNlopt(const core::VolumeConfig& config) {
-  if (!(config.tolerance > 0 && config.tolerance < 1))
-    throw core::InputError("volume.tolerance: must be strictly between 0 and 1, got " +
-                           std::to_string(config.tolerance));
-  if (!(config.xtol_rel > 0 && config.xtol_rel < 1))
-    throw core::InputError("volume.xtol_rel: must be strictly between 0 and 1, got " + std::to_string(config.xtol_rel));
-  if (config.max_iterations < 1)
-    throw core::InputError("volume.max_iterations: must be at least 1, got " + std::to_string(config.max_iterations));
+  core::checkFields(config, volumeFields());  // the bounds the config loader applies
   for (const auto& a : kAlgorithms)
     if (config.algorithm == a.name) return std::make_unique<GlobalNlopt>(a, config);
   std::string known;

@@ -1,5 +1,6 @@
 #include "solvers/Integrator.h"
 
+#include <algorithm>
 #include <functional>
 #include <stdexcept>
 #include <utility>
@@ -34,11 +35,14 @@ StepStats Integrator::step(const RobotDynamics& dynamics, const Eigen::Ref<const
 }
 
 std::unique_ptr<Integrator> Integrator::create(const std::string& name, const IntegratorOptions& options) {
-  if (options.refactor != "every_step" && options.refactor != "when_needed" && options.refactor != "never")
+  const std::vector<std::string> policies = refactorPolicies();
+  if (std::find(policies.begin(), policies.end(), options.refactor) == policies.end())
     throw core::InputError("simulation.refactor: unknown policy '" + options.refactor +
                            "' (known: every_step, when_needed, never)");
   return registry().find(name)(options);
 }
+
+std::vector<std::string> Integrator::refactorPolicies() { return {"every_step", "when_needed", "never"}; }
 
 std::vector<std::string> Integrator::names() { return registry().names(); }
 

@@ -42,6 +42,8 @@ class Integrator {
 
   static std::unique_ptr<Integrator> create(const std::string& name, const IntegratorOptions& options = {});
   static std::vector<std::string> names();
+  // The values of simulation.refactor (IntegratorOptions::refactor), in the order messages list them.
+  static std::vector<std::string> refactorPolicies();
 
  protected:
   virtual StepStats doStep(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& external,

@@ -1,7 +1,9 @@
 #include "solvers/LinearSolver.h"
 
+#include <algorithm>
 #include <utility>
 
+#include "core/ConfigFields.h"
 #include "core/Error.h"
 #include "core/Registry.h"
 
@@ -20,12 +22,15 @@ const core::Registry<LinearSolverFactory>& registry() {
 }  // namespace
 
 std::unique_ptr<LinearSolver> LinearSolver::create(const std::string& name, const LinearSolverOptions& options) {
-  if (options.cholmod != "auto" && options.cholmod != "supernodal" && options.cholmod != "simplicial")
+  const std::vector<std::string> modes = cholmodModes();
+  if (std::find(modes.begin(), modes.end(), options.cholmod) == modes.end())
     throw core::InputError("simulation.cholmod: unknown mode '" + options.cholmod + "' (known: auto, supernodal, simplicial)");
-  if (!(options.cg_tolerance > 0 && options.cg_tolerance < 1))
-    throw core::InputError("simulation.cg_tolerance: must be in (0, 1), got " + std::to_string(options.cg_tolerance));
+  // The simulation table's bound (planning/ConfigFields.cpp), for options built by hand.
+  core::checkNumber("simulation.cg_tolerance", options.cg_tolerance, core::Bound::OpenUnit);
   return registry().find(name)(options);
 }
+
+std::vector<std::string> LinearSolver::cholmodModes() { return {"auto", "supernodal", "simplicial"}; }
 
 std::vector<std::string> LinearSolver::names() { return registry().names(); }
 

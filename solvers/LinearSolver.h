@@ -41,6 +41,8 @@ class LinearSolver {
   static std::unique_ptr<LinearSolver> create(const std::string& name, const LinearSolverOptions& options = {});
   // throws InputError for an unknown name or option
   static std::vector<std::string> names();
+  // The values of simulation.cholmod (LinearSolverOptions::cholmod).
+  static std::vector<std::string> cholmodModes();
 };
 
 using LinearSolverFactory = std::function<std::unique_ptr<LinearSolver>(const LinearSolverOptions&)>;

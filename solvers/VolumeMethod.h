@@ -40,5 +40,7 @@ class VolumeMethod {
 std::unique_ptr<VolumeMethod> makeLocalPressure(const core::VolumeConfig& config);
 // volume.algorithm, xtol_rel and max_iterations configure NLopt (throws InputError on bad values).
 std::unique_ptr<VolumeMethod> makeGlobalNlopt(const core::VolumeConfig& config);
+// The values of volume.algorithm: the NLopt algorithms global_nlopt drives.
+std::vector<std::string> globalNloptAlgorithms();
 
 }  // namespace softpath::solvers
