@@ -18,4 +18,11 @@ class IoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// A command stopped by SIGINT, SIGTERM or SIGHUP before it had anything to write (a sweep
+// checking its runs): the CLI turns it into exit code 1, as for an interrupted run.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace softpath::core

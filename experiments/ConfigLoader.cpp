@@ -20,6 +20,7 @@
 #include <system_error>
 
 #include "core/Error.h"
+#include "experiments/YamlLimits.h"
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
 
@@ -149,11 +150,19 @@ void checkName(const Ctx& ctx, const Section& top, const std::string& name) {
   const bool portable = std::all_of(name.begin(), name.end(), [](char ch) {
     return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '-';
   });
-  if (!portable || name == "." || name == "..")
+  if (name == "." || name == "..")
+    failAt(ctx, "name", n, "'" + name + "' names a folder that exists already (this one or its parent); use another name");
+  if (!portable)
     failAt(ctx, "name", n,
            "'" + name +
                "' is not usable as a folder name; use only letters, digits, '_', '.' "
                "and '-'");
+  // out/<name> must fit a file name (255 bytes on most file systems), with room for a suffix.
+  constexpr std::size_t kMaxNameLength = 200;
+  if (name.size() > kMaxNameLength)
+    failAt(ctx, "name", n,
+           std::to_string(name.size()) + " characters, more than the limit of " + std::to_string(kMaxNameLength) +
+               " (it names the output folder out/<name>)");
 }
 
 // yaml-cpp 0.7's LoadAll loops forever, allocating, when a ',' stands where a document's node
@@ -217,6 +226,9 @@ void recordLocations(const Ctx& ctx, const YAML::Node& root, core::ExperimentCon
   record("robot.shape.mesh", node({"robot", "shape", "mesh"}));
   record("simulation.dt", node({"simulation", "dt"}));
   record("simulation.integrator", node({"simulation", "integrator"}));
+  record("roadmap.milestones", node({"roadmap", "milestones"}));
+  record("roadmap.neighbors", node({"roadmap", "neighbors"}));
+  record("obstacles", node({"obstacles"}));
   const YAML::Node obstacles = node({"obstacles"});
   for (std::size_t i = 0; i < cfg.obstacles.size(); ++i) {
     const std::string key = "obstacles[" + std::to_string(i) + "]";
@@ -342,6 +354,7 @@ core::ExperimentConfig parseConfig(const std::string& yaml_text, const std::stri
 
   YAML::Node root;
   try {
+    checkYamlText(ctx.source, yaml_text);
     checkDocumentStarts(ctx, yaml_text);
     const std::vector<YAML::Node> docs = YAML::LoadAll(yaml_text);
     if (docs.size() > 1)
@@ -380,14 +393,10 @@ core::ExperimentConfig loadConfig(const std::string& path,
   if (!fs::exists(st)) throw InputError(path + ": config file not found");
   if (fs::is_directory(st))
     throw InputError(path + ": is a directory, expected a YAML config file");
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the config file for reading");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw InputError(path + ": error while reading the config file");
+  const std::string text = readYamlFile(path, "config file");  // a regular file, bounded: YamlLimits.h
   fs::path abs = fs::absolute(p, ec);
   if (ec) abs = p;
-  return parseConfig(text.str(), path, abs.lexically_normal().parent_path().string(), overrides);
+  return parseConfig(text, path, abs.lexically_normal().parent_path().string(), overrides);
 }
 
 

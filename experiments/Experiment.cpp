@@ -119,6 +119,7 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
 PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   PreparedExperiment e;
   e.config = cfg;
+  checkConfigSize(cfg);
   checkConfigMagnitudes(cfg);
   e.scene = buildScene(cfg);
   checkSceneMagnitudes(cfg, e.scene);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include "core/Error.h"
@@ -25,7 +26,59 @@ void checkPoint(const core::ExperimentConfig& cfg, const std::string& key, const
 
 double largestCoordinate(const core::TriangleMesh& m) { return m.V.size() == 0 ? 0.0 : m.V.cwiseAbs().maxCoeff(); }
 
+// Limits of checkConfigSize, far above any scene of the benchmark (docs/failure-modes.md#limits).
+constexpr long long kMaxMilestones = 10000000;     // a 2 GB roadmap holds about this many
+constexpr long long kMaxNeighbors = 1000;
+constexpr std::size_t kMaxObstacles = 100000;
+constexpr double kMaxObstacleTriangles = 20e6;     // about 4 GB of obstacle structures
+constexpr double kMaxRobotNodes = 200000;          // the implicit step factorises a 3N system
+constexpr double kMeshBytesPerTriangle = 16;       // an OBJ face line is longer; binary STL is 50
+
+double obstacleTriangles(const core::ExperimentConfig& cfg, const core::ObstacleConfig& o) {
+  using Kind = core::ObstacleConfig::Kind;
+  switch (o.kind) {
+    case Kind::Sphere: return 20.0 * std::pow(4.0, o.sphere.subdivisions);
+    case Kind::Box: return 12;
+    case Kind::Cup: return 12.0 * o.cup.segments;
+    case Kind::Mesh: {
+      std::error_code ec;
+      const std::filesystem::path p = std::filesystem::path(cfg.base_dir) / o.mesh.mesh;
+      const auto bytes = std::filesystem::file_size(p, ec);
+      return ec ? 0.0 : static_cast<double>(bytes) / kMeshBytesPerTriangle;  // a missing file is reported later
+    }
+  }
+  return 0;
+}
+
 }  // namespace
+
+void checkConfigSize(const core::ExperimentConfig& cfg) {
+  const auto& rm = cfg.roadmap;
+  // The first batch is sampled at once; growth beyond it (up to max_milestones) is bounded by
+  // roadmap.max_time_s, so max_milestones may stay huge.
+  if (rm.milestones > kMaxMilestones)
+    throw core::InputError(cfg.where("roadmap.milestones") + ": " + std::to_string(rm.milestones) +
+                           " is more than the limit of " + std::to_string(kMaxMilestones) +
+                           " milestones (each takes memory for its links)");
+  if (rm.neighbors > kMaxNeighbors)
+    throw core::InputError(cfg.where("roadmap.neighbors") + ": " + std::to_string(rm.neighbors) +
+                           " is more than the limit of " + std::to_string(kMaxNeighbors));
+  if (cfg.obstacles.size() > kMaxObstacles)
+    throw core::InputError(cfg.where("obstacles") + ": " + std::to_string(cfg.obstacles.size()) +
+                           " obstacles, more than the limit of " + std::to_string(kMaxObstacles));
+  double triangles = 0;
+  for (const auto& o : cfg.obstacles) triangles += obstacleTriangles(cfg, o);
+  if (triangles > kMaxObstacleTriangles)
+    throw core::InputError(cfg.where("obstacles") + ": the obstacles would have about " + num(triangles) +
+                           " triangles, more than the limit of " + num(kMaxObstacleTriangles) +
+                           "; use fewer or coarser ones (sphere subdivisions)");
+  const auto& shape = cfg.robot.shape;
+  if (shape.kind == core::RobotShapeConfig::Kind::Cylinder &&
+      static_cast<double>(shape.segments) * shape.rings > kMaxRobotNodes)
+    throw core::InputError(cfg.where("robot.shape") + ": a cylinder of " + std::to_string(shape.segments) + " x " +
+                           std::to_string(shape.rings) + " nodes, more than the limit of " + num(kMaxRobotNodes) +
+                           " robot nodes");
+}
 
 void checkConfigMagnitudes(const core::ExperimentConfig& cfg) {
   checkPoint(cfg, "workspace", cfg.workspace.min);

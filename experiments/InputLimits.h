@@ -8,6 +8,11 @@
 
 namespace softpath::experiments {
 
+// What a config asks to allocate, estimated before anything is: the roadmap's first milestones and neighbours,
+// the obstacles' count and triangles (meshes estimated from their file size), the robot's nodes.
+// Throws core::InputError naming the key and the limit.
+void checkConfigSize(const core::ExperimentConfig& cfg);
+
 // Workspace corners, start and goal within +-core::kMaxCoordinate, and a workspace whose extent
 // and volume are finite. Throws core::InputError naming the key.
 void checkConfigMagnitudes(const core::ExperimentConfig& cfg);

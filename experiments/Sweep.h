@@ -4,6 +4,7 @@
 // own, so that a crash or a hang stays in one run and --jobs runs them side by side. The runs'
 // result.json files are then gathered into results.csv and an OMPL benchmark log.
 #include <atomic>
+#include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
@@ -28,7 +29,10 @@ struct SweepPlan {
 // Reads and validates a sweep file, every run's config included (loadConfig with the run's
 // overrides), so that nothing starts unless every run can. Throws core::InputError naming the
 // file, the key and its line, or the run id.
-SweepPlan loadSweep(const std::string& path);
+// A sweep holds at most this many runs (docs/failure-modes.md#limits).
+constexpr std::uint64_t kMaxSweepRuns = 100000;
+// With `stop`: checking the runs' configs ends with core::Interrupted once *stop is set.
+SweepPlan loadSweep(const std::string& path, const std::atomic<bool>* stop = nullptr);
 
 struct Shard {
   int index = 1;  // 1-based

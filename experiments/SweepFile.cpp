@@ -14,6 +14,7 @@
 #include "experiments/ConfigLoader.h"
 #include "experiments/Sweep.h"
 #include "experiments/SweepInternal.h"
+#include "experiments/YamlLimits.h"
 
 namespace softpath::experiments {
 
@@ -162,13 +163,13 @@ std::string shortenId(const std::string& id, const std::string& raw) {
 }  // namespace
 
 // ------------------------------------------------------------------------------------ loading
-SweepPlan loadSweep(const std::string& sweep_path) {
+SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop) {
   Source src{sweep_path};
   std::error_code ec;
-  if (!fs::is_regular_file(sweep_path, ec)) throw InputError(sweep_path + ": sweep file not found");
+  const std::string text = readYamlFile(sweep_path, "sweep file");  // a regular file, bounded: YamlLimits.h
   YAML::Node root;
   try {
-    root = YAML::LoadFile(sweep_path);
+    root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const std::string line = e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1);
     throw InputError(sweep_path + line + ": malformed YAML: " + e.msg);
@@ -331,6 +332,18 @@ SweepPlan loadSweep(const std::string& sweep_path) {
     }
   }
 
+  // The count first: a cross product of a few short lists can be billions of runs, and each run
+  // is held and checked below.
+  std::uint64_t count = 0;
+  for (const auto& block : blocks) {
+    std::uint64_t n = bases.size();
+    for (const auto& [key, values] : block) n = values.empty() ? 0 : std::min<std::uint64_t>(n * values.size(), kMaxSweepRuns + 1);
+    count = std::min<std::uint64_t>(count + n, kMaxSweepRuns + 1);
+  }
+  if (count > kMaxSweepRuns)
+    throw InputError(sweep_path + ": the cross product has more than " + std::to_string(kMaxSweepRuns) +
+                     " runs, the limit (before `exclude`); split it into several sweep files");
+
   // Expand: per base, per block, the cross product in file order with the last key fastest.
   std::set<std::string> raw_ids;
   for (const auto& b : bases) {
@@ -387,7 +400,12 @@ SweepPlan loadSweep(const std::string& sweep_path) {
     }
 
   // Every run's config, in-process: a bad combination stops the sweep before anything runs.
+  std::size_t checked = 0;
   for (const auto& r : plan.runs) {
+    if (stop && stop->load())
+      throw core::Interrupted(sweep_path + ": interrupted while checking its runs (" + std::to_string(checked) + " of " +
+                              std::to_string(plan.runs.size()) + " checked); nothing ran");
+    ++checked;
     try {
       loadConfig(r.base_path, r.overrides);
     } catch (const InputError& e) {

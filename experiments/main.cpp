@@ -125,11 +125,11 @@ int cmdSweep(const std::string& sweep_path, const std::string& out, const std::s
   if (!shard.empty()) opt.shard = experiments::parseShard(shard);
   if (jobs < 1) throw core::InputError("--jobs " + std::to_string(jobs) + ": must be at least 1");
   opt.jobs = jobs;
-  const experiments::SweepPlan plan = experiments::loadSweep(sweep_path);
+  catchStopSignals(false);  // so that Ctrl-C ends the checking of the runs and wakes the wait for them
+  const experiments::SweepPlan plan = experiments::loadSweep(sweep_path, &g_interrupted);
   opt.out_dir = out;
   opt.progress = !quiet && isatty(STDOUT_FILENO);
   opt.interrupt = &g_interrupted;
-  catchStopSignals(false);  // so that Ctrl-C wakes the sweep from waiting for its runs
   const experiments::SweepSummary s = experiments::runSweep(plan, opt);
   std::printf("%s\n", s.line.c_str());
   return s.exit_code;
@@ -319,6 +319,14 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const core::IoError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
+    return 1;
+  } catch (const core::Interrupted& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // Not a bug: the input asked for more memory than there is (or than ulimit -v allows).
+    std::fprintf(stderr, "error: out of memory (the limits in docs/failure-modes.md#limits keep most inputs "
+                         "far below it; a smaller roadmap, robot or scene needs less)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());

@@ -1,6 +1,10 @@
 #include "geometry/ObstacleFeatures.h"
 
+#include "core/Error.h"
+#include "geometry/BoxPairs.h"
+
 #include <algorithm>
+#include <string>
 #include <limits>
 #include <optional>
 #include <utility>
@@ -9,6 +13,9 @@ namespace softpath::geometry::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Bounds on what overlapping obstacles can make findCreases hold (docs/failure-modes.md#limits).
+constexpr std::size_t kMaxCandidatePairs = 50000000;
+constexpr std::size_t kMaxCreases = 2000000;
 
 // The segment where two non-coplanar triangles intersect, if it has positive length.
 std::optional<std::pair<Vec3, Vec3>> triangleIntersection(const Tri& A, const Tri& B, double ztol,
@@ -120,46 +127,29 @@ std::vector<Crease> findCreases(const core::TriangleMesh& mesh, const std::vecto
   if (tris.empty()) return creases;
   const auto& F = mesh.F;
   const double ztol = touch_tol, min_length = 1e-9 * grid.h;
-  // Candidate partners of each triangle: later triangles listed in the cells its own box
-  // reaches whose boxes overlap its box (intersecting triangles always do).
-  std::vector<int> partners;
-  for (int ti = 0; ti < static_cast<int>(tris.size()); ++ti) {
-    const Tri& A = tris[ti];
-    partners.clear();
-    std::array<int, 3> r0, r1;
-    grid.cellRange((A.lo.array() - ztol).matrix(), (A.hi.array() + ztol).matrix(), r0, r1);
-    for (int k = r0[2]; k <= r1[2]; ++k)
-      for (int j = r0[1]; j <= r1[1]; ++j)
-        for (int i = r0[0]; i <= r1[0]; ++i) {
-          const int c = grid.index(i, j, k);
-          for (int s = grid.tri_start[c]; s < grid.tri_start[c + 1]; ++s) {
-            const int tj = grid.tri_items[s];
-            if (tj <= ti) continue;
-            const Tri& B = tris[tj];
-            if ((A.lo.array() > B.hi.array() + ztol).any() ||
-                (B.lo.array() > A.hi.array() + ztol).any())
-              continue;
-            partners.push_back(tj);
-          }
-        }
-    std::sort(partners.begin(), partners.end());
-    partners.erase(std::unique(partners.begin(), partners.end()), partners.end());
-    for (const int tj : partners) {
-      bool adjacent = false;
-      for (int x = 0; x < 3 && !adjacent; ++x)
-        for (int y = 0; y < 3 && !adjacent; ++y) adjacent = weld[F(ti, x)] == weld[F(tj, y)];
-      if (adjacent) continue;
-      const auto seg = triangleIntersection(tris[ti], tris[tj], ztol, min_length);
-      if (!seg) continue;
-      Crease cr;
-      cr.p0 = seg->first;
-      cr.p1 = seg->second;
-      const Vec3 sum = tris[ti].unit + tris[tj].unit;
-      cr.bisector = sum.squaredNorm() > 1e-12 ? Vec3(sum.normalized()) : tris[ti].unit;
-      cr.tri_a = ti;
-      cr.tri_b = tj;
-      creases.push_back(cr);
-    }
+  // Candidate pairs: triangles whose boxes overlap (intersecting triangles always do), in
+  // increasing (ti, tj) order, found by boxes rather than by the grid's cells (BoxPairs.h).
+  std::vector<Vec3> los(tris.size()), his(tris.size());
+  for (std::size_t t = 0; t < tris.size(); ++t) los[t] = tris[t].lo, his[t] = tris[t].hi;
+  for (const auto& [ti, tj] : overlappingBoxPairs(los, his, ztol, kMaxCandidatePairs)) {
+    bool adjacent = false;
+    for (int x = 0; x < 3 && !adjacent; ++x)
+      for (int y = 0; y < 3 && !adjacent; ++y) adjacent = weld[F(ti, x)] == weld[F(tj, y)];
+    if (adjacent) continue;
+    const auto seg = triangleIntersection(tris[ti], tris[tj], ztol, min_length);
+    if (!seg) continue;
+    Crease cr;
+    cr.p0 = seg->first;
+    cr.p1 = seg->second;
+    const Vec3 sum = tris[ti].unit + tris[tj].unit;
+    cr.bisector = sum.squaredNorm() > 1e-12 ? Vec3(sum.normalized()) : tris[ti].unit;
+    cr.tri_a = ti;
+    cr.tri_b = tj;
+    creases.push_back(cr);
+    if (creases.size() > kMaxCreases)
+      throw core::InputError("obstacles: they intersect one another along more than " + std::to_string(kMaxCreases) +
+                             " segments, the limit: merge overlapping obstacles into one closed mesh, or use "
+                             "coarser ones");
   }
   // Bucket creases like triangles: every cell whose inflated box their bounding box reaches.
   const double inflate = margin + 1e-9 * grid.h;

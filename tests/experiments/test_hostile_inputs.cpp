@@ -137,6 +137,80 @@ std::vector<Case> cases() {
       {"CylinderLongerThanTheWorkspaceOther", "",
        {{"config.yaml", replaced("icosphere: {radius: 0.5, subdivisions: 1}", "cylinder: {radius: 0.3, length: 12, axis: [1, 0, 0]}")}},
        "run config.yaml --out out --quiet", 2, {"robot.shape", "wider than the workspace", "along x"}},
+      {"NulByteInTheConfig", "", {{"config.yaml", std::string("name: ho\0stile\nseed: 1\n", 20)}},
+       "validate config.yaml", 2, {"config.yaml:1", "NUL byte", "column 9"}},
+      {"NulByteInASweepFileOther", "", {{"sweep.yaml", std::string("name: s\nbase: config.yaml\0\n", 28)}},
+       "sweep sweep.yaml --out out --quiet", 2, {"sweep.yaml:2", "NUL byte"}},
+      {"NameDotDotMessageIsAccurate", "", {{"config.yaml", replaced("name: hostile", "name: ..")}}, "validate config.yaml",
+       2, {"config.yaml:1", "name", "'..' names a folder that exists already"}},
+      {"NameOf300CharactersWithoutOut", "", {{"config.yaml", replaced("name: hostile", "name: " + std::string(300, 'n'))}},
+       "run config.yaml --quiet", 2, {"config.yaml:1", "name", "300 characters", "limit of 200"}},
+      {"NameWithASlashOther", "", {{"config.yaml", replaced("name: hostile", "name: a/b")}}, "run config.yaml --quiet", 2,
+       {"config.yaml:1", "name", "not usable as a folder name"}},
+      // ---- configs and sweeps that would allocate without bound ----
+      {"ValidateDevZero", "", {}, "validate /dev/zero", 2, {"/dev/zero", "config file", "not a regular file"}},
+      {"RunAFifoAsTheConfigOther", "mkfifo fifo.yaml", {}, "run fifo.yaml --quiet", 2, {"fifo.yaml", "not a regular file"}},
+      {"SweepDevZeroOther", "", {}, "sweep /dev/zero --out out", 2, {"/dev/zero", "sweep file", "not a regular file"}},
+      {"ConfigAboveTheSizeLimitOther", "truncate -s 9M big.yaml", {}, "validate big.yaml", 2, {"big.yaml", "limit of 8 MiB"}},
+      {"TwoBillionMilestones", "", {{"config.yaml", replaced("simulation:", "roadmap: {milestones: 2000000000}\nsimulation:")}},
+       "run config.yaml --out out --quiet", 2, {"config.yaml:11", "roadmap.milestones", "limit of 10000000"}},
+      {"TwoBillionNeighborsOther", "", {{"config.yaml", replaced("simulation:", "roadmap: {neighbors: 2000000000}\nsimulation:")}},
+       "validate config.yaml", 2, {"config.yaml:11", "roadmap.neighbors", "limit of 1000"}},
+      {"AliasesExpandingToThousandsOfFineSpheres", "",
+       {{"config.yaml", replaced("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}\n",
+                                 "  - &s {sphere: {center: [3, 3, 5], radius: 0.2, subdivisions: 6}}\n" + [] {
+                                   std::string t;
+                                   for (int i = 0; i < 3000; ++i) t += "  - *s\n";
+                                   return t;
+                                 }())}},
+       "validate config.yaml", 2, {"config.yaml:5", "obstacles", "triangles", "limit"}},
+      {"AliasBombOther", "",
+       {{"config.yaml", [] {
+           std::string t = "x0: &x0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+           for (int i = 1; i < 9; ++i) {
+             const std::string n = std::to_string(i), prev = std::to_string(i - 1);
+             t += "x";
+             t += n;
+             t += ": &x";
+             t += n;
+             t += " [";
+             for (int k = 0; k < 10; ++k) {
+               t += k ? ", *x" : "*x";
+               t += prev;
+             }
+             t += "]\n";
+           }
+           return t + kConfig;
+         }()}},
+       "validate config.yaml", 2, {"config.yaml:", "expands to more than 1000000 nodes"}},
+      {"YamlNestedTenThousandDeepOther", "", {{"config.yaml", "name: d\nx: " + deep('[', ']', 10000) + "\n"}},
+       "validate config.yaml", 2, {"config.yaml:2", "nested deeper than the limit of 64"}},
+      {"SweepOfABillionRuns", "",
+       {{"sweep.yaml", [] {
+           std::string list = "[";
+           for (int i = 0; i < 1000; ++i) {
+             if (i) list += ", ";
+             list += std::to_string(1 + i);
+           }
+           list += "]";
+           return "name: s\nbase: config.yaml\nparameters:\n  robot.mass: " + list + "\n  simulation.max_steps: " + list +
+                  "\n  roadmap.neighbors: " + list + "\n";
+         }()}},
+       "sweep sweep.yaml --out out --quiet", 2, {"sweep.yaml", "more than 100000 runs"}},
+      {"SweepOfAMillionRunsByGroupsOther", "",
+       {{"sweep.yaml", [] {
+           std::string list = "[";
+           for (int i = 0; i < 1000; ++i) {
+             if (i) list += ", ";
+             list += std::to_string(1 + i);
+           }
+           list += "]";
+           return "name: s\nbase: config.yaml\nseeds: " + list + "\ngroups:\n  - {robot.mass: " + list + "}\n";
+         }()}},
+       "sweep sweep.yaml --out out --quiet", 2, {"sweep.yaml", "more than 100000 runs"}},
+      {"CylinderRobotOfAMillionNodesOther", "",
+       {{"config.yaml", replaced("icosphere: {radius: 0.5, subdivisions: 1}", "cylinder: {radius: 0.3, length: 2, segments: 1000, rings: 1000}")}},
+       "validate config.yaml", 2, {"robot.shape", "limit of 200000"}},
       // ---- I/O failures ----
       {"FileSizeLimitWhileWriting", "", config, "run config.yaml --out out --quiet", 1,
        {"cannot write", "out/.softpath-staging/", "File too large"}},

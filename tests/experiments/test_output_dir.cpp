@@ -236,3 +236,35 @@ TEST(FullDisk, ARunOnAFullFilesystemEndsWithExitOneNamingThePathAndLeavesNoTempo
   EXPECT_FALSE(fs::exists(mnt / "out" / ".softpath-staging")) << "the staged files are removed to free the space";
   umount(mnt.c_str());
 }
+
+// A sweep of 90 000 runs checks every run's config before it starts one (about 45 s): SIGTERM,
+// SIGINT or SIGHUP during the check ends it with exit 1 and nothing run.
+class SweepCheckSignal : public ::testing::TestWithParam<int> {};
+
+TEST_P(SweepCheckSignal, EndsTheCheckingOfItsRunsWithExitOne) {
+  const Scratch s("sweep_check_" + std::to_string(GetParam()));
+  std::string masses = "[", steps = "[";
+  for (int i = 0; i < 300; ++i) {
+    if (i) masses += ", ", steps += ", ";
+    masses += std::to_string(1 + i);
+    steps += std::to_string(10 + i);
+  }
+  softpath::test_support::writeFile(s.path / "sweep.yaml", "name: big\nbase: " + kBallInCup +
+                                                               "\nparameters:\n  robot.mass: " + masses +
+                                                               "]\n  simulation.max_steps: " + steps + "]\n");
+  const fs::path log = s.path / "sweep.log";
+  const pid_t pid = spawnSoftpath({"sweep", (s.path / "sweep.yaml").string(), "--out", (s.path / "out").string()}, log);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_EQ(kill(pid, GetParam()), 0);
+  const int status = waitOrKill(pid, std::chrono::seconds(20));
+  ASSERT_NE(status, -1) << "the sweep went on checking for 20 s after the signal";
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
+  EXPECT_NE(readFile(log).find("interrupted while checking its runs"), std::string::npos) << readFile(log);
+  EXPECT_FALSE(fs::exists(s.path / "out" / "runs")) << "nothing ran";
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, SweepCheckSignal, ::testing::Values(SIGTERM, SIGINT, SIGHUP),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(info.param == SIGTERM ? "Sigterm" : info.param == SIGINT ? "Sigint" : "Sighup");
+                         });

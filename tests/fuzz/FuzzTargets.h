@@ -16,4 +16,15 @@ bool loadConfigBytes(const std::uint8_t* data, std::size_t size);
 // geometry::loadMesh as an obstacle and then as a robot. Returns true when both accepted it.
 bool loadMeshBytes(const std::uint8_t* data, std::size_t size, const std::string& ext);
 
+// The bytes as a run's result.json (and again as its roadmap.json) for `softpath view`
+// (experiments::viewerData), beside a valid rest.obj and frame. Returns true when accepted.
+bool loadViewerJsonBytes(const std::uint8_t* data, std::size_t size);
+
+// The bytes as a run's rest.obj, only frame and scene.obj for `softpath view`.
+bool loadViewerObjBytes(const std::uint8_t* data, std::size_t size);
+
+// The bytes as a sweep file over a small valid base config (experiments::loadSweep, which checks
+// every run's config). Returns true when accepted.
+bool loadSweepBytes(const std::uint8_t* data, std::size_t size);
+
 }  // namespace softpath::fuzz

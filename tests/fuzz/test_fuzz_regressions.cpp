@@ -34,8 +34,11 @@ std::map<std::string, bool> replay(const std::string& target) {
       if (!entry.is_regular_file()) continue;
       const std::vector<std::uint8_t> bytes = readBytes(entry.path());
       SCOPED_TRACE(entry.path().string());
-      const bool ok = target == "config" ? softpath::fuzz::loadConfigBytes(bytes.data(), bytes.size())
-                                         : softpath::fuzz::loadMeshBytes(bytes.data(), bytes.size(), "." + target);
+      const bool ok = target == "config"        ? softpath::fuzz::loadConfigBytes(bytes.data(), bytes.size())
+                      : target == "viewer_json" ? softpath::fuzz::loadViewerJsonBytes(bytes.data(), bytes.size())
+                      : target == "viewer_obj"  ? softpath::fuzz::loadViewerObjBytes(bytes.data(), bytes.size())
+                      : target == "sweep"       ? softpath::fuzz::loadSweepBytes(bytes.data(), bytes.size())
+                                                : softpath::fuzz::loadMeshBytes(bytes.data(), bytes.size(), "." + target);
       accepted[std::string(kind) + "/" + entry.path().filename().string()] = ok;
     }
   }
@@ -102,4 +105,25 @@ TEST(FuzzRegressions, EveryFormerCrashIsRefusedAsBadInput) {
       }
     }
   }
+}
+
+TEST(FuzzRegressions, ViewerJsonInputsLoadOrFailCleanly) {
+  const auto r = replay("viewer_json");
+  EXPECT_TRUE(r.at("corpus/result.json"));
+  EXPECT_TRUE(r.at("corpus/roadmap.json"));
+  EXPECT_TRUE(r.at("corpus/nested.json"));
+}
+
+TEST(FuzzRegressions, ViewerObjInputsLoadOrFailCleanly) {
+  const auto r = replay("viewer_obj");
+  EXPECT_TRUE(r.at("corpus/rest.obj"));
+  EXPECT_TRUE(r.at("corpus/quad.obj"));
+  EXPECT_TRUE(r.at("corpus/normals.obj"));
+}
+
+TEST(FuzzRegressions, SweepInputsLoadOrFailCleanly) {
+  const auto r = replay("sweep");
+  EXPECT_TRUE(r.at("corpus/small.yaml"));
+  EXPECT_TRUE(r.at("corpus/groups.yaml"));
+  EXPECT_TRUE(r.at("corpus/alias.yaml"));
 }
