@@ -11,7 +11,7 @@ seconds=${2:-30}
 runs=${3:--1}
 src=$(cd "$(dirname "$0")" && pwd)
 failed=()
-for target in config obj off stl ply; do
+for target in config obj off stl ply viewer_json viewer_obj sweep; do
   bin="$build/tests/fuzz/fuzz_$target"
   work="$build/fuzz-corpus/$target"
   artifacts="$build/fuzz-artifacts/$target"
@@ -21,7 +21,11 @@ for target in config obj off stl ply; do
   echo "== fuzz_$target: ${seconds}s"
   # -timeout: an input that takes longer is reported as a hang; -rss_limit_mb: as a memory blow-up.
   # -seed: the same mutations on every run (FUZZ_SEED=0 for a random one), so that CI repeats.
-  if ! "$bin" -seed="${FUZZ_SEED:-1}" -runs="$runs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  # A sweep checks every run's config: inputs of at most 1 KiB keep a run of the cross product
+  # within the 10 s timeout (its lists stay short).
+  extra=()
+  [ "$target" = sweep ] && extra=(-max_len=1024)
+  if ! "$bin" ${extra[@]+"${extra[@]}"} -seed="${FUZZ_SEED:-1}" -runs="$runs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$artifacts/" "$work" "${seeds[@]}" 2>"$build/fuzz-$target.log"; then
     failed+=("$target")
     tail -n 40 "$build/fuzz-$target.log"
