@@ -122,7 +122,10 @@ bool hasKey(const Block& b, const std::string& key) {
 struct ExcludeRule {
   std::vector<std::pair<std::string, std::vector<std::string>>> match;  // every key must take one of its values
   bool matches(const std::vector<std::pair<std::string, std::string>>& combo) const {
-    for (const auto& [key, values] : match) {
+    // A named reference, not a structured binding: clang 14 cannot capture a binding in a lambda.
+    for (const auto& rule : match) {
+      const std::string& key = rule.first;
+      const std::vector<std::string>& values = rule.second;
       auto it = std::find_if(combo.begin(), combo.end(), [&](const auto& kv) { return kv.first == key; });
       if (it == combo.end() || std::find(values.begin(), values.end(), it->second) == values.end()) return false;
     }
