@@ -17,6 +17,9 @@ constexpr std::uintmax_t kMiB = 1024 * 1024;
 // distances, volumes and the energy bound overflow or lose all precision long before 1e308, and
 // no scene needs them (a kilometre in nanometres is 1e12).
 constexpr double kMaxCoordinate = 1e12;
+// Robot mass: node masses, their moments and mass-weighted centroids overflow near 1e308 / N;
+// 1e12 leaves room for any unit (a tonne in milligrams is 1e9).
+constexpr double kMaxMass = 1e12;
 
 // Throws InputError unless `path` is a regular file of at most max_bytes. `what` names the file's
 // role in the message ("config file", "mesh file", "result.json").

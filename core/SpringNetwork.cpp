@@ -116,10 +116,11 @@ double SpringNetwork::halfThickness() const {
   const int n = numNodes();
   if (n == 0) return 0;
   const Eigen::Vector3d c = centroid(rest_);
+  const double total = totalMass();
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (int i = 0; i < n; ++i) {
     const Eigen::Vector3d d = rest_.segment<3>(3 * i) - c;
-    cov += masses_[i] * d * d.transpose();
+    cov += (masses_[i] / total) * d * d.transpose();  // mass fractions: no overflow for any mass
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
   const Eigen::Vector3d thinnest = eig.eigenvectors().col(0);  // eigenvalues ascend

@@ -20,6 +20,7 @@
 #include <system_error>
 
 #include "core/Error.h"
+#include "core/InputLimits.h"
 #include "experiments/YamlLimits.h"
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
@@ -272,6 +273,9 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   checkInWorkspace(ctx, robot, "start", r.start, cfg.workspace);
   checkInWorkspace(ctx, robot, "goal", r.goal, cfg.workspace);
   robot.number("mass", r.mass, Bound::Positive);
+  if (r.mass > core::kMaxMass)
+    failAt(ctx, robot.path("mass"), robot.where("mass"),
+           "must be at most 1e12 (mass-weighted sums overflow beyond), got " + fmt(r.mass));
   parseFields(robot.sub("springs"), r.springs, core::springsFields());
   parseFields(robot.sub("pressure"), r.pressure, core::pressureFields());
   parseFields(robot.sub("limits"), r.limits, core::limitsFields());

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <filesystem>
 
@@ -130,6 +131,9 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
 
   const core::RobotConfig& rc = cfg.robot;
   e.resolved.edge_stiffness = rc.springs.stiffness * rc.mass;
+  if (!(e.resolved.edge_stiffness <= std::numeric_limits<double>::max()))
+    throw core::InputError(cfg.where("robot.springs.stiffness") + ": robot.springs.stiffness x robot.mass overflows (" +
+                           std::to_string(rc.springs.stiffness) + " x " + std::to_string(rc.mass) + ")");
   core::SpringNetwork rest(e.scene.robot, {rc.mass, e.resolved.edge_stiffness, rc.springs.bending});
   // Place the robot with its mass centroid at the start.
   core::TriangleMesh placed = e.scene.robot;
