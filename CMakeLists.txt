@@ -28,6 +28,12 @@ endif()
 if(SOFTPATH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  # GCC's flow analysis sees through the sanitizer's instrumentation poorly: under ASan g++ 12
+  # reports std::regex's own std::function members (MeshIO.cpp) as maybe uninitialised. The
+  # Release build keeps the warning, as an error in CI.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(softpath_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
