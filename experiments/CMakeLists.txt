@@ -17,11 +17,9 @@ target_compile_definitions(softpath-core PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_
 add_executable(softpath launch.cpp)
 target_link_libraries(softpath PRIVATE softpath_warnings)
 target_include_directories(softpath PRIVATE ${PROJECT_SOURCE_DIR})
-# Static: no dynamic loader runs before its first instruction (ASan cannot link statically).
-if(SOFTPATH_SANITIZE)
-  target_link_options(softpath PRIVATE -static-libstdc++ -static-libgcc)
-else()
-  target_link_options(softpath PRIVATE -static)
-endif()
+# Static and never instrumented, in sanitizer builds too: neither a dynamic loader nor a sanitizer
+# runtime (milliseconds of set-up) runs before its first instruction blocks the signals.
+target_compile_options(softpath PRIVATE -fno-sanitize=all)
+target_link_options(softpath PRIVATE -static -fno-sanitize=all)
 add_dependencies(softpath softpath-core)
 install(TARGETS softpath softpath-core RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

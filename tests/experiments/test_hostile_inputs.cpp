@@ -1,5 +1,5 @@
 // Hostile input on the real binary, the second round of issue 20: each case is one finding, or
-// one made up of the same kind (suffix Other). Every command runs under `ulimit -v 2000000` and a
+// one made up of the same kind (suffix Other). Every command runs under `ulimit -v 2000000` (not under ASan) and a
 // timeout: it must exit 0, 1 or 2 (the case says which), never 3 and never by a signal, with a
 // message naming the file, key or limit.
 #include <gtest/gtest.h>
@@ -18,6 +18,18 @@
 namespace fs = std::filesystem;
 
 namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
 
 const char* const kConfig = R"(name: hostile
 seed: 1
@@ -244,9 +256,12 @@ TEST_P(HostileInput, EndsWithItsExitCodeAndANamedCauseWithinTwoGigabytes) {
     ASSERT_EQ(std::system(setup.c_str()), 0) << setup;
   }
   write(true);
-  // 200 KiB of file size for the case that needs a full disk; 2 GB of address space for all.
-  const std::string limits = c.name == "FileSizeLimitWhileWriting" ? "ulimit -f 200; " : "";
-  const std::string cmd = "cd " + dir.path.string() + " && (ulimit -v 2000000; " + limits + "exec timeout -k 5 120 " +
+  // 200 KiB of file size for the case that needs a full disk; 2 GB of address space for all,
+  // except under AddressSanitizer, which reserves terabytes of shadow address space at start
+  // (the Release tree checks the bound).
+  const std::string limits = (c.name == "FileSizeLimitWhileWriting" ? "ulimit -f 200; " : "") +
+                             std::string(kAddressSanitizer ? "" : "ulimit -v 2000000; ");
+  const std::string cmd = "cd " + dir.path.string() + " && (" + limits + "exec timeout -k 5 120 " +
                           SOFTPATH_BINARY + " " + c.command + ") > stdout.txt 2> stderr.txt < /dev/null";
   const int status = std::system(cmd.c_str());
   ASSERT_TRUE(WIFEXITED(status)) << cmd;
