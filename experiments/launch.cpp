@@ -12,15 +12,11 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "experiments/StopSignals.h"
 #include "solvers/ThreadPinning.h"
 
 int main(int, char** argv) {
-  sigset_t s;
-  sigemptyset(&s);
-  sigaddset(&s, SIGINT);
-  sigaddset(&s, SIGTERM);
-  sigaddset(&s, SIGHUP);
-  sigprocmask(SIG_BLOCK, &s, nullptr);
+  softpath::experiments::blockStopSignals();
   // OpenBLAS and OpenMP size their pools when they load: set before the core starts, it needs
   // no restart of its own.
   softpath::solvers::pinThreadsInEnvironment();

@@ -16,6 +16,7 @@
 #include "experiments/ConfigLoader.h"
 #include "experiments/ConfigReference.h"
 #include "experiments/Experiment.h"
+#include "experiments/StopSignals.h"
 #include "experiments/SelfExecutable.h"
 #include "experiments/SlurmArray.h"
 #include "experiments/Sweep.h"
@@ -32,14 +33,7 @@ extern "C" void onSignal(int) { g_interrupted.store(true); }
 // initialisers included (a preinit function of the executable runs first): one that arrives in
 // the first milliseconds stays pending until main() catches it, instead of killing the process
 // before it has written anything.
-extern "C" void blockStopSignalsEarly(int, char**, char**) {
-  sigset_t s;
-  sigemptyset(&s);
-  sigaddset(&s, SIGINT);
-  sigaddset(&s, SIGTERM);
-  sigaddset(&s, SIGHUP);
-  sigprocmask(SIG_BLOCK, &s, nullptr);
-}
+extern "C" void blockStopSignalsEarly(int, char**, char**) { softpath::experiments::blockStopSignals(); }
 __attribute__((section(".preinit_array"), used)) void (*kBlockStopSignalsEarly)(int, char**, char**) =
     blockStopSignalsEarly;
 
@@ -48,13 +42,8 @@ __attribute__((section(".preinit_array"), used)) void (*kBlockStopSignalsEarly)(
 // thread-pinning restart below, and a sweep starts its runs with them blocked (SweepRunner.cpp): one
 // that arrives before a command takes it stays pending instead of killing the process before it
 // has written anything.
-constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
-sigset_t stopSignals() {
-  sigset_t s;
-  sigemptyset(&s);
-  for (int sig : kStopSignals) sigaddset(&s, sig);
-  return s;
-}
+using softpath::experiments::kStopSignals;
+sigset_t stopSignals() { return softpath::experiments::stopSignalSet(); }
 // restart: with SA_RESTART, so that file writes go on undisturbed; without, so that a signal
 // wakes a wait (for runs, children, connections) to look at g_interrupted.
 void catchStopSignals(bool restart) {
