@@ -35,10 +35,10 @@ struct BoxObstacleConfig {
 struct CupObstacleConfig {
   Eigen::Vector3d base_center = Eigen::Vector3d::Zero();
   double outer_radius = 1.45;
-  double rim_radius = 0.9;      // inner radius of the opening
-  double cavity_radius = 1.3;   // inner radius of the cavity below the rim
+  double rim_radius = 0.9;     // inner radius of the opening
+  double cavity_radius = 1.3;  // inner radius of the cavity below the rim
   double height = 2.6;
-  double wall = 0.15;           // floor thickness and rim lip height scale
+  double wall = 0.15;  // floor thickness and rim lip height scale
   int segments = 42;
 };
 struct ObstacleConfig {
@@ -64,7 +64,8 @@ struct RobotShapeConfig {
   int segments = 24;
   int rings = 14;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
-  bool round_ends = false;  // hemispherical ends (a capsule of the same length) instead of flat caps
+  bool round_ends =
+      false;  // hemispherical ends (a capsule of the same length) instead of flat caps
   // mesh
   std::string mesh;
 };
@@ -81,7 +82,7 @@ struct SpringsConfig {
 };
 
 struct PressureConfig {
-  double nRT = kAuto;  // auto: nRT = bulk_ratio * (k_edge / R) * V0
+  double nRT = kAuto;       // auto: nRT = bulk_ratio * (k_edge / R) * V0
   double bulk_ratio = 4.0;  // gas bulk modulus nRT/V0 in units of k_edge / R
 };
 
@@ -117,9 +118,10 @@ struct RoadmapConfig {
   std::string sampler = "uniform";  // roadmap.sampler: a name of milestoneSamplerNames()
   double sampler_distance = kAuto;  // gaussian / bridge pair distance; auto = 2 R
   bool retract = true;              // move milestones toward the medial axis before linking
-  double retract_distance = kAuto;  // clearance up to which milestones move; auto = centering distance
-  bool shortcut = true;       // straighten path estimates through visible milestones
-  bool centering = true;      // move path estimates away from the obstacles (elastic band)
+  double retract_distance =
+      kAuto;              // clearance up to which milestones move; auto = centering distance
+  bool shortcut = true;   // straighten path estimates through visible milestones
+  bool centering = true;  // move path estimates away from the obstacles (elastic band)
   double centering_distance = kAuto;  // obstacles nearer than this push the path; auto = 3 R
 };
 
@@ -139,16 +141,17 @@ struct SimulationConfig {
   double atol = kAuto;
   double dt = 0.0025;
   int max_steps = 20000;
-  double goal_tolerance = kAuto;   // length; auto = 0.1 R
-  double path_gain = 300.0;        // kp [1/s^2] of the path-following acceleration
-  double path_damping = kAuto;     // kd [1/s]; auto = 2 sqrt(kp) (critical)
-  double lookahead = kAuto;        // carrot distance along the path; auto = R
-  double stall_time = 1.0;         // simulated seconds without progress before a link is pruned
+  double goal_tolerance = kAuto;  // length; auto = 0.1 R
+  double path_gain = 300.0;       // kp [1/s^2] of the path-following acceleration
+  double path_damping = kAuto;    // kd [1/s]; auto = 2 sqrt(kp) (critical)
+  double lookahead = kAuto;       // carrot distance along the path; auto = R
+  double stall_time = 1.0;        // simulated seconds without progress before a link is pruned
   // The path force eases as strain or pressure near their limits and grows while the robot
   // stalls (planning/AdaptiveDrive.h); off: path_gain always.
   bool adaptive_drive = true;
   int gentle_retries = 2;  // retries of a link that broke a limit, each with half the drive
-  double prune_radius = kAuto;  // links passing this near a failure are pruned with it; auto = 1.5 R
+  double prune_radius =
+      kAuto;  // links passing this near a failure are pruned with it; auto = 1.5 R
   double max_wall_s = 3600.0;
 };
 
@@ -191,7 +194,9 @@ struct ExperimentConfig {
   // "file:line: key" for `key`, falling back to the file alone.
   std::string where(const std::string& key) const {
     auto it = locations.find(key);
-    const std::string at = it != locations.end() ? it->second : source.empty() ? std::string("<config>") : source;
+    const std::string at = it != locations.end() ? it->second
+                           : source.empty()      ? std::string("<config>")
+                                                 : source;
     return at + ": " + key;
   }
 };

@@ -40,35 +40,50 @@ std::string integerText(long long lo, long long hi) {
   return "an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
 }
 
-void failField(const std::string& key, const std::string& what) { throw InputError(key + ": " + what); }
+void failField(const std::string& key, const std::string& what) {
+  throw InputError(key + ": " + what);
+}
 
 void checkNumber(const std::string& key, double v, Bound b, bool allow_auto) {
   if (allow_auto && isAuto(v)) return;
   if (!std::isfinite(v) || !withinBound(b, v))
-    failField(key, "must be " + boundText(b) + (allow_auto ? " or auto" : "") + ", got " + std::to_string(v));
+    failField(key, "must be " + boundText(b) + (allow_auto ? " or auto" : "") + ", got " +
+                       std::to_string(v));
 }
 
 const FieldTable<SpringsConfig>& springsFields() {
   static const FieldTable<SpringsConfig> table{
-      "robot.springs", "Edge springs.",
+      "robot.springs",
+      "Edge springs.",
       {
-          numberField<SpringsConfig>("stiffness", &SpringsConfig::stiffness, Bound::Positive, "1/s², i.e. N/m per kg",
-              "Stiffness of every edge spring **per unit robot mass**: k_edge = stiffness · `robot.mass`, so a heavier robot keeps the same natural frequencies and the same `dt`."),
+          numberField<SpringsConfig>("stiffness", &SpringsConfig::stiffness, Bound::Positive,
+                                     "1/s², i.e. N/m per kg",
+                                     "Stiffness of every edge spring **per unit robot mass**: "
+                                     "k_edge = stiffness · `robot.mass`, so a heavier robot keeps "
+                                     "the same natural frequencies and the same `dt`."),
           numberField<SpringsConfig>("damping", &SpringsConfig::damping, Bound::NonNegative, "1/s",
-              "Mass-proportional damping: C = damping · M (the diagonal damping matrix of the paper)."),
-          numberField<SpringsConfig>("bending", &SpringsConfig::bending, Bound::NonNegative, "",
-              "Extra springs across every edge (between the two opposite vertices of its two faces) as a fraction of the edge stiffness; they resist folding where pressure alone cannot. 0 disables them."),
+                                     "Mass-proportional damping: C = damping · M (the diagonal "
+                                     "damping matrix of the paper)."),
+          numberField<SpringsConfig>(
+              "bending", &SpringsConfig::bending, Bound::NonNegative, "",
+              "Extra springs across every edge (between the two opposite vertices of its two "
+              "faces) as a fraction of the edge stiffness; they resist folding where pressure "
+              "alone cannot. 0 disables them."),
       }};
   return table;
 }
 
 const FieldTable<PressureConfig>& pressureFields() {
   static const FieldTable<PressureConfig> table{
-      "robot.pressure", "Gas model.",
+      "robot.pressure",
+      "Gas model.",
       {
-          autoField<PressureConfig>("nRT", &PressureConfig::nRT, Bound::Positive, "N·L",
-              "The gas constant nRT. *auto*: nRT = `bulk_ratio` · (k_edge / R) · V0, which scales with the stiffness, the mass and the robot size."),
-          numberField<PressureConfig>("bulk_ratio", &PressureConfig::bulk_ratio, Bound::Positive, "",
+          autoField<PressureConfig>(
+              "nRT", &PressureConfig::nRT, Bound::Positive, "N·L",
+              "The gas constant nRT. *auto*: nRT = `bulk_ratio` · (k_edge / R) · V0, which scales "
+              "with the stiffness, the mass and the robot size."),
+          numberField<PressureConfig>(
+              "bulk_ratio", &PressureConfig::bulk_ratio, Bound::Positive, "",
               "Used by `nRT: auto`: the gas bulk modulus nRT/V0 in units of k_edge / R."),
       }};
   return table;
@@ -76,11 +91,19 @@ const FieldTable<PressureConfig>& pressureFields() {
 
 const FieldTable<LimitsConfig>& limitsFields() {
   static const FieldTable<LimitsConfig> table{
-      "robot.limits", "Limits.",
+      "robot.limits",
+      "Limits.",
       {
-          numberField<LimitsConfig>("max_strain", &LimitsConfig::max_strain, Bound::Positive, "",
-              "Largest allowed strain \\|L − L0\\| / L0 of any edge spring; beyond it the link being followed is pruned. Squeezing through an opening strains the skin where obstacle edges press on it: Ball in Cup peaks at 0.22 with implicit Euler (0.29 before obstacle edges were rounded in the contact normal) and 0.37 with the (undamped) explicit scheme, Tunnel at 0.45, so 0.35 would prune honest passages; an opening of half the ball's radius drives it far beyond 0.5."),
-          numberField<LimitsConfig>("max_pressure_change", &LimitsConfig::max_pressure_change, Bound::Positive, "",
+          numberField<LimitsConfig>(
+              "max_strain", &LimitsConfig::max_strain, Bound::Positive, "",
+              "Largest allowed strain \\|L − L0\\| / L0 of any edge spring; beyond it the link "
+              "being followed is pruned. Squeezing through an opening strains the skin where "
+              "obstacle edges press on it: Ball in Cup peaks at 0.22 with implicit Euler (0.29 "
+              "before obstacle edges were rounded in the contact normal) and 0.37 with the "
+              "(undamped) explicit scheme, Tunnel at 0.45, so 0.35 would prune honest passages; an "
+              "opening of half the ball's radius drives it far beyond 0.5."),
+          numberField<LimitsConfig>(
+              "max_pressure_change", &LimitsConfig::max_pressure_change, Bound::Positive, "",
               "Largest allowed \\|P_gauge\\| / (nRT / V0), i.e. relative to the rest pressure."),
       }};
   return table;
@@ -88,10 +111,12 @@ const FieldTable<LimitsConfig>& limitsFields() {
 
 const FieldTable<OutputConfig>& outputFields() {
   static const FieldTable<OutputConfig> table{
-      "output", "Output files.",
+      "output",
+      "Output files.",
       {
           integerField<OutputConfig>("frames_every", &OutputConfig::frames_every, 0, INT_MAX,
-              "Write `frames/frame_NNNNNN.obj` every this many steps (first and last step always included); 0 writes no frames."),
+                                     "Write `frames/frame_NNNNNN.obj` every this many steps (first "
+                                     "and last step always included); 0 writes no frames."),
       }};
   return table;
 }

@@ -23,12 +23,12 @@ struct Field {
   using Member = std::variant<double S::*, int S::*, bool S::*, std::string S::*>;
   std::string name;
   Member member;
-  Bound bound = Bound::Any;        // numbers
-  bool allow_auto = false;         // numbers: the word auto (kAuto) too
-  long long lo = 0, hi = INT_MAX;  // integers
+  Bound bound = Bound::Any;                           // numbers
+  bool allow_auto = false;                            // numbers: the word auto (kAuto) too
+  long long lo = 0, hi = INT_MAX;                     // integers
   std::function<std::vector<std::string>()> choices;  // strings: the accepted names, in order
-  std::string unit;                // for the reference: "L", "s", "1/s²", ...; empty: none
-  std::string doc;                 // the reference's meaning column
+  std::string unit;  // for the reference: "L", "s", "1/s²", ...; empty: none
+  std::string doc;   // the reference's meaning column
 };
 
 // A flat section: its dotted path, a one-line doc for its own row, and its keys.
@@ -56,9 +56,10 @@ Field<S> booleanField(std::string name, bool S::*m, std::string doc) {
   return {std::move(name), m, Bound::Any, false, 0, INT_MAX, {}, "", std::move(doc)};
 }
 template <class S>
-Field<S> choiceField(std::string name, std::string S::*m, std::function<std::vector<std::string>()> choices,
-                     std::string doc) {
-  return {std::move(name), m, Bound::Any, false, 0, INT_MAX, std::move(choices), "", std::move(doc)};
+Field<S> choiceField(std::string name, std::string S::*m,
+                     std::function<std::vector<std::string>()> choices, std::string doc) {
+  return {std::move(name),    m,  Bound::Any,    false, 0, INT_MAX,
+          std::move(choices), "", std::move(doc)};
 }
 
 // True when v is within b.
@@ -95,7 +96,8 @@ void checkFields(const S& section, const FieldTable<S>& table) {
       checkNumber(key, section.*(*m), f.bound, f.allow_auto);
     } else if (auto mi = std::get_if<int S::*>(&f.member)) {
       const int v = section.*(*mi);
-      if (v < f.lo || v > f.hi) failField(key, "must be " + integerText(f.lo, f.hi) + ", got " + std::to_string(v));
+      if (v < f.lo || v > f.hi)
+        failField(key, "must be " + integerText(f.lo, f.hi) + ", got " + std::to_string(v));
     }
   }
 }

@@ -14,11 +14,13 @@ namespace softpath::core {
 namespace {
 
 std::string mib(std::uintmax_t bytes) {
-  return bytes % kMiB == 0 ? std::to_string(bytes / kMiB) + " MiB" : std::to_string(bytes) + " bytes";
+  return bytes % kMiB == 0 ? std::to_string(bytes / kMiB) + " MiB"
+                           : std::to_string(bytes) + " bytes";
 }
 
 // Opens without blocking (a FIFO with no writer would block open()) and checks the opened file.
-int openChecked(const std::string& path, std::uintmax_t max_bytes, const std::string& what, std::uintmax_t& size) {
+int openChecked(const std::string& path, std::uintmax_t max_bytes, const std::string& what,
+                std::uintmax_t& size) {
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);
   if (fd < 0) {
     const int err = errno;
@@ -28,13 +30,14 @@ int openChecked(const std::string& path, std::uintmax_t max_bytes, const std::st
   struct stat st {};
   if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
     ::close(fd);
-    throw InputError(path + ": " + what + " is not a regular file (a directory, FIFO or device cannot be read as one)");
+    throw InputError(path + ": " + what +
+                     " is not a regular file (a directory, FIFO or device cannot be read as one)");
   }
   size = static_cast<std::uintmax_t>(st.st_size);
   if (size > max_bytes) {
     ::close(fd);
-    throw InputError(path + ": " + what + " is " + std::to_string(size) + " bytes, more than the limit of " +
-                     mib(max_bytes));
+    throw InputError(path + ": " + what + " is " + std::to_string(size) +
+                     " bytes, more than the limit of " + mib(max_bytes));
   }
   return fd;
 }
@@ -46,7 +49,8 @@ void checkInputFile(const std::string& path, std::uintmax_t max_bytes, const std
   ::close(openChecked(path, max_bytes, what, size));
 }
 
-std::string readInputFile(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
+std::string readInputFile(const std::string& path, std::uintmax_t max_bytes,
+                          const std::string& what) {
   std::uintmax_t size = 0;
   const int fd = openChecked(path, max_bytes, what, size);
   std::string text;
@@ -75,14 +79,16 @@ void checkJsonDepth(std::string_view text, int max_depth, const std::string& pat
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
     if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
     } else if (c == '"') {
       in_string = true;
     } else if (c == '[' || c == '{') {
       if (++depth > max_depth)
-        throw InputError(path + ": JSON nested deeper than the limit of " + std::to_string(max_depth) +
-                         " levels (at byte " + std::to_string(i) + ")");
+        throw InputError(path + ": JSON nested deeper than the limit of " +
+                         std::to_string(max_depth) + " levels (at byte " + std::to_string(i) + ")");
     } else if (c == ']' || c == '}') {
       --depth;
     }

@@ -26,7 +26,8 @@ constexpr double kMaxMass = 1e12;
 void checkInputFile(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
 
 // The whole file, after the same checks, made on the opened file itself (no race with a rename).
-std::string readInputFile(const std::string& path, std::uintmax_t max_bytes, const std::string& what);
+std::string readInputFile(const std::string& path, std::uintmax_t max_bytes,
+                          const std::string& what);
 
 // Throws InputError when JSON text nests arrays and objects deeper than max_depth: the parser and
 // the json tree recurse per level, and 100 000 levels overflow the stack.

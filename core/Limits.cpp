@@ -4,10 +4,14 @@ namespace softpath::core {
 
 std::string toString(LimitViolation v) {
   switch (v) {
-    case LimitViolation::None: return "none";
-    case LimitViolation::Strain: return "max_strain";
-    case LimitViolation::Pressure: return "max_pressure_change";
-    case LimitViolation::Inverted: return "inverted";
+    case LimitViolation::None:
+      return "none";
+    case LimitViolation::Strain:
+      return "max_strain";
+    case LimitViolation::Pressure:
+      return "max_pressure_change";
+    case LimitViolation::Inverted:
+      return "inverted";
   }
   return "unknown";
 }
@@ -22,8 +26,10 @@ LimitCheck checkLimits(const SpringNetwork& net, const PressureModel& gas,
     return c;
   }
   c.pressure_change = gas.nRT() > 0 ? gas.relativePressureChange(c.volume) : 0.0;
-  if (c.max_strain > limits.max_strain) c.violation = LimitViolation::Strain;
-  else if (c.pressure_change > limits.max_pressure_change) c.violation = LimitViolation::Pressure;
+  if (c.max_strain > limits.max_strain)
+    c.violation = LimitViolation::Strain;
+  else if (c.pressure_change > limits.max_pressure_change)
+    c.violation = LimitViolation::Pressure;
   return c;
 }
 

@@ -7,10 +7,12 @@
 namespace softpath::core {
 
 PressureModel::PressureModel(double nRT, double rest_volume) : nRT_(nRT), V0_(rest_volume) {
-  if (!(nRT >= 0) || !(rest_volume > 0)) throw std::invalid_argument("PressureModel: nRT >= 0 and V0 > 0 required");
+  if (!(nRT >= 0) || !(rest_volume > 0))
+    throw std::invalid_argument("PressureModel: nRT >= 0 and V0 > 0 required");
 }
 
-double PressureModel::autoNRT(double bulk_ratio, double edge_stiffness, double radius, double rest_volume) {
+double PressureModel::autoNRT(double bulk_ratio, double edge_stiffness, double radius,
+                              double rest_volume) {
   return bulk_ratio * edge_stiffness / radius * rest_volume;
 }
 
@@ -20,7 +22,8 @@ double PressureModel::potential(double V) const {
 }
 
 double PressureModel::addForces(const Eigen::Ref<const Eigen::VectorXd>& X, const Faces& F,
-                                Eigen::Ref<Eigen::VectorXd> forces, Eigen::Ref<Eigen::VectorXd> g) const {
+                                Eigen::Ref<Eigen::VectorXd> forces,
+                                Eigen::Ref<Eigen::VectorXd> g) const {
   // Per face, A n = (b - a) x (c - a) / 2; a third of P A n goes to each vertex. The same loop
   // sums the face's prism (core/Volume.h): A_base h = (A n)_z (a_z + b_z + c_z) / 3.
   g.setZero();

@@ -17,13 +17,16 @@ class PressureModel {
 
   // nRT that gives the gas a bulk modulus of bulk_ratio * k / R (k the per-edge stiffness,
   // R the characteristic radius): stiffness of the gas and of the springs scale together.
-  static double autoNRT(double bulk_ratio, double edge_stiffness, double radius, double rest_volume);
+  static double autoNRT(double bulk_ratio, double edge_stiffness, double radius,
+                        double rest_volume);
 
   double nRT() const { return nRT_; }
   double restVolume() const { return V0_; }
   double gaugePressure(double V) const { return nRT_ / V - nRT_ / V0_; }
   // |P| relative to the rest (absolute) pressure nRT/V0: the paper's "pressure fluctuation".
-  double relativePressureChange(double V) const { return std::abs(gaugePressure(V)) / (nRT_ / V0_); }
+  double relativePressureChange(double V) const {
+    return std::abs(gaugePressure(V)) / (nRT_ / V0_);
+  }
   double potential(double V) const;
   // -d P / dV: the coefficient of the rank-one stiffness (nRT/V^2) g g^T, g = dV/dX.
   double volumeStiffness(double V) const { return nRT_ / (V * V); }

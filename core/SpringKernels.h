@@ -8,14 +8,15 @@
 
 namespace softpath::core {
 
-inline double springEnergy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double L, double k) {
+inline double springEnergy(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double L,
+                           double k) {
   const double s = (xj - xi).norm() - L;
   return 0.5 * k * s * s;
 }
 
 // Force on node j (the force on node i is its negative): -dE/dxj = -k (|d| - L) d / |d|.
-inline Eigen::Vector3d springForceOnJ(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj, double L,
-                                      double k) {
+inline Eigen::Vector3d springForceOnJ(const Eigen::Vector3d& xi, const Eigen::Vector3d& xj,
+                                      double L, double k) {
   const Eigen::Vector3d d = xj - xi;
   const double l = d.norm();
   if (l <= 0) return Eigen::Vector3d::Zero();

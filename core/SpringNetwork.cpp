@@ -13,7 +13,8 @@
 
 namespace softpath::core {
 
-SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams& p) : faces_(rest.F) {
+SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams& p)
+    : faces_(rest.F) {
   const int n = rest.numVertices();
   if (n < 4 || rest.numFaces() < 4) throw std::invalid_argument("SpringNetwork: mesh too small");
   if (!(p.mass > 0) || !(p.edge_stiffness > 0) || !(p.bending_fraction >= 0))
@@ -40,7 +41,9 @@ SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams
   for (int i = 0; i < n; ++i)
     if (!(masses_[i] > 0)) throw std::invalid_argument("SpringNetwork: vertex without faces");
 
-  auto restLength = [&](int i, int j) { return (rest_.segment<3>(3 * j) - rest_.segment<3>(3 * i)).norm(); };
+  auto restLength = [&](int i, int j) {
+    return (rest_.segment<3>(3 * j) - rest_.segment<3>(3 * i)).norm();
+  };
   for (const auto& [edge, opp] : opposite) {
     const double L = restLength(edge.first, edge.second);
     springs_.push_back({edge.first, edge.second, L, p.edge_stiffness, false});
@@ -50,12 +53,13 @@ SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams
   if (p.bending_fraction > 0) {
     for (const auto& [edge, opp] : opposite) {
       if (opp.size() != 2) continue;
-      springs_.push_back({std::min(opp[0], opp[1]), std::max(opp[0], opp[1]), restLength(opp[0], opp[1]),
-                          p.bending_fraction * p.edge_stiffness, true});
+      springs_.push_back({std::min(opp[0], opp[1]), std::max(opp[0], opp[1]),
+                          restLength(opp[0], opp[1]), p.bending_fraction * p.edge_stiffness, true});
     }
   }
   rest_volume_ = prismVolume(rest_, faces_);
-  if (!(rest_volume_ > 0)) throw std::invalid_argument("SpringNetwork: rest volume is not positive (inward faces?)");
+  if (!(rest_volume_ > 0))
+    throw std::invalid_argument("SpringNetwork: rest volume is not positive (inward faces?)");
   radius_ = std::cbrt(3.0 * rest_volume_ / (4.0 * std::numbers::pi));
 }
 
@@ -63,13 +67,16 @@ SpringNetwork::SpringNetwork(const Eigen::VectorXd& rest_positions, const Eigen:
                              const std::vector<std::pair<int, int>>& edges, double k)
     : faces_(0, 3), masses_(masses), rest_(rest_positions) {
   const int n = static_cast<int>(masses.size());
-  if (n < 2 || rest_positions.size() != 3 * n) throw std::invalid_argument("SpringNetwork: need 3N positions for N >= 2 masses");
-  if (!rest_positions.allFinite()) throw std::invalid_argument("SpringNetwork: positions must be finite");
+  if (n < 2 || rest_positions.size() != 3 * n)
+    throw std::invalid_argument("SpringNetwork: need 3N positions for N >= 2 masses");
+  if (!rest_positions.allFinite())
+    throw std::invalid_argument("SpringNetwork: positions must be finite");
   if (!(k > 0)) throw std::invalid_argument("SpringNetwork: stiffness must be positive");
   for (int i = 0; i < n; ++i)
     if (!(masses[i] > 0)) throw std::invalid_argument("SpringNetwork: masses must be positive");
   for (const auto& [a, b] : edges) {
-    if (a < 0 || b < 0 || a >= n || b >= n || a == b) throw std::invalid_argument("SpringNetwork: bad spring nodes");
+    if (a < 0 || b < 0 || a >= n || b >= n || a == b)
+      throw std::invalid_argument("SpringNetwork: bad spring nodes");
     const double L = (rest_.segment<3>(3 * b) - rest_.segment<3>(3 * a)).norm();
     if (!(L > 0)) throw std::invalid_argument("SpringNetwork: spring of zero rest length");
     springs_.push_back({std::min(a, b), std::max(a, b), L, k, false});
@@ -88,7 +95,8 @@ double SpringNetwork::elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) 
 void SpringNetwork::addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& X,
                                        Eigen::Ref<Eigen::VectorXd> g) const {
   for (const Spring& s : springs_) {
-    const Eigen::Vector3d fj = springForceOnJ(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length, s.stiffness);
+    const Eigen::Vector3d fj =
+        springForceOnJ(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length, s.stiffness);
     g.segment<3>(3 * s.j) -= fj;
     g.segment<3>(3 * s.i) += fj;
   }

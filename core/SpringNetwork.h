@@ -41,8 +41,8 @@ class SpringNetwork {
   int numEdgeSprings() const { return num_edge_springs_; }
   const std::vector<Spring>& springs() const { return springs_; }
   const Faces& faces() const { return faces_; }
-  const Eigen::VectorXd& masses() const { return masses_; }          // N
-  const Eigen::VectorXd& restPositions() const { return rest_; }     // 3N
+  const Eigen::VectorXd& masses() const { return masses_; }       // N
+  const Eigen::VectorXd& restPositions() const { return rest_; }  // 3N
   double restVolume() const { return rest_volume_; }
   // Radius of the sphere of the rest volume: the length every auto default scales with.
   double characteristicRadius() const { return radius_; }
@@ -55,7 +55,8 @@ class SpringNetwork {
 
   // E(X) = sum_j k_j/2 (|d_j| - L_j)^2 and its gradient dE/dX (3N).
   double elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const;
-  void addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& X, Eigen::Ref<Eigen::VectorXd> g) const;
+  void addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& X,
+                          Eigen::Ref<Eigen::VectorXd> g) const;
   // |L - L0| / L0 per spring, and the largest with its index (edge springs only: bending springs
   // measure folding, not stretch).
   double maxEdgeStrain(const Eigen::Ref<const Eigen::VectorXd>& X, int* which = nullptr) const;

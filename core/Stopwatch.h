@@ -9,7 +9,9 @@ namespace softpath::core {
 
 using Clock = std::chrono::steady_clock;
 
-inline double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+inline double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 // Now as local ISO 8601 to the second, e.g. 2026-12-18T16:05:00.
 inline std::string localTimestamp() {

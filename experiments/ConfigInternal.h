@@ -131,9 +131,12 @@ class Section {
     if (!has(key)) return;
     const YAML::Node n = where(key);
     const std::string v = toString(ctx_, at(key), path(key), n);
-    if (v == "true") out = true;
-    else if (v == "false") out = false;
-    else failAt(ctx_, path(key), n, "expected true or false, got '" + v + "'");
+    if (v == "true")
+      out = true;
+    else if (v == "false")
+      out = false;
+    else
+      failAt(ctx_, path(key), n, "expected true or false, got '" + v + "'");
   }
   void vec3(const std::string& key, Eigen::Vector3d& out) const {
     if (has(key)) out = toVec3(ctx_, at(key), path(key), where(key));

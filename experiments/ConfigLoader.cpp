@@ -25,7 +25,6 @@
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
 
-
 namespace softpath::experiments {
 namespace {
 
@@ -135,7 +134,8 @@ void parseShape(const Ctx& ctx, const Section& s, core::RobotShapeConfig& shape)
     cyl.vec3("axis", shape.axis);
     cyl.boolean("round_ends", shape.round_ends);
     if (shape.round_ends && shape.length < 2.0 * shape.radius)
-      failAt(ctx, cyl.path("length"), cyl.where("length"), "must be at least twice the radius with round_ends: true");
+      failAt(ctx, cyl.path("length"), cyl.where("length"),
+             "must be at least twice the radius with round_ends: true");
     if (shape.axis.norm() == 0.0)
       failAt(ctx, cyl.path("axis"), cyl.where("axis"), "must not be the zero vector");
   } else {
@@ -152,7 +152,9 @@ void checkName(const Ctx& ctx, const Section& top, const std::string& name) {
     return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '.' || ch == '-';
   });
   if (name == "." || name == "..")
-    failAt(ctx, "name", n, "'" + name + "' names a folder that exists already (this one or its parent); use another name");
+    failAt(ctx, "name", n,
+           "'" + name +
+               "' names a folder that exists already (this one or its parent); use another name");
   if (!portable)
     failAt(ctx, "name", n,
            "'" + name +
@@ -162,8 +164,8 @@ void checkName(const Ctx& ctx, const Section& top, const std::string& name) {
   constexpr std::size_t kMaxNameLength = 200;
   if (name.size() > kMaxNameLength)
     failAt(ctx, "name", n,
-           std::to_string(name.size()) + " characters, more than the limit of " + std::to_string(kMaxNameLength) +
-               " (it names the output folder out/<name>)");
+           std::to_string(name.size()) + " characters, more than the limit of " +
+               std::to_string(kMaxNameLength) + " (it names the output folder out/<name>)");
 }
 
 // yaml-cpp 0.7's LoadAll loops forever, allocating, when a ',' stands where a document's node
@@ -179,10 +181,13 @@ class DocumentStarts final : public YAML::EventHandler {
   void OnDocumentEnd() override {}
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
-  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
   void OnMapEnd() override {}
 };
 
@@ -195,10 +200,13 @@ void checkDocumentStarts(const Ctx& ctx, const std::string& text) {
     const std::size_t n = starts.marks.size();
     if (n >= 2 && starts.marks[n - 1].pos == starts.marks[n - 2].pos) {
       const YAML::Mark& m = starts.marks[n - 1];
-      const char ch = m.pos >= 0 && static_cast<std::size_t>(m.pos) < text.size() ? text[m.pos] : ' ';
-      const std::string what = std::isgraph(static_cast<unsigned char>(ch)) ? std::string("'") + ch + "'" : "text";
-      throw InputError(ctx.source + ":" + std::to_string(m.line + 1) + ": malformed YAML: unexpected " + what +
-                       " at column " + std::to_string(m.column + 1) +
+      const char ch =
+          m.pos >= 0 && static_cast<std::size_t>(m.pos) < text.size() ? text[m.pos] : ' ';
+      const std::string what =
+          std::isgraph(static_cast<unsigned char>(ch)) ? std::string("'") + ch + "'" : "text";
+      throw InputError(ctx.source + ":" + std::to_string(m.line + 1) +
+                       ": malformed YAML: unexpected " + what + " at column " +
+                       std::to_string(m.column + 1) +
                        (ch == ',' ? " (a ',' separates items only inside [...] or {...})" : ""));
     }
     if (n > kMaxDocuments)
@@ -219,7 +227,9 @@ void recordLocations(const Ctx& ctx, const YAML::Node& root, core::ExperimentCon
     }
     return n;
   };
-  auto record = [&](const std::string& key, const YAML::Node& n) { cfg.locations[key] = location(ctx, {key}, n); };
+  auto record = [&](const std::string& key, const YAML::Node& n) {
+    cfg.locations[key] = location(ctx, {key}, n);
+  };
   record("workspace", node({"workspace"}));
   record("robot.start", node({"robot", "start"}));
   record("robot.goal", node({"robot", "goal"}));
@@ -233,7 +243,8 @@ void recordLocations(const Ctx& ctx, const YAML::Node& root, core::ExperimentCon
   const YAML::Node obstacles = node({"obstacles"});
   for (std::size_t i = 0; i < cfg.obstacles.size(); ++i) {
     const std::string key = "obstacles[" + std::to_string(i) + "]";
-    const YAML::Node item = obstacles.IsSequence() && i < obstacles.size() ? obstacles[i] : YAML::Node();
+    const YAML::Node item =
+        obstacles.IsSequence() && i < obstacles.size() ? obstacles[i] : YAML::Node();
     record(key, item);
     record(key + ".mesh", item.IsMap() && item["mesh"].IsDefined() ? item["mesh"] : item);
   }
@@ -287,14 +298,16 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   // KLU factorises CVODE's full 6N Newton matrix; the other integrators solve 3N SPD systems.
   if (sc.linear_solver == "klu" && sc.integrator != "cvode")
     failAt(ctx, sim.path("linear_solver"), sim.where("linear_solver"),
-           "'klu' works only with simulation.integrator: cvode (it factorises CVODE's full Newton matrix); " +
+           "'klu' works only with simulation.integrator: cvode (it factorises CVODE's full Newton "
+           "matrix); " +
                (sc.integrator == "explicit" ? std::string("explicit uses no linear solver")
                                             : sc.integrator + " takes cholmod, ldlt or cg"),
            {sim.path("integrator")});
   // never factorises one constant matrix; cg has no factor to keep.
   if (sc.refactor == "never" && sc.integrator == "implicit_euler" && sc.linear_solver == "cg")
     failAt(ctx, sim.path("refactor"), sim.where("refactor"),
-           "'never' needs a direct solver (simulation.linear_solver: cholmod or ldlt): it factorises one constant matrix",
+           "'never' needs a direct solver (simulation.linear_solver: cholmod or ldlt): it "
+           "factorises one constant matrix",
            {sim.path("linear_solver")});
 
   parseFields(top.sub("volume"), cfg.volume, solvers::volumeFields());
@@ -340,7 +353,6 @@ void checkKeys(const Ctx& ctx, const YAML::Node& node, const KeySpec& spec,
     checkKeys(ctx, kv.second, *child, full);
   }
 }
-
 
 }  // namespace
 
@@ -397,11 +409,11 @@ core::ExperimentConfig loadConfig(const std::string& path,
   if (!fs::exists(st)) throw InputError(path + ": config file not found");
   if (fs::is_directory(st))
     throw InputError(path + ": is a directory, expected a YAML config file");
-  const std::string text = readYamlFile(path, "config file");  // a regular file, bounded: YamlLimits.h
+  const std::string text =
+      readYamlFile(path, "config file");  // a regular file, bounded: YamlLimits.h
   fs::path abs = fs::absolute(p, ec);
   if (ec) abs = p;
   return parseConfig(text, path, abs.lexically_normal().parent_path().string(), overrides);
 }
-
 
 }  // namespace softpath::experiments

@@ -38,6 +38,7 @@ std::vector<std::string> knownKeys();
 
 // The candidate closest to `word` by edit distance (case-insensitive, adjacent swaps count one),
 // if it is close enough to be a plausible typo: the "did you mean" of every input message.
-std::optional<std::string> didYouMean(const std::string& word, const std::vector<std::string>& candidates);
+std::optional<std::string> didYouMean(const std::string& word,
+                                      const std::vector<std::string>& candidates);
 
 }  // namespace softpath::experiments

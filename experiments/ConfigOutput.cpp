@@ -119,7 +119,6 @@ void emitYaml(YAML::Emitter& out, const OrderedJson& j) {
   }
 }
 
-
 }  // namespace config_detail
 
 using namespace config_detail;

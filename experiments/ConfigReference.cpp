@@ -51,8 +51,8 @@ std::string table(const core::FieldTable<S>& t) {
     } else {
       type = "string";
     }
-    out += "| " + code(t.path + "." + f.name) + " | " + type + " | " + defaultText(defaults[f.name]) + " | " +
-           f.doc + " |\n";
+    out += "| " + code(t.path + "." + f.name) + " | " + type + " | " +
+           defaultText(defaults[f.name]) + " | " + f.doc + " |\n";
   }
   return out;
 }
@@ -76,12 +76,14 @@ const char* const kEnd = "<!-- end generated -->";
 }  // namespace
 
 std::vector<std::string> referenceSections() {
-  return {"robot.springs", "robot.pressure", "robot.limits", "roadmap", "simulation", "volume", "contact", "output"};
+  return {"robot.springs", "robot.pressure", "robot.limits", "roadmap",
+          "simulation",    "volume",         "contact",      "output"};
 }
 
 std::string referenceTable(const std::string& path) {
   const auto it = generators().find(path);
-  if (it == generators().end()) throw core::InputError("config-reference: no table for '" + path + "'");
+  if (it == generators().end())
+    throw core::InputError("config-reference: no table for '" + path + "'");
   return it->second();
 }
 
@@ -93,8 +95,8 @@ std::string updateReference(const std::string& page, std::vector<std::string>& s
     const std::size_t a = out.find(begin);
     const std::size_t b = a == std::string::npos ? a : out.find(kEnd, a);
     if (a == std::string::npos || b == std::string::npos)
-      throw core::InputError("config-reference: no '" + begin.substr(0, begin.size() - 1) + "' ... '" + kEnd +
-                             "' block");
+      throw core::InputError("config-reference: no '" + begin.substr(0, begin.size() - 1) +
+                             "' ... '" + kEnd + "' block");
     const std::size_t from = a + begin.size();
     const std::string current = out.substr(from, b - from), fresh = referenceTable(path);
     if (current != fresh) {
@@ -119,7 +121,9 @@ int configReferenceCommand(const std::string& page_path, bool write) {
     return 0;
   }
   for (const auto& s : stale)
-    std::fprintf(stderr, "%s: the table of `%s` differs from the field tables; run softpath config-reference %s --write\n",
+    std::fprintf(stderr,
+                 "%s: the table of `%s` differs from the field tables; run softpath "
+                 "config-reference %s --write\n",
                  page_path.c_str(), s.c_str(), page_path.c_str());
   return 1;
 }

@@ -33,9 +33,13 @@ std::size_t editDistance(const std::string& a, const std::string& b) {
 
 }  // namespace
 
-std::optional<std::string> didYouMean(const std::string& word, const std::vector<std::string>& cands) {
+std::optional<std::string> didYouMean(const std::string& word,
+                                      const std::vector<std::string>& cands) {
   // Long dotted keys tolerate more typos than short words.
-  const std::size_t limit = std::max<std::size_t>(word.size() <= 3 ? 1 : word.size() <= 7 ? 2 : 3, word.size() / 6);
+  const std::size_t limit = std::max<std::size_t>(word.size() <= 3   ? 1
+                                                  : word.size() <= 7 ? 2
+                                                                     : 3,
+                                                  word.size() / 6);
   std::optional<std::string> best;
   std::size_t best_d = limit + 1;
   for (const auto& c : cands) {
@@ -77,12 +81,11 @@ const KeySpec& schema() {
                              section("cylinder", {leaf("radius"), leaf("length"), leaf("segments"),
                                                   leaf("rings"), leaf("axis"), leaf("round_ends")}),
                              leaf("mesh")}),
-                    leaf("start"), leaf("goal"), leaf("mass"),
-                    tableSpec(core::springsFields()), tableSpec(core::pressureFields()),
-                    tableSpec(core::limitsFields())}),
-           tableSpec(planning::roadmapFields()),
-           tableSpec(planning::simulationFields()), tableSpec(solvers::volumeFields()),
-           tableSpec(solvers::contactFields()), tableSpec(core::outputFields())});
+                    leaf("start"), leaf("goal"), leaf("mass"), tableSpec(core::springsFields()),
+                    tableSpec(core::pressureFields()), tableSpec(core::limitsFields())}),
+           tableSpec(planning::roadmapFields()), tableSpec(planning::simulationFields()),
+           tableSpec(solvers::volumeFields()), tableSpec(solvers::contactFields()),
+           tableSpec(core::outputFields())});
   return root;
 }
 
@@ -126,7 +129,6 @@ void collectKeys(const KeySpec& spec, const std::string& path, std::vector<std::
   }
 }
 
-
 }  // namespace
 
 std::vector<std::string> knownKeys() {
@@ -134,6 +136,5 @@ std::vector<std::string> knownKeys() {
   collectKeys(schema(), "", keys);
   return keys;
 }
-
 
 }  // namespace softpath::experiments

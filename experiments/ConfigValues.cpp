@@ -35,14 +35,14 @@ std::string location(const Ctx& ctx, const std::vector<std::string>& keys, const
   return ctx.source;
 }
 
-void failRaw(const Ctx& ctx, const std::string& key, const YAML::Node& at,
-                          const std::string& text, std::vector<std::string> related) {
+void failRaw(const Ctx& ctx, const std::string& key, const YAML::Node& at, const std::string& text,
+             std::vector<std::string> related) {
   related.insert(related.begin(), key);
   throw InputError(location(ctx, related, at) + ": " + text);
 }
 
-void failAt(const Ctx& ctx, const std::string& key, const YAML::Node& at,
-                         const std::string& msg, std::vector<std::string> related) {
+void failAt(const Ctx& ctx, const std::string& key, const YAML::Node& at, const std::string& msg,
+            std::vector<std::string> related) {
   failRaw(ctx, key, at, key.empty() ? msg : key + ": " + msg, std::move(related));
 }
 
@@ -163,6 +163,5 @@ std::string toMeshPath(const Ctx& ctx, const YAML::Node& n, const std::string& k
     failAt(ctx, key, loc, "expected a mesh file, got the directory " + p.string());
   return p.string();
 }
-
 
 }  // namespace softpath::experiments::config_detail

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include "core/Error.h"
 #include "core/Stopwatch.h"
@@ -37,8 +37,8 @@ nlohmann::json toJson(const Eigen::Vector3d& p) { return {p.x(), p.y(), p.z()}; 
 // (h w)^2 < 4 - 2 h c. Two bounds on the highest frequency w_max of M^-1 K at rest, where the
 // gas adds only a positive semi-definite term: from above, Gershgorin's 4 sum(k_i) / m_i (the
 // resolved explicit_dt_limit, conservative by about a factor of two); from below, the Rayleigh
-// quotient of one node moved alone along its stiffest direction, lambda_max(sum_j k_ij n n^T) / m_i.
-// A dt beyond the first is a warning (the run may still hold); a dt that the second proves
+// quotient of one node moved alone along its stiffest direction, lambda_max(sum_j k_ij n n^T) /
+// m_i. A dt beyond the first is a warning (the run may still hold); a dt that the second proves
 // unstable cannot give a result, so it is an error.
 void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig& cfg) {
   const core::SpringNetwork& net = *e.robot;
@@ -51,7 +51,8 @@ void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig&
   }
   double w2_low = 0;
   for (int i = 0; i < net.numNodes(); ++i)
-    w2_low = std::max(w2_low, block[i].selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff() / net.masses()[i]);
+    w2_low = std::max(w2_low, block[i].selfadjointView<Eigen::Lower>().eigenvalues().maxCoeff() /
+                                  net.masses()[i]);
   const double h = cfg.simulation.dt, c = cfg.robot.springs.damping;
   const double bound = 4.0 - 2.0 * h * c;
   auto num = [](double v) {
@@ -60,11 +61,15 @@ void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig&
     return std::string(b);
   };
   if (bound <= 0 || h * h * w2_low >= bound)
-    throw core::InputError(cfg.where("simulation.dt") + ": " + num(h) +
-                           " is beyond the explicit integrator's stability limit for this robot: its stiffest node "
-                           "oscillates at " + num(std::sqrt(w2_low)) + " rad/s or faster, so the run cannot be stable "
-                           "above dt = " + num(bound > 0 ? std::sqrt(bound / w2_low) : 0.0) + "; use dt <= " +
-                           num(e.resolved.explicit_dt_limit) + " or simulation.integrator: implicit_euler");
+    throw core::InputError(
+        cfg.where("simulation.dt") + ": " + num(h) +
+        " is beyond the explicit integrator's stability limit for this robot: its stiffest node "
+        "oscillates at " +
+        num(std::sqrt(w2_low)) +
+        " rad/s or faster, so the run cannot be stable "
+        "above dt = " +
+        num(bound > 0 ? std::sqrt(bound / w2_low) : 0.0) + "; use dt <= " +
+        num(e.resolved.explicit_dt_limit) + " or simulation.integrator: implicit_euler");
   if (h > e.resolved.explicit_dt_limit)
     e.warnings.push_back(cfg.where("simulation.dt") + ": " + num(h) +
                          " is above the explicit integrator's stability estimate of " +
@@ -125,27 +130,34 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   e.scene = buildScene(cfg);
   checkSceneMagnitudes(cfg, e.scene);
   if (e.scene.robot.V.size() > 0)
-    checkRobotFitsWorkspace(cfg, (e.scene.robot.V.colwise().maxCoeff() - e.scene.robot.V.colwise().minCoeff()).transpose());
+    checkRobotFitsWorkspace(
+        cfg,
+        (e.scene.robot.V.colwise().maxCoeff() - e.scene.robot.V.colwise().minCoeff()).transpose());
   for (const auto& r : e.scene.reports)
-    for (const auto& w : r.warnings) e.warnings.push_back(w.rfind(r.path, 0) == 0 ? w : r.path + ": " + w);
+    for (const auto& w : r.warnings)
+      e.warnings.push_back(w.rfind(r.path, 0) == 0 ? w : r.path + ": " + w);
 
   const core::RobotConfig& rc = cfg.robot;
   e.resolved.edge_stiffness = rc.springs.stiffness * rc.mass;
   if (!(e.resolved.edge_stiffness <= std::numeric_limits<double>::max()))
-    throw core::InputError(cfg.where("robot.springs.stiffness") + ": robot.springs.stiffness x robot.mass overflows (" +
-                           std::to_string(rc.springs.stiffness) + " x " + std::to_string(rc.mass) + ")");
+    throw core::InputError(cfg.where("robot.springs.stiffness") +
+                           ": robot.springs.stiffness x robot.mass overflows (" +
+                           std::to_string(rc.springs.stiffness) + " x " + std::to_string(rc.mass) +
+                           ")");
   core::SpringNetwork rest(e.scene.robot, {rc.mass, e.resolved.edge_stiffness, rc.springs.bending});
   // Place the robot with its mass centroid at the start.
   core::TriangleMesh placed = e.scene.robot;
-  placed.transform(1.0, Eigen::Matrix3d::Identity(), rc.start - rest.centroid(rest.restPositions()));
-  e.robot = std::make_unique<core::SpringNetwork>(placed, core::SpringNetworkParams{rc.mass, e.resolved.edge_stiffness,
-                                                                                    rc.springs.bending});
+  placed.transform(1.0, Eigen::Matrix3d::Identity(),
+                   rc.start - rest.centroid(rest.restPositions()));
+  e.robot = std::make_unique<core::SpringNetwork>(
+      placed, core::SpringNetworkParams{rc.mass, e.resolved.edge_stiffness, rc.springs.bending});
   const double R = e.robot->characteristicRadius();
   e.resolved.radius = R;
-  e.resolved.nRT = core::isAuto(rc.pressure.nRT)
-                       ? core::PressureModel::autoNRT(rc.pressure.bulk_ratio, e.resolved.edge_stiffness, R,
-                                                      e.robot->restVolume())
-                       : rc.pressure.nRT;
+  e.resolved.nRT =
+      core::isAuto(rc.pressure.nRT)
+          ? core::PressureModel::autoNRT(rc.pressure.bulk_ratio, e.resolved.edge_stiffness, R,
+                                         e.robot->restVolume())
+          : rc.pressure.nRT;
   e.gas = std::make_unique<core::PressureModel>(e.resolved.nRT, e.robot->restVolume());
   const core::SimulationConfig& s = cfg.simulation;
   e.resolved.goal_tolerance = orAuto(s.goal_tolerance, 0.1 * R);
@@ -168,15 +180,18 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   Eigen::VectorXd ksum = Eigen::VectorXd::Zero(e.robot->numNodes());
   for (const auto& sp : e.robot->springs()) ksum[sp.i] += sp.stiffness, ksum[sp.j] += sp.stiffness;
   double w2 = 0;
-  for (int i = 0; i < e.robot->numNodes(); ++i) w2 = std::max(w2, 4.0 * ksum[i] / e.robot->masses()[i]);
+  for (int i = 0; i < e.robot->numNodes(); ++i)
+    w2 = std::max(w2, 4.0 * ksum[i] / e.robot->masses()[i]);
   e.resolved.explicit_dt_limit = 2.0 / std::sqrt(w2);
   if (s.integrator == "explicit") checkExplicitStability(e, cfg);
 
   for (std::size_t i = 0; i < e.scene.obstacles.size(); ++i) e.obstacles.add(e.scene.obstacles[i]);
-  const double margin = std::max(2.0 * e.robot->longestRestEdge(), 4.0 * e.resolved.contact_tolerance);
+  const double margin =
+      std::max(2.0 * e.robot->longestRestEdge(), 4.0 * e.resolved.contact_tolerance);
   e.obstacles.finalize(e.robot->longestRestEdge(), margin);
   if (!e.obstacles.empty() && !e.obstacles.closed())
-    e.warnings.push_back("obstacles are not all closed: inside tests fall back to surface distance");
+    e.warnings.push_back(
+        "obstacles are not all closed: inside tests fall back to surface distance");
 
   planning::checkQueryPoint(e.obstacles, cfg.workspace, rc.start, cfg.where("robot.start"),
                             "move the start into free space");
@@ -185,11 +200,13 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   const Eigen::VectorXd& X0 = e.robot->restPositions();
   for (int i = 0; i < e.robot->numNodes(); ++i)
     if (e.obstacles.isInside(X0.segment<3>(3 * i)))
-      throw core::InputError(cfg.where("robot.start") + ": the robot placed at " + vec(rc.start) +
-                             " overlaps an obstacle (node " + std::to_string(i) +
-                             " is inside); move the start farther from the obstacles or make the robot smaller");
+      throw core::InputError(
+          cfg.where("robot.start") + ": the robot placed at " + vec(rc.start) +
+          " overlaps an obstacle (node " + std::to_string(i) +
+          " is inside); move the start farther from the obstacles or make the robot smaller");
   const Eigen::AlignedBox3d ws(cfg.workspace.min, cfg.workspace.max);
-  if (!ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().minCoeff()) ||
+  if (!ws.contains(
+          e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().minCoeff()) ||
       !ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().maxCoeff()))
     e.warnings.push_back("robot.start: the robot at the start reaches outside the workspace");
   return e;
@@ -215,8 +232,8 @@ class RunRecorder final : public planning::PathQueryObserver {
     }
     if (progress_ && Clock::now() - last_print_ > std::chrono::milliseconds(200)) {
       last_print_ = Clock::now();
-      std::fprintf(stdout, "\r  step %d  t %.3f s  distance to goal %.4g  replans %d   ", r.step, r.t,
-                   (r.centroid - goal_).norm(), prunes);
+      std::fprintf(stdout, "\r  step %d  t %.3f s  distance to goal %.4g  replans %d   ", r.step,
+                   r.t, (r.centroid - goal_).norm(), prunes);
       std::fflush(stdout);
     }
   }
@@ -253,15 +270,18 @@ nlohmann::json roadmapJson(const planning::Roadmap& roadmap, const planning::Roa
           {"larger_component", larger}};
 }
 
-std::string unconnectedRoadmapLine(const core::ExperimentConfig& cfg, const planning::Roadmap& roadmap,
+std::string unconnectedRoadmapLine(const core::ExperimentConfig& cfg,
+                                   const planning::Roadmap& roadmap,
                                    const planning::RoadmapQuery& q) {
-  const char* why = q.budget_exhausted ? "roadmap.max_time_s ran out" : "roadmap.max_milestones reached";
+  const char* why =
+      q.budget_exhausted ? "roadmap.max_time_s ran out" : "roadmap.max_milestones reached";
   char line[512];
-  std::snprintf(line, sizeof line,
-                "roadmap not connected: %s (%d milestones in %.3g s; max_time_s %g, max_milestones %d); "
-                "the start's component has %d milestones, the goal's %d",
-                why, roadmap.numMilestones(), q.seconds, cfg.roadmap.max_time_s, cfg.roadmap.max_milestones,
-                q.start_component, q.goal_component);
+  std::snprintf(
+      line, sizeof line,
+      "roadmap not connected: %s (%d milestones in %.3g s; max_time_s %g, max_milestones %d); "
+      "the start's component has %d milestones, the goal's %d",
+      why, roadmap.numMilestones(), q.seconds, cfg.roadmap.max_time_s, cfg.roadmap.max_milestones,
+      q.start_component, q.goal_component);
   return line;
 }
 
@@ -282,7 +302,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   // An interrupt or the wall-clock budget ends a long roadmap build too; the path query below
   // then stops before its first step and reports which.
   auto stop = [&] {
-    return (options.interrupt && options.interrupt->load()) || secondsSince(t_total) > cfg.simulation.max_wall_s;
+    return (options.interrupt && options.interrupt->load()) ||
+           secondsSince(t_total) > cfg.simulation.max_wall_s;
   };
   core::RoadmapConfig roadmap_cfg = cfg.roadmap;
   roadmap_cfg.sampler_distance = e.resolved.sampler_distance;
@@ -296,15 +317,20 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   // 2-3. Path estimate and path query (the constraint-based simulation).
   solvers::RobotDynamics dynamics(robot, *e.gas, cfg.robot.springs.damping);
   auto integrator = solvers::Integrator::create(
-      cfg.simulation.integrator, {cfg.simulation.linear_solver, cfg.simulation.refactor, cfg.simulation.rtol, e.resolved.atol,
+      cfg.simulation.integrator, {cfg.simulation.linear_solver,
+                                  cfg.simulation.refactor,
+                                  cfg.simulation.rtol,
+                                  e.resolved.atol,
                                   {cfg.simulation.cholmod, cfg.simulation.cg_tolerance}});
   solvers::ContactResolver contact(e.obstacles, robot, e.resolved.contact_tolerance);
   auto validate = [&](int a, int b) {
-    return !e.obstacles.segmentCollides(roadmap.milestone(a).position, roadmap.milestone(b).position);
+    return !e.obstacles.segmentCollides(roadmap.milestone(a).position,
+                                        roadmap.milestone(b).position);
   };
   planning::PathQueryParams query_params = e.pathQueryParams();
   query_params.max_wall_s -= secondsSince(t_total);  // the budget is the whole run's
-  planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, query_params, validate);
+  planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, query_params,
+                                 validate);
   path_query.setObstacles(&e.obstacles);
   // Clearance along a link, sampled at a quarter of the robot's radius (exact distances).
   const double clearance_step = 0.25 * e.resolved.radius;
@@ -312,7 +338,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
     const Eigen::Vector3d pa = roadmap.milestone(a).position, pb = roadmap.milestone(b).position;
     const int samples = 1 + static_cast<int>(std::ceil((pb - pa).norm() / clearance_step));
     double c = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= samples; ++k) c = std::min(c, e.obstacles.clearance(pa + (pb - pa) * (double(k) / samples)));
+    for (int k = 0; k <= samples; ++k)
+      c = std::min(c, e.obstacles.clearance(pa + (pb - pa) * (double(k) / samples)));
     return c;
   });
   auto volume_method = solvers::VolumeMethod::create(cfg.volume);
@@ -343,7 +370,8 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   double max_volume_error_exact = 0;
   for (const Eigen::VectorXd& X : recorder.frames)
     max_volume_error_exact =
-        std::max(max_volume_error_exact, std::abs(geometry::exactVolume(robot.surface(X)) - exact_V0) / exact_V0);
+        std::max(max_volume_error_exact,
+                 std::abs(geometry::exactVolume(robot.surface(X)) - exact_V0) / exact_V0);
   out.flush();
   out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
 
@@ -402,15 +430,20 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   s.exit_code = r.success ? 0 : 1;
   s.result = j;
   char line[512];
-  std::snprintf(line, sizeof line,
-                "%s: %s (%s) steps %d, sim %.3f s, mean step %.3f ms, roadmap %.3f s, total %.3f s, replans %d, "
-                "max volume error %.4f, max strain %.3f, max penetration %.2g, goal distance %.3g -> %s",
-                cfg.name.c_str(), r.success ? "success" : "failed", planning::toString(r.stopped).c_str(), r.steps, r.simulated_time,
-                1e3 * (r.steps > 0 ? r.simulation_s / r.steps : 0.0), roadmap_s, total_s, r.replans, r.max_volume_error,
-                r.max_strain, r.max_penetration, r.final_goal_distance, options.out_dir.c_str());
+  std::snprintf(
+      line, sizeof line,
+      "%s: %s (%s) steps %d, sim %.3f s, mean step %.3f ms, roadmap %.3f s, total %.3f s, replans "
+      "%d, "
+      "max volume error %.4f, max strain %.3f, max penetration %.2g, goal distance %.3g -> %s",
+      cfg.name.c_str(), r.success ? "success" : "failed", planning::toString(r.stopped).c_str(),
+      r.steps, r.simulated_time, 1e3 * (r.steps > 0 ? r.simulation_s / r.steps : 0.0), roadmap_s,
+      total_s, r.replans, r.max_volume_error, r.max_strain, r.max_penetration,
+      r.final_goal_distance, options.out_dir.c_str());
   s.line = line;
-  if (!r.stop_reason.empty()) s.line += "\n" + cfg.name + ": " + planning::toString(r.stopped) + " at " + r.stop_reason;
-  if (!query.connected && !query.stopped) s.line += "\n" + cfg.name + ": " + unconnectedRoadmapLine(cfg, roadmap, query);
+  if (!r.stop_reason.empty())
+    s.line += "\n" + cfg.name + ": " + planning::toString(r.stopped) + " at " + r.stop_reason;
+  if (!query.connected && !query.stopped)
+    s.line += "\n" + cfg.name + ": " + unconnectedRoadmapLine(cfg, roadmap, query);
   return s;
 }
 

@@ -22,13 +22,13 @@ struct ResolvedParameters {
   double edge_stiffness = 0;  // springs.stiffness * mass
   double nRT = 0;
   double goal_tolerance = 0, contact_tolerance = 0, lookahead = 0, path_damping = 0;
-  double explicit_dt_limit = 0;  // largest stable dt of the explicit integrator (estimate)
-  double atol = 0;               // cvode's absolute position tolerance (simulation.atol)
-  double centering_distance = 0; // roadmap.centering_distance
-  double prune_radius = 0;       // simulation.prune_radius
-  double sampler_distance = 0;   // roadmap.sampler_distance
-  double retract_distance = 0;   // roadmap.retract_distance
-  double squeeze_radius = 0;     // roadmap.squeeze_radius (auto: the robot's half thickness)
+  double explicit_dt_limit = 0;   // largest stable dt of the explicit integrator (estimate)
+  double atol = 0;                // cvode's absolute position tolerance (simulation.atol)
+  double centering_distance = 0;  // roadmap.centering_distance
+  double prune_radius = 0;        // simulation.prune_radius
+  double sampler_distance = 0;    // roadmap.sampler_distance
+  double retract_distance = 0;    // roadmap.retract_distance
+  double squeeze_radius = 0;      // roadmap.squeeze_radius (auto: the robot's half thickness)
   nlohmann::json toJson() const;
 };
 

@@ -18,33 +18,42 @@ std::string num(double v) {
   return b;
 }
 
-void checkPoint(const core::ExperimentConfig& cfg, const std::string& key, const Eigen::Vector3d& p) {
+void checkPoint(const core::ExperimentConfig& cfg, const std::string& key,
+                const Eigen::Vector3d& p) {
   if (p.cwiseAbs().maxCoeff() <= core::kMaxCoordinate) return;
-  throw core::InputError(cfg.where(key) + ": [" + num(p.x()) + ", " + num(p.y()) + ", " + num(p.z()) +
+  throw core::InputError(cfg.where(key) + ": [" + num(p.x()) + ", " + num(p.y()) + ", " +
+                         num(p.z()) +
                          "] has a coordinate beyond the limit of 1e12; use a smaller length unit");
 }
 
-double largestCoordinate(const core::TriangleMesh& m) { return m.V.size() == 0 ? 0.0 : m.V.cwiseAbs().maxCoeff(); }
+double largestCoordinate(const core::TriangleMesh& m) {
+  return m.V.size() == 0 ? 0.0 : m.V.cwiseAbs().maxCoeff();
+}
 
 // Limits of checkConfigSize, far above any scene of the benchmark (docs/failure-modes.md#limits).
-constexpr long long kMaxMilestones = 10000000;     // a 2 GB roadmap holds about this many
+constexpr long long kMaxMilestones = 10000000;  // a 2 GB roadmap holds about this many
 constexpr long long kMaxNeighbors = 1000;
 constexpr std::size_t kMaxObstacles = 100000;
-constexpr double kMaxObstacleTriangles = 20e6;     // about 4 GB of obstacle structures
-constexpr double kMaxRobotNodes = 200000;          // the implicit step factorises a 3N system
-constexpr double kMeshBytesPerTriangle = 16;       // an OBJ face line is longer; binary STL is 50
+constexpr double kMaxObstacleTriangles = 20e6;  // about 4 GB of obstacle structures
+constexpr double kMaxRobotNodes = 200000;       // the implicit step factorises a 3N system
+constexpr double kMeshBytesPerTriangle = 16;    // an OBJ face line is longer; binary STL is 50
 
 double obstacleTriangles(const core::ExperimentConfig& cfg, const core::ObstacleConfig& o) {
   using Kind = core::ObstacleConfig::Kind;
   switch (o.kind) {
-    case Kind::Sphere: return 20.0 * std::pow(4.0, o.sphere.subdivisions);
-    case Kind::Box: return 12;
-    case Kind::Cup: return 12.0 * o.cup.segments;
+    case Kind::Sphere:
+      return 20.0 * std::pow(4.0, o.sphere.subdivisions);
+    case Kind::Box:
+      return 12;
+    case Kind::Cup:
+      return 12.0 * o.cup.segments;
     case Kind::Mesh: {
       std::error_code ec;
       const std::filesystem::path p = std::filesystem::path(cfg.base_dir) / o.mesh.mesh;
       const auto bytes = std::filesystem::file_size(p, ec);
-      return ec ? 0.0 : static_cast<double>(bytes) / kMeshBytesPerTriangle;  // a missing file is reported later
+      return ec ? 0.0
+                : static_cast<double>(bytes) /
+                      kMeshBytesPerTriangle;  // a missing file is reported later
     }
   }
   return 0;
@@ -69,14 +78,16 @@ void checkConfigSize(const core::ExperimentConfig& cfg) {
   double triangles = 0;
   for (const auto& o : cfg.obstacles) triangles += obstacleTriangles(cfg, o);
   if (triangles > kMaxObstacleTriangles)
-    throw core::InputError(cfg.where("obstacles") + ": the obstacles would have about " + num(triangles) +
-                           " triangles, more than the limit of " + num(kMaxObstacleTriangles) +
+    throw core::InputError(cfg.where("obstacles") + ": the obstacles would have about " +
+                           num(triangles) + " triangles, more than the limit of " +
+                           num(kMaxObstacleTriangles) +
                            "; use fewer or coarser ones (sphere subdivisions)");
   const auto& shape = cfg.robot.shape;
   if (shape.kind == core::RobotShapeConfig::Kind::Cylinder &&
       static_cast<double>(shape.segments) * shape.rings > kMaxRobotNodes)
-    throw core::InputError(cfg.where("robot.shape") + ": a cylinder of " + std::to_string(shape.segments) + " x " +
-                           std::to_string(shape.rings) + " nodes, more than the limit of " + num(kMaxRobotNodes) +
+    throw core::InputError(cfg.where("robot.shape") + ": a cylinder of " +
+                           std::to_string(shape.segments) + " x " + std::to_string(shape.rings) +
+                           " nodes, more than the limit of " + num(kMaxRobotNodes) +
                            " robot nodes");
 }
 
@@ -93,22 +104,25 @@ void checkSceneMagnitudes(const core::ExperimentConfig& cfg, const SceneParts& s
     const double m = largestCoordinate(scene.obstacles[i]);
     if (m <= core::kMaxCoordinate) continue;  // NaN compares false: a non-finite one is refused
     const std::string key = "obstacles[" + std::to_string(i) + "]";
-    throw core::InputError(cfg.where(key) + ": " + scene.obstacle_labels[i] + " as placed reaches a coordinate of " +
-                           num(m) + ", beyond the limit of 1e12; check its scale, translate and size");
+    throw core::InputError(cfg.where(key) + ": " + scene.obstacle_labels[i] +
+                           " as placed reaches a coordinate of " + num(m) +
+                           ", beyond the limit of 1e12; check its scale, translate and size");
   }
   if (!(largestCoordinate(scene.robot) <= core::kMaxCoordinate))
     throw core::InputError(cfg.where("robot.shape") + ": the robot reaches a coordinate of " +
                            num(largestCoordinate(scene.robot)) + ", beyond the limit of 1e12");
 }
 
-void checkRobotFitsWorkspace(const core::ExperimentConfig& cfg, const Eigen::Vector3d& robot_extent) {
+void checkRobotFitsWorkspace(const core::ExperimentConfig& cfg,
+                             const Eigen::Vector3d& robot_extent) {
   const Eigen::Vector3d ws = cfg.workspace.max - cfg.workspace.min;
   for (int k = 0; k < 3; ++k)
     if (robot_extent[k] > ws[k])
-      throw core::InputError(cfg.where("robot.shape") + ": the robot is " + num(robot_extent.x()) + " x " +
-                             num(robot_extent.y()) + " x " + num(robot_extent.z()) + ", wider than the workspace (" +
-                             num(ws.x()) + " x " + num(ws.y()) + " x " + num(ws.z()) + ") along " +
-                             std::string(1, "xyz"[k]) + ": it fits nowhere in it; make the robot smaller or the "
+      throw core::InputError(cfg.where("robot.shape") + ": the robot is " + num(robot_extent.x()) +
+                             " x " + num(robot_extent.y()) + " x " + num(robot_extent.z()) +
+                             ", wider than the workspace (" + num(ws.x()) + " x " + num(ws.y()) +
+                             " x " + num(ws.z()) + ") along " + std::string(1, "xyz"[k]) +
+                             ": it fits nowhere in it; make the robot smaller or the "
                              "workspace larger");
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 // Checks of a config against what a run can compute with, made where `run` and `validate` share
-// them (prepareExperiment), so that validate refuses what run could not do (docs/failure-modes.md#limits).
+// them (prepareExperiment), so that validate refuses what run could not do
+// (docs/failure-modes.md#limits).
 #include <Eigen/Core>
 
 #include "core/Config.h"
@@ -8,9 +9,9 @@
 
 namespace softpath::experiments {
 
-// What a config asks to allocate, estimated before anything is: the roadmap's first milestones and neighbours,
-// the obstacles' count and triangles (meshes estimated from their file size), the robot's nodes.
-// Throws core::InputError naming the key and the limit.
+// What a config asks to allocate, estimated before anything is: the roadmap's first milestones and
+// neighbours, the obstacles' count and triangles (meshes estimated from their file size), the
+// robot's nodes. Throws core::InputError naming the key and the limit.
 void checkConfigSize(const core::ExperimentConfig& cfg);
 
 // Workspace corners, start and goal within +-core::kMaxCoordinate, and a workspace whose extent
@@ -22,6 +23,7 @@ void checkSceneMagnitudes(const core::ExperimentConfig& cfg, const SceneParts& s
 
 // A robot wider than the workspace along some axis fits nowhere in it: the run could only report
 // it as diverged at its first step.
-void checkRobotFitsWorkspace(const core::ExperimentConfig& cfg, const Eigen::Vector3d& robot_extent);
+void checkRobotFitsWorkspace(const core::ExperimentConfig& cfg,
+                             const Eigen::Vector3d& robot_extent);
 
 }  // namespace softpath::experiments

@@ -16,7 +16,8 @@ RunLock::RunLock(const std::string& dir) {
   const std::string path = dir + "/.softpath.lock";
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
-    throw core::InputError("output directory " + dir + ": cannot create " + path + ": " + std::strerror(errno));
+    throw core::InputError("output directory " + dir + ": cannot create " + path + ": " +
+                           std::strerror(errno));
   if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int err = errno;
     char pid[32] = {0};
@@ -24,7 +25,8 @@ RunLock::RunLock(const std::string& dir) {
     ::close(fd_);
     fd_ = -1;
     if (err != EWOULDBLOCK)
-      throw core::InputError("output directory " + dir + ": cannot lock " + path + ": " + std::strerror(err));
+      throw core::InputError("output directory " + dir + ": cannot lock " + path + ": " +
+                             std::strerror(err));
     std::string holder = n > 0 ? std::string(pid, static_cast<std::size_t>(n)) : std::string("?");
     while (!holder.empty() && (holder.back() == '\n' || holder.back() == '\0')) holder.pop_back();
     throw core::InputError("output directory " + dir + ": another softpath run (pid " + holder +
@@ -45,8 +47,7 @@ RunLock::~RunLock() {
 DirLock::DirLock(const std::string& dir, bool exclusive) {
   fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd_ < 0) return;
-  while (flock(fd_, exclusive ? LOCK_EX : LOCK_SH) != 0 && errno == EINTR) {
-  }
+  while (flock(fd_, exclusive ? LOCK_EX : LOCK_SH) != 0 && errno == EINTR) {}
 }
 
 DirLock::~DirLock() {

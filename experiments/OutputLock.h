@@ -23,7 +23,8 @@ class RunLock {
 
 class DirLock {
  public:
-  // Blocks until the lock is granted (a commit takes milliseconds). No lock when DIR cannot be opened.
+  // Blocks until the lock is granted (a commit takes milliseconds). No lock when DIR cannot be
+  // opened.
   DirLock(const std::string& dir, bool exclusive);
   ~DirLock();
   DirLock(const DirLock&) = delete;

@@ -26,7 +26,8 @@ std::string objText(const core::TriangleMesh& mesh) {
     s += buf;
   }
   for (int f = 0; f < mesh.numFaces(); ++f) {
-    std::snprintf(buf, sizeof buf, "f %d %d %d\n", mesh.F(f, 0) + 1, mesh.F(f, 1) + 1, mesh.F(f, 2) + 1);
+    std::snprintf(buf, sizeof buf, "f %d %d %d\n", mesh.F(f, 0) + 1, mesh.F(f, 1) + 1,
+                  mesh.F(f, 2) + 1);
     s += buf;
   }
   return s;
@@ -38,8 +39,12 @@ namespace {
 bool isRunFrame(const std::string& name) {
   std::string base = name;
   const std::size_t tmp = base.rfind(".tmp");  // core/Files.h's temporary name, .tmp<pid>
-  if (tmp != std::string::npos && base.find_first_not_of("0123456789", tmp + 4) == std::string::npos) base.resize(tmp);
-  if (base.size() < 16 || base.rfind("frame_", 0) != 0 || base.compare(base.size() - 4, 4, ".obj") != 0) return false;
+  if (tmp != std::string::npos &&
+      base.find_first_not_of("0123456789", tmp + 4) == std::string::npos)
+    base.resize(tmp);
+  if (base.size() < 16 || base.rfind("frame_", 0) != 0 ||
+      base.compare(base.size() - 4, 4, ".obj") != 0)
+    return false;
   for (std::size_t i = 6; i + 4 < base.size(); ++i)
     if (base[i] < '0' || base[i] > '9') return false;
   return true;
@@ -50,18 +55,23 @@ OutputWriter::OutputWriter(std::string out_dir) : dir_(std::move(out_dir)) {
   std::error_code ec;
   fs::create_directories(fs::path(dir_) / "frames", ec);
   // "output directory", not "--out": with no --out it is out/<name>, which the user never typed.
-  if (ec) throw core::InputError("output directory " + dir_ + ": cannot create it: " + ec.message());
+  if (ec)
+    throw core::InputError("output directory " + dir_ + ": cannot create it: " + ec.message());
   lock_ = std::make_unique<RunLock>(dir_);
   // A staging directory left here was a killed run's: the lock says no run is using it.
   staging_ = (fs::path(dir_) / ".softpath-staging").string();
   fs::remove_all(staging_, ec);
   fs::create_directories(fs::path(staging_) / "frames", ec);
-  if (ec) throw core::InputError("output directory " + dir_ + ": cannot create " + staging_ + ": " + ec.message());
+  if (ec)
+    throw core::InputError("output directory " + dir_ + ": cannot create " + staging_ + ": " +
+                           ec.message());
   log_.open(staged("log.csv"));
   if (!log_)
-    throw core::InputError("output directory " + dir_ + ": cannot write " + staged("log.csv") + ": " + std::strerror(errno));
+    throw core::InputError("output directory " + dir_ + ": cannot write " + staged("log.csv") +
+                           ": " + std::strerror(errno));
   files_.push_back("log.csv");
-  log_ << "step,t,cx,cy,cz,volume,energy,max_strain,min_clearance,target_milestone,drive_scale,penetration\n";
+  log_ << "step,t,cx,cy,cz,volume,energy,max_strain,min_clearance,target_milestone,drive_scale,"
+          "penetration\n";
 }
 
 OutputWriter::~OutputWriter() {
@@ -71,7 +81,9 @@ OutputWriter::~OutputWriter() {
   if (!committed_ && failed_) fs::remove_all(staging_, ec);
 }
 
-std::string OutputWriter::staged(const std::string& name) const { return (fs::path(staging_) / name).string(); }
+std::string OutputWriter::staged(const std::string& name) const {
+  return (fs::path(staging_) / name).string();
+}
 
 void OutputWriter::write(const std::string& name, const std::string& contents) {
   try {
@@ -83,7 +95,9 @@ void OutputWriter::write(const std::string& name, const std::string& contents) {
   if (std::find(files_.begin(), files_.end(), name) == files_.end()) files_.push_back(name);
 }
 
-void OutputWriter::writeMesh(const std::string& name, const core::TriangleMesh& mesh) { write(name, objText(mesh)); }
+void OutputWriter::writeMesh(const std::string& name, const core::TriangleMesh& mesh) {
+  write(name, objText(mesh));
+}
 
 void OutputWriter::writeFrame(int step, const core::TriangleMesh& surface) {
   char name[40];
@@ -93,9 +107,9 @@ void OutputWriter::writeFrame(int step, const core::TriangleMesh& surface) {
 
 void OutputWriter::logStep(const planning::StepRecord& r) {
   char buf[288];
-  std::snprintf(buf, sizeof buf, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.6g,%.6g\n", r.step, r.t, r.centroid.x(),
-                r.centroid.y(), r.centroid.z(), r.volume, r.energy, r.max_strain, r.min_clearance, r.target_milestone,
-                r.drive_scale, r.penetration);
+  std::snprintf(buf, sizeof buf, "%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%.6g,%.6g\n",
+                r.step, r.t, r.centroid.x(), r.centroid.y(), r.centroid.z(), r.volume, r.energy,
+                r.max_strain, r.min_clearance, r.target_milestone, r.drive_scale, r.penetration);
   log_ << buf;
   if (!log_) {
     failed_ = true;
@@ -117,16 +131,24 @@ void OutputWriter::writeRoadmap(const planning::Roadmap& roadmap, int start, int
   j["start"] = start;
   j["goal"] = goal;
   auto& ms = j["milestones"] = nlohmann::json::array();
-  for (const auto& m : roadmap.milestones()) ms.push_back({m.position.x(), m.position.y(), m.position.z()});
+  for (const auto& m : roadmap.milestones())
+    ms.push_back({m.position.x(), m.position.y(), m.position.z()});
   auto& ls = j["links"] = nlohmann::json::array();
   for (const auto& l : roadmap.links())
-    ls.push_back({{"a", l.a}, {"b", l.b}, {"length", l.length}, {"weight", l.weight}, {"pruned", l.pruned},
-                  {"checked", l.checked}, {"invalid", l.invalid}});
+    ls.push_back({{"a", l.a},
+                  {"b", l.b},
+                  {"length", l.length},
+                  {"weight", l.weight},
+                  {"pruned", l.pruned},
+                  {"checked", l.checked},
+                  {"invalid", l.invalid}});
   j["paths"] = paths;  // every path estimate, in order: the first, then one per replan
   write("roadmap.json", j.dump(1));
 }
 
-void OutputWriter::writeResult(const nlohmann::json& result) { write("result.json", result.dump(2) + "\n"); }
+void OutputWriter::writeResult(const nlohmann::json& result) {
+  write("result.json", result.dump(2) + "\n");
+}
 
 void OutputWriter::commit() {
   const DirLock hold(dir_, true);  // readers that lock DIR wait for the whole move
@@ -144,7 +166,8 @@ void OutputWriter::commit() {
   for (const auto& f : order)
     if (std::rename(staged(f).c_str(), (d / f).c_str()) != 0) {
       failed_ = true;
-      throw core::IoError("cannot move " + staged(f) + " to " + (d / f).string() + ": " + std::strerror(errno));
+      throw core::IoError("cannot move " + staged(f) + " to " + (d / f).string() + ": " +
+                          std::strerror(errno));
     }
   committed_ = true;
   fs::remove_all(staging_, ec);

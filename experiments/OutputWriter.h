@@ -29,8 +29,10 @@ class OutputWriter {
   const std::string& dir() const { return dir_; }
   void writeMesh(const std::string& name, const core::TriangleMesh& mesh);  // rest.obj, scene.obj
   void writeFrame(int step, const core::TriangleMesh& surface);
-  void logStep(const planning::StepRecord& r);  // appends one row to log.csv (staged until commit())
-  void writeRoadmap(const planning::Roadmap& roadmap, int start, int goal, const std::vector<std::vector<int>>& paths);
+  void logStep(
+      const planning::StepRecord& r);  // appends one row to log.csv (staged until commit())
+  void writeRoadmap(const planning::Roadmap& roadmap, int start, int goal,
+                    const std::vector<std::vector<int>>& paths);
   void writeResult(const nlohmann::json& result);
   // Ends the log. Call once, after the last logStep().
   void flush();

@@ -24,10 +24,11 @@ pid_t spawnProcess(const SpawnSpec& spec, int* error) {
 
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
-  if (spec.stdin_null) posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  if (spec.stdin_null)
+    posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   if (!spec.output_file.empty()) {
-    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, spec.output_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC,
-                                     0644);
+    posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, spec.output_file.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&fa, STDOUT_FILENO, STDERR_FILENO);
   } else if (spec.output_fd >= 0) {
     posix_spawn_file_actions_adddup2(&fa, spec.output_fd, STDOUT_FILENO);

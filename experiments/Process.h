@@ -13,8 +13,8 @@ struct SpawnSpec {
   std::vector<std::string> argv;  // argv[0] is the program: a path, or a name with search_path
   bool search_path = false;       // look argv[0] up in PATH
   bool stdin_null = true;         // stdin from /dev/null; false: inherited
-  std::string output_file;        // stdout and stderr into this file (truncated); empty: see output_fd
-  int output_fd = -1;             // stdout and stderr onto this descriptor; -1 with no file: inherited
+  std::string output_file;  // stdout and stderr into this file (truncated); empty: see output_fd
+  int output_fd = -1;       // stdout and stderr onto this descriptor; -1 with no file: inherited
   // The run starts with SIGINT, SIGTERM and SIGHUP blocked and unblocks them once it catches them
   // (experiments/main.cpp): a SIGTERM that comes while the child is still starting stays pending
   // and ends it with its output, instead of killing it.

@@ -16,7 +16,8 @@ int SceneParts::obstacleTriangles() const {
 
 Eigen::Matrix3d eulerXyzDegrees(const Eigen::Vector3d& deg) {
   const Eigen::Vector3d r = deg * std::numbers::pi / 180.0;
-  return (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
+  return (Eigen::AngleAxisd(r.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
 }
@@ -30,7 +31,8 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
       switch (o.kind) {
         case core::ObstacleConfig::Kind::Mesh: {
           geometry::MeshLoadReport report;
-          core::TriangleMesh m = geometry::loadMesh(o.mesh.mesh, geometry::MeshRole::Obstacle, &report);
+          core::TriangleMesh m =
+              geometry::loadMesh(o.mesh.mesh, geometry::MeshRole::Obstacle, &report);
           m.transform(o.mesh.scale, eulerXyzDegrees(o.mesh.rotate_deg), o.mesh.translate);
           s.reports.push_back(report);
           s.obstacles.push_back(std::move(m));
@@ -38,7 +40,8 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
           break;
         }
         case core::ObstacleConfig::Kind::Sphere:
-          s.obstacles.push_back(geometry::icosphere(o.sphere.radius, o.sphere.subdivisions, o.sphere.center));
+          s.obstacles.push_back(
+              geometry::icosphere(o.sphere.radius, o.sphere.subdivisions, o.sphere.center));
           s.obstacle_labels.push_back(key + " (sphere)");
           break;
         case core::ObstacleConfig::Kind::Box:
@@ -51,8 +54,9 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
           break;
       }
     } catch (const core::InputError& e) {
-      throw core::InputError(cfg.where(o.kind == core::ObstacleConfig::Kind::Mesh ? key + ".mesh" : key) + ": " +
-                             e.what());
+      throw core::InputError(
+          cfg.where(o.kind == core::ObstacleConfig::Kind::Mesh ? key + ".mesh" : key) + ": " +
+          e.what());
     }
   }
 
@@ -63,7 +67,8 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
         s.robot = geometry::icosphere(shape.radius, shape.subdivisions);
         break;
       case core::RobotShapeConfig::Kind::Cylinder:
-        s.robot = geometry::cylinder(shape.radius, shape.length, shape.segments, shape.rings, shape.axis, shape.round_ends);
+        s.robot = geometry::cylinder(shape.radius, shape.length, shape.segments, shape.rings,
+                                     shape.axis, shape.round_ends);
         break;
       case core::RobotShapeConfig::Kind::Mesh: {
         geometry::MeshLoadReport report;
@@ -73,7 +78,9 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
       }
     }
   } catch (const core::InputError& e) {
-    throw core::InputError(cfg.where(shape.kind == core::RobotShapeConfig::Kind::Mesh ? "robot.shape.mesh" : "robot.shape") +
+    throw core::InputError(cfg.where(shape.kind == core::RobotShapeConfig::Kind::Mesh
+                                         ? "robot.shape.mesh"
+                                         : "robot.shape") +
                            ": " + e.what());
   }
   return s;

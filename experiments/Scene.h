@@ -12,9 +12,9 @@
 namespace softpath::experiments {
 
 struct SceneParts {
-  std::vector<core::TriangleMesh> obstacles;  // one per config entry, world coordinates
-  std::vector<std::string> obstacle_labels;   // "obstacles[0] (cup)", for messages
-  core::TriangleMesh robot;                   // rest shape as generated or loaded
+  std::vector<core::TriangleMesh> obstacles;      // one per config entry, world coordinates
+  std::vector<std::string> obstacle_labels;       // "obstacles[0] (cup)", for messages
+  core::TriangleMesh robot;                       // rest shape as generated or loaded
   std::vector<geometry::MeshLoadReport> reports;  // of every mesh file loaded
   int obstacleTriangles() const;
 };

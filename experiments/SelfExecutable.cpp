@@ -15,7 +15,8 @@ std::string selfExecutable() {
   // signals before the core loads, for the runs a sweep starts and the jobs it submits.
   std::string self = buf;
   const std::string core = "/softpath-core";
-  if (self.size() > core.size() && self.compare(self.size() - core.size(), core.size(), core) == 0) {
+  if (self.size() > core.size() &&
+      self.compare(self.size() - core.size(), core.size(), core) == 0) {
     const std::string launcher = self.substr(0, self.size() - core.size()) + "/softpath";
     if (access(launcher.c_str(), X_OK) == 0) return launcher;
   }

@@ -63,7 +63,8 @@ struct Captured {
 Captured capture(const std::vector<std::string>& args) {
   Captured c;
   int fds[2];
-  if (pipe2(fds, O_CLOEXEC) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  if (pipe2(fds, O_CLOEXEC) != 0)
+    throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
   SpawnSpec spec;
   spec.argv = args;
   spec.search_path = true;
@@ -118,18 +119,22 @@ void writeFileAtomically(const fs::path& path, const std::string& text) {
 
 // Slurm's time formats: minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS, or no limit.
 bool isSlurmTime(const std::string& t) {
-  static const std::regex re(R"(\d+|\d+:\d+|\d+:\d+:\d+|\d+-\d+|\d+-\d+:\d+|\d+-\d+:\d+:\d+|UNLIMITED|INFINITE)",
-                             std::regex::icase);
+  static const std::regex re(
+      R"(\d+|\d+:\d+|\d+:\d+:\d+|\d+-\d+|\d+-\d+:\d+|\d+-\d+:\d+:\d+|UNLIMITED|INFINITE)",
+      std::regex::icase);
   return std::regex_match(t, re);
 }
 
 bool isPartitionList(const std::string& p) {
   return !p.empty() && std::all_of(p.begin(), p.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == ',';
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' ||
+           c == ',';
   });
 }
 
-int shardOf(std::size_t run, int shards) { return static_cast<int>(run % static_cast<std::size_t>(shards)) + 1; }
+int shardOf(std::size_t run, int shards) {
+  return static_cast<int>(run % static_cast<std::size_t>(shards)) + 1;
+}
 
 fs::path arrayRecord(const fs::path& out) { return out / "slurm" / "array.json"; }
 
@@ -139,8 +144,7 @@ std::optional<Json> readRecord(const fs::path& out) {
   try {
     Json j = Json::parse(in);
     if (j.is_object()) return j;
-  } catch (const Json::exception&) {
-  }
+  } catch (const Json::exception&) {}
   return std::nullopt;
 }
 
@@ -163,7 +167,8 @@ std::string describeTasks(std::vector<std::string> active) {
                    [&](const std::string& a, const std::string& b) { return task(a) < task(b); });
   std::string list;
   for (std::string t : active) {
-    std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(t.begin(), t.end(), t.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     list += (list.empty() ? "" : ", ") + t;
   }
   return list;
@@ -176,11 +181,13 @@ std::string joinInts(const std::vector<int>& v, const std::string& sep) {
 }
 
 int defaultShards(const SweepPlan& plan) {
-  return static_cast<int>(std::min<std::size_t>(plan.runs.size(), static_cast<std::size_t>(kMaxDefaultShards)));
+  return static_cast<int>(
+      std::min<std::size_t>(plan.runs.size(), static_cast<std::size_t>(kMaxDefaultShards)));
 }
 
 // ------------------------------------------------------------------------------------ merging
-int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::path& out, int shards) {
+int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::path& out,
+                int shards) {
   const std::optional<Json> record = readRecord(out);
   struct ShardReport {
     int runs = 0, complete = 0;
@@ -202,29 +209,35 @@ int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::
       ++errors;
       const fs::path log = out / "runs" / run.id / "run.log";
       r.failed.push_back(run.id + " exited " + std::to_string(s.exit_code) +
-                         (s.exit_code > 128 ? " (killed by signal " + std::to_string(s.exit_code - 128) + ")" : "") +
+                         (s.exit_code > 128
+                              ? " (killed by signal " + std::to_string(s.exit_code - 128) + ")"
+                              : "") +
                          " (" + log.string() + ")" + (s.log_tail.empty() ? "" : ": " + s.log_tail));
     } else {
       ++missing;
-      r.missing.push_back(run.id + (s.started ? (s.exit_code < 0 ? " (started, not finished)" : " (stale: the sweep's `set` changed)")
-                                              : ""));
+      r.missing.push_back(run.id + (s.started
+                                        ? (s.exit_code < 0 ? " (started, not finished)"
+                                                           : " (stale: the sweep's `set` changed)")
+                                        : ""));
     }
   }
   const int rows = writeSweepTables(plan, out.string(), core::localTimestamp());
 
-  std::printf("merge %s: %zu runs in %d shard%s: %d complete (%d reached the goal, %d failed honestly), %d missing, "
-              "%d failed -> %s (%d rows), %s\n",
-              plan.name.c_str(), plan.runs.size(), shards, shards == 1 ? "" : "s", complete, succeeded, failed_honestly,
-              missing, errors, (out / "results.csv").string().c_str(), rows,
-              (out / "results.ompl.log").string().c_str());
+  std::printf(
+      "merge %s: %zu runs in %d shard%s: %d complete (%d reached the goal, %d failed honestly), %d "
+      "missing, "
+      "%d failed -> %s (%d rows), %s\n",
+      plan.name.c_str(), plan.runs.size(), shards, shards == 1 ? "" : "s", complete, succeeded,
+      failed_honestly, missing, errors, (out / "results.csv").string().c_str(), rows,
+      (out / "results.ompl.log").string().c_str());
   std::fflush(stdout);  // the summary before the details on stderr, also when both go to one file
   std::vector<int> incomplete;
   for (int k = 1; k <= shards; ++k) {
     const ShardReport& r = report[static_cast<std::size_t>(k - 1)];
     if (r.missing.empty() && r.failed.empty()) continue;
     incomplete.push_back(k);
-    std::fprintf(stderr, "shard %d/%d: %d of %d runs complete, %zu missing, %zu failed\n", k, shards, r.complete, r.runs,
-                 r.missing.size(), r.failed.size());
+    std::fprintf(stderr, "shard %d/%d: %d of %d runs complete, %zu missing, %zu failed\n", k,
+                 shards, r.complete, r.runs, r.missing.size(), r.failed.size());
     for (const auto& m : r.missing) std::fprintf(stderr, "  missing: %s\n", m.c_str());
     for (const auto& f : r.failed) std::fprintf(stderr, "  failed: %s\n", f.c_str());
     const fs::path task_log = out / "slurm" / ("shard-" + std::to_string(k) + ".out");
@@ -236,19 +249,24 @@ int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::
     const std::string job = record->value("job_id", "");
     active = activeTasks(job);
     if (!active.empty())
-      std::fprintf(stderr, "job %s still has %zu array task%s queued or running (%s): merge again when %s ended\n",
-                   job.c_str(), active.size(), active.size() == 1 ? "" : "s", describeTasks(active).c_str(),
-                   active.size() == 1 ? "it has" : "they have");
+      std::fprintf(
+          stderr,
+          "job %s still has %zu array task%s queued or running (%s): merge again when %s ended\n",
+          job.c_str(), active.size(), active.size() == 1 ? "" : "s", describeTasks(active).c_str(),
+          active.size() == 1 ? "it has" : "they have");
   }
   // Resubmitting is refused while tasks of the job are still queued or running: no hint then.
   if (!incomplete.empty() && active.empty()) {
     const std::string abs_sweep = fs::absolute(sweep_file).string();
     std::fprintf(stderr,
-                 "rerun the incomplete shards (only their missing runs run): softpath sweep %s --slurm --shards %d "
-                 "--out %s (submits shard%s %s), or one of them here: softpath sweep %s --shard %d/%d --out %s\n",
+                 "rerun the incomplete shards (only their missing runs run): softpath sweep %s "
+                 "--slurm --shards %d "
+                 "--out %s (submits shard%s %s), or one of them here: softpath sweep %s --shard "
+                 "%d/%d --out %s\n",
                  shellQuote(abs_sweep).c_str(), shards, shellQuote(out.string()).c_str(),
-                 incomplete.size() == 1 ? "" : "s", joinInts(incomplete, ",").c_str(), shellQuote(abs_sweep).c_str(),
-                 incomplete.front(), shards, shellQuote(out.string()).c_str());
+                 incomplete.size() == 1 ? "" : "s", joinInts(incomplete, ",").c_str(),
+                 shellQuote(abs_sweep).c_str(), incomplete.front(), shards,
+                 shellQuote(out.string()).c_str());
   }
   return missing == 0 && errors == 0 ? 0 : 1;
 }
@@ -275,7 +293,8 @@ std::vector<int> incompleteShards(const SweepPlan& plan, const std::string& out_
   std::vector<bool> incomplete(static_cast<std::size_t>(shards), false);
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
     const int k = shardOf(i, shards);
-    if (!incomplete[static_cast<std::size_t>(k - 1)] && !sweepRunState(plan, plan.runs[i], out_dir).complete)
+    if (!incomplete[static_cast<std::size_t>(k - 1)] &&
+        !sweepRunState(plan, plan.runs[i], out_dir).complete)
       incomplete[static_cast<std::size_t>(k - 1)] = true;
   }
   std::vector<int> out;
@@ -284,8 +303,9 @@ std::vector<int> incompleteShards(const SweepPlan& plan, const std::string& out_
   return out;
 }
 
-std::string slurmArrayScript(const SweepPlan& plan, const std::string& sweep_file, const std::string& out_dir,
-                             const std::string& executable, int jobs, int shards, const std::vector<int>& tasks,
+std::string slurmArrayScript(const SweepPlan& plan, const std::string& sweep_file,
+                             const std::string& out_dir, const std::string& executable, int jobs,
+                             int shards, const std::vector<int>& tasks,
                              const SlurmOptions& options) {
   const fs::path out(out_dir);
   std::string array = arrayRange(tasks);
@@ -299,8 +319,8 @@ std::string slurmArrayScript(const SweepPlan& plan, const std::string& sweep_fil
     << " shards, one array task per shard (docs/cluster.md).\n";
   s << "# Task K runs the runs i (0-based, in sweep order) with i % " << shards
     << " == K-1 into the shared output directory;\n";
-  s << "# merge them with: softpath sweep " << shellQuote(sweep_file) << " --merge --out " << shellQuote(out_dir)
-    << "\n";
+  s << "# merge them with: softpath sweep " << shellQuote(sweep_file) << " --merge --out "
+    << shellQuote(out_dir) << "\n";
   s << "#SBATCH --job-name=softpath-" << plan.name << "\n";
   s << "#SBATCH --array=" << array << "\n";
   s << "#SBATCH --ntasks=1\n";
@@ -314,8 +334,9 @@ std::string slurmArrayScript(const SweepPlan& plan, const std::string& sweep_fil
     << " of job ${SLURM_ARRAY_JOB_ID} on $(hostname) at $(date -Is)\"\n";
   // The shard count is fixed here, not SLURM_ARRAY_TASK_COUNT: a resubmission of some tasks
   // (--array=2,4) must keep the same shards.
-  s << "exec " << shellQuote(executable) << " sweep " << shellQuote(sweep_file) << " --shard \"${SLURM_ARRAY_TASK_ID}/"
-    << shards << "\" --jobs " << jobs << " --out " << shellQuote(out_dir) << " --quiet\n";
+  s << "exec " << shellQuote(executable) << " sweep " << shellQuote(sweep_file)
+    << " --shard \"${SLURM_ARRAY_TASK_ID}/" << shards << "\" --jobs " << jobs << " --out "
+    << shellQuote(out_dir) << " --quiet\n";
   return s.str();
 }
 
@@ -325,46 +346,58 @@ int slurmSweep(const SlurmSweepRequest& req) {
   if (!o.submit && !o.merge) {
     for (const auto& [given, name] :
          {std::pair{o.dry_run, "--dry-run"}, std::pair{!o.partition.empty(), "--partition"},
-          std::pair{!o.time.empty(), "--time"}, std::pair{o.array_parallel != -1, "--array-parallel"}})
+          std::pair{!o.time.empty(), "--time"},
+          std::pair{o.array_parallel != -1, "--array-parallel"}})
       if (given) throw InputError(std::string(name) + ": only with --slurm");
-    if (o.shards != -1) throw InputError("--shards: only with --slurm or --merge (--shard K/N runs one shard here)");
+    if (o.shards != -1)
+      throw InputError("--shards: only with --slurm or --merge (--shard K/N runs one shard here)");
     throw InputError("sweep: neither --slurm nor --merge given");
   }
-  if (o.submit && o.merge) throw InputError("--slurm and --merge: give one (--merge gathers what a --slurm array wrote)");
+  if (o.submit && o.merge)
+    throw InputError("--slurm and --merge: give one (--merge gathers what a --slurm array wrote)");
   const std::string mode = o.submit ? "--slurm" : "--merge";
   if (!req.shard.empty())
     throw InputError("--shard " + req.shard + " with " + mode + ": " +
-                     (o.submit ? "--slurm runs every shard as an array task (--shards N sets how many)"
-                               : "--merge gathers every shard (--shards N says how many there were)"));
-  if (o.shards != -1 && o.shards < 1) throw InputError("--shards " + std::to_string(o.shards) + ": must be at least 1");
+                     (o.submit
+                          ? "--slurm runs every shard as an array task (--shards N sets how many)"
+                          : "--merge gathers every shard (--shards N says how many there were)"));
+  if (o.shards != -1 && o.shards < 1)
+    throw InputError("--shards " + std::to_string(o.shards) + ": must be at least 1");
   if (o.merge) {
-    for (const auto& [given, name] : {std::pair{o.dry_run, "--dry-run"}, std::pair{!o.partition.empty(), "--partition"},
-                                      std::pair{!o.time.empty(), "--time"},
-                                      std::pair{o.array_parallel != -1, "--array-parallel"}})
+    for (const auto& [given, name] :
+         {std::pair{o.dry_run, "--dry-run"}, std::pair{!o.partition.empty(), "--partition"},
+          std::pair{!o.time.empty(), "--time"},
+          std::pair{o.array_parallel != -1, "--array-parallel"}})
       if (given) throw InputError(std::string(name) + ": only with --slurm");
   } else {
-    if (req.jobs < 1) throw InputError("--jobs " + std::to_string(req.jobs) + ": must be at least 1");
+    if (req.jobs < 1)
+      throw InputError("--jobs " + std::to_string(req.jobs) + ": must be at least 1");
     if (o.array_parallel != -1 && o.array_parallel < 1)
       throw InputError("--array-parallel " + std::to_string(o.array_parallel) +
                        ": must be at least 1 (the most array tasks running at once)");
     if (!o.time.empty() && !isSlurmTime(o.time))
-      throw InputError("--time '" + o.time +
-                       "': not a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS)");
+      throw InputError(
+          "--time '" + o.time +
+          "': not a Slurm time limit (minutes, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS)");
     if (!o.partition.empty() && !isPartitionList(o.partition))
-      throw InputError("--partition '" + o.partition + "': expected a partition name (letters, digits, _ - .), or a "
+      throw InputError("--partition '" + o.partition +
+                       "': expected a partition name (letters, digits, _ - .), or a "
                        "comma-separated list of them");
   }
   std::string sbatch;
   if (o.submit && !o.dry_run) {
     sbatch = findOnPath("sbatch");
     if (sbatch.empty())
-      throw InputError("--slurm: sbatch not found on PATH (no Slurm client here?); --dry-run prints the job script "
-                       "without submitting it");
+      throw InputError(
+          "--slurm: sbatch not found on PATH (no Slurm client here?); --dry-run prints the job "
+          "script "
+          "without submitting it");
   }
 
   const SweepPlan plan = loadSweep(req.sweep_file);
-  const fs::path out = fs::absolute(req.out_dir.empty() ? fs::path("out") / plan.name : fs::path(req.out_dir))
-                           .lexically_normal();
+  const fs::path out =
+      fs::absolute(req.out_dir.empty() ? fs::path("out") / plan.name : fs::path(req.out_dir))
+          .lexically_normal();
   const std::string sweep_abs = fs::absolute(req.sweep_file).lexically_normal().string();
   const int run_count = static_cast<int>(plan.runs.size());
   const std::optional<Json> record = readRecord(out);
@@ -372,15 +405,19 @@ int slurmSweep(const SlurmSweepRequest& req) {
   if (o.merge) {
     std::error_code ec;
     if (!fs::is_directory(out / "runs", ec))
-      throw InputError(out.string() + ": no runs to merge (nothing ran into this directory yet: submit the sweep "
-                       "with --slurm, or run it, with --out " + out.string() + ")");
+      throw InputError(out.string() +
+                       ": no runs to merge (nothing ran into this directory yet: submit the sweep "
+                       "with --slurm, or run it, with --out " +
+                       out.string() + ")");
     int shards = o.shards;
-    if (shards < 0 && record && record->contains("shards") && (*record)["shards"].is_number_integer())
+    if (shards < 0 && record && record->contains("shards") &&
+        (*record)["shards"].is_number_integer())
       shards = (*record)["shards"].get<int>();
     if (shards < 0) shards = 1;
     if (shards > run_count)
-      throw InputError("--shards " + std::to_string(shards) + ": the sweep has " + std::to_string(run_count) +
-                       " runs, so at most " + std::to_string(run_count) + " shards");
+      throw InputError("--shards " + std::to_string(shards) + ": the sweep has " +
+                       std::to_string(run_count) + " runs, so at most " +
+                       std::to_string(run_count) + " shards");
     return mergeShards(plan, req.sweep_file, out, shards);
   }
 
@@ -394,29 +431,33 @@ int slurmSweep(const SlurmSweepRequest& req) {
       shards = defaultShards(plan);
   }
   if (shards > run_count)
-    throw InputError("--shards " + std::to_string(shards) + ": the sweep has " + std::to_string(run_count) +
-                     " runs, so at most " + std::to_string(run_count) + " array tasks");
+    throw InputError("--shards " + std::to_string(shards) + ": the sweep has " +
+                     std::to_string(run_count) + " runs, so at most " + std::to_string(run_count) +
+                     " array tasks");
 
   if (!o.dry_run && record) {
     const std::string job = record->value("job_id", "");
     const std::vector<std::string> active = activeTasks(job);
     if (!active.empty())
-      throw InputError(out.string() + ": job " + job + " still has " + std::to_string(active.size()) + " array task" +
-                       (active.size() == 1 ? "" : "s") + " queued or running there (" + describeTasks(active) +
-                       "); wait for " + (active.size() == 1 ? "it" : "them") + " (squeue -j " + job +
-                       ") or cancel the job (scancel " + job + "), then submit again: only the missing runs will run");
+      throw InputError(
+          out.string() + ": job " + job + " still has " + std::to_string(active.size()) +
+          " array task" + (active.size() == 1 ? "" : "s") + " queued or running there (" +
+          describeTasks(active) + "); wait for " + (active.size() == 1 ? "it" : "them") +
+          " (squeue -j " + job + ") or cancel the job (scancel " + job +
+          "), then submit again: only the missing runs will run");
   }
 
   // A rerun submits only the shards that still have runs to do; a finished sweep is merged.
   const std::vector<int> tasks = incompleteShards(plan, out.string(), shards);
   if (tasks.empty()) {
-    std::fprintf(stderr, "sweep %s: all %d runs complete in %s: nothing to submit\n", plan.name.c_str(), run_count,
-                 out.string().c_str());
+    std::fprintf(stderr, "sweep %s: all %d runs complete in %s: nothing to submit\n",
+                 plan.name.c_str(), run_count, out.string().c_str());
     if (o.dry_run) return 0;
     return mergeShards(plan, req.sweep_file, out, shards);
   }
   const std::string exe = req.executable.empty() ? requireSelfExecutable() : req.executable;
-  const std::string script = slurmArrayScript(plan, sweep_abs, out.string(), exe, req.jobs, shards, tasks, o);
+  const std::string script =
+      slurmArrayScript(plan, sweep_abs, out.string(), exe, req.jobs, shards, tasks, o);
   if (o.dry_run) {
     std::fputs(script.c_str(), stdout);
     return 0;
@@ -429,7 +470,8 @@ int slurmSweep(const SlurmSweepRequest& req) {
   if (ec) throw InputError(out.string() + ": cannot create the output directory: " + ec.message());
   const fs::path script_path = slurm_dir / (plan.name + ".sbatch");
   writeFileAtomically(script_path, script);
-  fs::permissions(script_path, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+  fs::permissions(script_path,
+                  fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                   fs::perm_options::add, ec);
 
   const Captured sub = capture({sbatch, "--parsable", script_path.string()});
@@ -440,8 +482,8 @@ int slurmSweep(const SlurmSweepRequest& req) {
     return std::isdigit(static_cast<unsigned char>(c));
   });
   if (sub.code != 0 || !numeric)
-    throw InputError("sbatch " + script_path.string() + " failed (exit code " + std::to_string(sub.code) +
-                     "): " + trim(sub.output));
+    throw InputError("sbatch " + script_path.string() + " failed (exit code " +
+                     std::to_string(sub.code) + "): " + trim(sub.output));
 
   Json rec;
   rec["job_id"] = job_id;
@@ -458,11 +500,13 @@ int slurmSweep(const SlurmSweepRequest& req) {
     if (std::find(tasks.begin(), tasks.end(), shardOf(i, shards)) != tasks.end() &&
         !sweepRunState(plan, plan.runs[i], out.string()).complete)
       ++runs_todo;
-  std::printf("sweep %s: submitted job %s: array tasks %s of %d shards, %d of %d runs to do -> %s\n",
-              plan.name.c_str(), job_id.c_str(), arrayRange(tasks).c_str(), shards, runs_todo, run_count,
-              out.string().c_str());
-  std::printf("script %s; when the job has ended: softpath sweep %s --merge --out %s\n", script_path.string().c_str(),
-              shellQuote(sweep_abs).c_str(), shellQuote(out.string()).c_str());
+  std::printf(
+      "sweep %s: submitted job %s: array tasks %s of %d shards, %d of %d runs to do -> %s\n",
+      plan.name.c_str(), job_id.c_str(), arrayRange(tasks).c_str(), shards, runs_todo, run_count,
+      out.string().c_str());
+  std::printf("script %s; when the job has ended: softpath sweep %s --merge --out %s\n",
+              script_path.string().c_str(), shellQuote(sweep_abs).c_str(),
+              shellQuote(out.string()).c_str());
   return 0;
 }
 

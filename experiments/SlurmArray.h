@@ -11,16 +11,18 @@
 namespace softpath::experiments {
 
 struct SlurmOptions {
-  bool submit = false;      // --slurm
-  bool merge = false;       // --merge
-  bool dry_run = false;     // --dry-run: print the script, submit nothing, write nothing
-  int shards = -1;          // --shards N: array tasks; -1: one per run, at most kMaxDefaultShards
-  int array_parallel = -1;  // --array-parallel M: at most M tasks at once (#SBATCH --array=1-N%M); -1: no limit
-  std::string partition;    // --partition P; empty: the cluster's default
-  std::string time;         // --time T (Slurm's formats: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS)
+  bool submit = false;   // --slurm
+  bool merge = false;    // --merge
+  bool dry_run = false;  // --dry-run: print the script, submit nothing, write nothing
+  int shards = -1;       // --shards N: array tasks; -1: one per run, at most kMaxDefaultShards
+  int array_parallel =
+      -1;  // --array-parallel M: at most M tasks at once (#SBATCH --array=1-N%M); -1: no limit
+  std::string partition;  // --partition P; empty: the cluster's default
+  std::string time;  // --time T (Slurm's formats: MM, MM:SS, HH:MM:SS, D-HH, D-HH:MM, D-HH:MM:SS)
   // Whether any of these options was given: then `softpath sweep` goes through slurmSweep().
   bool any() const {
-    return submit || merge || dry_run || shards != -1 || array_parallel != -1 || !partition.empty() || !time.empty();
+    return submit || merge || dry_run || shards != -1 || array_parallel != -1 ||
+           !partition.empty() || !time.empty();
   }
 };
 
@@ -39,11 +41,12 @@ struct SlurmSweepRequest {
 };
 
 // The job-array script: `#SBATCH --array=<tasks>` over shards 1..shards, each task running
-// `<executable> sweep <sweep_file> --shard ${SLURM_ARRAY_TASK_ID}/<shards> --jobs J --out <out_dir>`,
-// every path absolute. N is written into the script rather than read from
+// `<executable> sweep <sweep_file> --shard ${SLURM_ARRAY_TASK_ID}/<shards> --jobs J --out
+// <out_dir>`, every path absolute. N is written into the script rather than read from
 // SLURM_ARRAY_TASK_COUNT, so that resubmitting some tasks (`--array=2,4`) keeps the shards.
-std::string slurmArrayScript(const SweepPlan& plan, const std::string& sweep_file, const std::string& out_dir,
-                             const std::string& executable, int jobs, int shards, const std::vector<int>& tasks,
+std::string slurmArrayScript(const SweepPlan& plan, const std::string& sweep_file,
+                             const std::string& out_dir, const std::string& executable, int jobs,
+                             int shards, const std::vector<int>& tasks,
                              const SlurmOptions& options);
 
 // "1-4", "2,4", "1-3,5" (with "%M" appended by the caller).

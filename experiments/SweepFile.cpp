@@ -46,7 +46,8 @@ std::string schemaForm(const std::string& key) {
 }
 
 // --------------------------------------------------------------------------------- sweep file
-const std::vector<std::string> kTopKeys = {"name", "base", "seeds", "parameters", "groups", "set", "exclude"};
+const std::vector<std::string> kTopKeys = {"name",   "base", "seeds",  "parameters",
+                                           "groups", "set",  "exclude"};
 
 struct Source {
   std::string file;
@@ -107,7 +108,8 @@ Block readBlock(const Source& src, const YAML::Node& node, const std::string& se
     std::vector<std::string> texts;
     for (const auto& v : values) {
       const std::string t = valueText(v);
-      if (std::find(texts.begin(), texts.end(), t) != texts.end()) src.fail(v, where + ": value '" + t + "' repeats");
+      if (std::find(texts.begin(), texts.end(), t) != texts.end())
+        src.fail(v, where + ": value '" + t + "' repeats");
       texts.push_back(t);
     }
     block.emplace_back(key, std::move(texts));
@@ -120,21 +122,25 @@ bool hasKey(const Block& b, const std::string& key) {
 }
 
 struct ExcludeRule {
-  std::vector<std::pair<std::string, std::vector<std::string>>> match;  // every key must take one of its values
+  std::vector<std::pair<std::string, std::vector<std::string>>>
+      match;  // every key must take one of its values
   bool matches(const std::vector<std::pair<std::string, std::string>>& combo) const {
     // A named reference, not a structured binding: clang 14 cannot capture a binding in a lambda.
     for (const auto& rule : match) {
       const std::string& key = rule.first;
       const std::vector<std::string>& values = rule.second;
-      auto it = std::find_if(combo.begin(), combo.end(), [&](const auto& kv) { return kv.first == key; });
-      if (it == combo.end() || std::find(values.begin(), values.end(), it->second) == values.end()) return false;
+      auto it =
+          std::find_if(combo.begin(), combo.end(), [&](const auto& kv) { return kv.first == key; });
+      if (it == combo.end() || std::find(values.begin(), values.end(), it->second) == values.end())
+        return false;
     }
     return true;
   }
 };
 
 bool isFilenameChar(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' || c == '=' || c == '+';
+  return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ||
+         c == '=' || c == '+';
 }
 
 std::string sanitize(const std::string& s) {
@@ -169,7 +175,8 @@ std::string shortenId(const std::string& id, const std::string& raw) {
 SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop) {
   Source src{sweep_path};
   std::error_code ec;
-  const std::string text = readYamlFile(sweep_path, "sweep file");  // a regular file, bounded: YamlLimits.h
+  const std::string text =
+      readYamlFile(sweep_path, "sweep file");  // a regular file, bounded: YamlLimits.h
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -178,13 +185,15 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
     throw InputError(sweep_path + line + ": malformed YAML: " + e.msg);
   }
   if (!root.IsMap())
-    throw InputError(sweep_path + ": a sweep file is a map with `base` and `parameters` (docs/sweeps.md)");
+    throw InputError(sweep_path +
+                     ": a sweep file is a map with `base` and `parameters` (docs/sweeps.md)");
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
     if (std::find(kTopKeys.begin(), kTopKeys.end(), key) == kTopKeys.end()) {
       const auto guess = didYouMean(key, kTopKeys);
-      src.fail(it->first, "unknown key '" + key + "'" + (guess ? " (did you mean '" + *guess + "'?)" : "") +
-                              " (a sweep file has: name, base, seeds, parameters, groups, set, exclude)");
+      src.fail(it->first,
+               "unknown key '" + key + "'" + (guess ? " (did you mean '" + *guess + "'?)" : "") +
+                   " (a sweep file has: name, base, seeds, parameters, groups, set, exclude)");
     }
   }
   const fs::path dir = fs::absolute(fs::path(sweep_path)).parent_path();
@@ -194,12 +203,15 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
   plan.source = sweep_path;
   plan.name = fs::path(sweep_path).stem().string();
   if (root["name"]) {
-    if (!root["name"].IsScalar() || root["name"].Scalar().empty()) src.fail(root["name"], "name: must be a word");
+    if (!root["name"].IsScalar() || root["name"].Scalar().empty())
+      src.fail(root["name"], "name: must be a word");
     plan.name = root["name"].Scalar();
     for (char c : plan.name)
       if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-        src.fail(root["name"], "name: '" + plan.name + "' may hold only letters, digits, '_', '-' and '.'");
-    if (plan.name == "." || plan.name == "..") src.fail(root["name"], "name: '" + plan.name + "' is not a name");
+        src.fail(root["name"],
+                 "name: '" + plan.name + "' may hold only letters, digits, '_', '-' and '.'");
+    if (plan.name == "." || plan.name == "..")
+      src.fail(root["name"], "name: '" + plan.name + "' is not a name");
   }
 
   // Base configs, relative to the sweep file.
@@ -218,15 +230,17 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
   };
   std::vector<Base> bases;
   for (const auto& b : base_nodes) {
-    if (!b.IsScalar() || b.Scalar().empty()) src.fail(b, "base: every entry must be a config file path");
+    if (!b.IsScalar() || b.Scalar().empty())
+      src.fail(b, "base: every entry must be a config file path");
     const fs::path p = fs::path(b.Scalar()).is_absolute() ? fs::path(b.Scalar()) : dir / b.Scalar();
     if (!fs::is_regular_file(p, ec))
-      src.fail(b, "base: config '" + b.Scalar() + "' not found (looked for " + p.lexically_normal().string() + ")");
+      src.fail(b, "base: config '" + b.Scalar() + "' not found (looked for " +
+                      p.lexically_normal().string() + ")");
     Base entry{b.Scalar(), p.lexically_normal().string(), p.stem().string()};
     for (const auto& other : bases)
       if (other.stem == entry.stem)
-        src.fail(b, "base: '" + entry.written + "' and '" + other.written + "' share the name '" + entry.stem +
-                        "', which starts their run ids: rename one");
+        src.fail(b, "base: '" + entry.written + "' and '" + other.written + "' share the name '" +
+                        entry.stem + "', which starts their run ids: rename one");
     bases.push_back(entry);
   }
 
@@ -235,14 +249,16 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
   if (root["parameters"]) common = readBlock(src, root["parameters"], "parameters", known);
   std::vector<Block> blocks;
   if (const YAML::Node groups = root["groups"]) {
-    if (!groups.IsSequence()) src.fail(groups, "groups: must be a list of maps of config keys to lists of values");
+    if (!groups.IsSequence())
+      src.fail(groups, "groups: must be a list of maps of config keys to lists of values");
     if (groups.size() == 0) src.fail(groups, "groups: empty list: it would drop every run");
     for (std::size_t g = 0; g < groups.size(); ++g) {
       const std::string section = "groups[" + std::to_string(g) + "]";
       Block group = readBlock(src, groups[g], section, known);
       for (auto it = groups[g].begin(); it != groups[g].end(); ++it)
         if (hasKey(common, it->first.Scalar()))
-          src.fail(it->first, section + "." + it->first.Scalar() + ": already swept under `parameters`");
+          src.fail(it->first,
+                   section + "." + it->first.Scalar() + ": already swept under `parameters`");
       // The group's keys pick the method, so they lead; the shared parameters vary inside it.
       group.insert(group.end(), common.begin(), common.end());
       blocks.push_back(std::move(group));
@@ -254,23 +270,26 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
     if (!seeds.IsSequence()) src.fail(seeds, "seeds: must be a list of non-negative integers");
     if (seeds.size() == 0) src.fail(seeds, "seeds: empty list: it would drop every run");
     for (const auto& b : blocks)
-      if (hasKey(b, "seed")) src.fail(seeds, "seeds: `seed` is swept under parameters too: give it once");
+      if (hasKey(b, "seed"))
+        src.fail(seeds, "seeds: `seed` is swept under parameters too: give it once");
     std::vector<std::string> texts;
     for (const auto& s : seeds) {
       long long v = -1;
       try {
         v = s.as<long long>();
-      } catch (const YAML::Exception&) {
-      }
-      if (!s.IsScalar() || v < 0) src.fail(s, "seeds: '" + valueText(s) + "' is not a non-negative integer");
+      } catch (const YAML::Exception&) {}
+      if (!s.IsScalar() || v < 0)
+        src.fail(s, "seeds: '" + valueText(s) + "' is not a non-negative integer");
       const std::string t = std::to_string(v);
-      if (std::find(texts.begin(), texts.end(), t) != texts.end()) src.fail(s, "seeds: " + t + " repeats");
+      if (std::find(texts.begin(), texts.end(), t) != texts.end())
+        src.fail(s, "seeds: " + t + " repeats");
       texts.push_back(t);
     }
     for (auto& b : blocks) b.emplace_back("seed", texts);
   }
   // Columns in file order: a key first seen in a later group goes right after the key before it
-  // there, so that `integrator, linear_solver, dt` stays in that order beside a group without a solver.
+  // there, so that `integrator, linear_solver, dt` stays in that order beside a group without a
+  // solver.
   for (const auto& b : blocks)
     for (std::size_t j = 0; j < b.size(); ++j) {
       auto& cols = plan.columns;
@@ -279,7 +298,8 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
       cols.insert(at, b[j].first);
     }
   // Seeds vary fastest in the run order but are listed last among the columns either way.
-  if (auto it = std::find(plan.columns.begin(), plan.columns.end(), "seed"); it != plan.columns.end()) {
+  if (auto it = std::find(plan.columns.begin(), plan.columns.end(), "seed");
+      it != plan.columns.end()) {
     plan.columns.erase(it);
     plan.columns.push_back("seed");
   }
@@ -301,7 +321,8 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
   std::vector<ExcludeRule> rules;
   if (const YAML::Node exclude = root["exclude"]) {
     if (!exclude.IsSequence())
-      src.fail(exclude, "exclude: must be a list of rules such as {simulation.integrator: explicit}");
+      src.fail(exclude,
+               "exclude: must be a list of rules such as {simulation.integrator: explicit}");
     for (std::size_t r = 0; r < exclude.size(); ++r) {
       const YAML::Node rule = exclude[r];
       const std::string section = "exclude[" + std::to_string(r) + "]";
@@ -312,8 +333,8 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
         const std::string key = it->first.Scalar();
         if (std::find(plan.columns.begin(), plan.columns.end(), key) == plan.columns.end()) {
           const auto guess = didYouMean(key, plan.columns);
-          src.fail(it->first,
-                   section + "." + key + ": not a swept key" + (guess ? " (did you mean '" + *guess + "'?)" : ""));
+          src.fail(it->first, section + "." + key + ": not a swept key" +
+                                  (guess ? " (did you mean '" + *guess + "'?)" : ""));
         }
         std::set<std::string> swept;
         for (const auto& b : blocks)
@@ -325,10 +346,12 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
           for (const auto& v : vs) values.push_back(valueText(v));
         else
           values.push_back(valueText(vs));
-        if (values.empty()) src.fail(it->first, section + "." + key + ": empty list: the rule would match nothing");
+        if (values.empty())
+          src.fail(it->first, section + "." + key + ": empty list: the rule would match nothing");
         for (const auto& v : values)
           if (!swept.count(v))
-            src.fail(it->first, section + "." + key + ": '" + v + "' is not one of the swept values");
+            src.fail(it->first,
+                     section + "." + key + ": '" + v + "' is not one of the swept values");
         er.match.emplace_back(key, values);
       }
       rules.push_back(std::move(er));
@@ -340,11 +363,13 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
   std::uint64_t count = 0;
   for (const auto& block : blocks) {
     std::uint64_t n = bases.size();
-    for (const auto& [key, values] : block) n = values.empty() ? 0 : std::min<std::uint64_t>(n * values.size(), kMaxSweepRuns + 1);
+    for (const auto& [key, values] : block)
+      n = values.empty() ? 0 : std::min<std::uint64_t>(n * values.size(), kMaxSweepRuns + 1);
     count = std::min<std::uint64_t>(count + n, kMaxSweepRuns + 1);
   }
   if (count > kMaxSweepRuns)
-    throw InputError(sweep_path + ": the cross product has more than " + std::to_string(kMaxSweepRuns) +
+    throw InputError(sweep_path + ": the cross product has more than " +
+                     std::to_string(kMaxSweepRuns) +
                      " runs, the limit (before `exclude`); split it into several sweep files");
 
   // Expand: per base, per block, the cross product in file order with the last key fastest.
@@ -357,7 +382,8 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
         for (const auto& col : plan.columns)
           for (std::size_t k = 0; k < block.size(); ++k)
             if (block[k].first == col) combo.emplace_back(col, block[k].second[idx[k]]);
-        if (std::none_of(rules.begin(), rules.end(), [&](const ExcludeRule& r) { return r.matches(combo); })) {
+        if (std::none_of(rules.begin(), rules.end(),
+                         [&](const ExcludeRule& r) { return r.matches(combo); })) {
           SweepRun run;
           run.base = b.written;
           run.base_path = b.abs;
@@ -386,7 +412,8 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
       }
     }
   }
-  if (plan.runs.empty()) throw InputError(sweep_path + ": exclude: every combination is excluded: nothing to run");
+  if (plan.runs.empty())
+    throw InputError(sweep_path + ": exclude: every combination is excluded: nothing to run");
 
   // Readable ids where they can be, made unique and short by a hash of the full id where not.
   std::vector<std::string> raw(plan.runs.size());
@@ -406,8 +433,9 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
   std::size_t checked = 0;
   for (const auto& r : plan.runs) {
     if (stop && stop->load())
-      throw core::Interrupted(sweep_path + ": interrupted while checking its runs (" + std::to_string(checked) + " of " +
-                              std::to_string(plan.runs.size()) + " checked); nothing ran");
+      throw core::Interrupted(sweep_path + ": interrupted while checking its runs (" +
+                              std::to_string(checked) + " of " + std::to_string(plan.runs.size()) +
+                              " checked); nothing ran");
     ++checked;
     try {
       loadConfig(r.base_path, r.overrides);
@@ -419,12 +447,14 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
 }
 
 Shard parseShard(const std::string& text) {
-  const std::string usage = "--shard '" + text + "': expected K/N with 1 <= K <= N, e.g. --shard 2/4";
+  const std::string usage =
+      "--shard '" + text + "': expected K/N with 1 <= K <= N, e.g. --shard 2/4";
   const std::size_t slash = text.find('/');
   if (slash == std::string::npos) throw InputError(usage);
   auto number = [&](const std::string& s) {
-    if (s.empty() || s.size() > 9 ||
-        !std::all_of(s.begin(), s.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); }))
+    if (s.empty() || s.size() > 9 || !std::all_of(s.begin(), s.end(), [](char c) {
+          return std::isdigit(static_cast<unsigned char>(c));
+        }))
       throw InputError(usage);
     return std::stoi(s);
   };
@@ -432,7 +462,8 @@ Shard parseShard(const std::string& text) {
   if (s.count < 1) throw InputError("--shard '" + text + "': N must be at least 1");
   if (s.index < 1) throw InputError("--shard '" + text + "': K counts from 1");
   if (s.index > s.count)
-    throw InputError("--shard '" + text + "': K must not exceed N (expected K/N with 1 <= K <= N, e.g. --shard " +
+    throw InputError("--shard '" + text +
+                     "': K must not exceed N (expected K/N with 1 <= K <= N, e.g. --shard " +
                      std::to_string(s.count) + "/" + std::to_string(s.count) + ")");
   return s;
 }

@@ -18,7 +18,8 @@ std::string lastComponent(const std::string& key);
 std::optional<Json> readJson(const std::filesystem::path& p);
 
 // A run is complete when its process ended and its result is readable: rerunning the sweep
-// into the same DIR skips it. Runs interrupted or crashed have no `done` or no result and run again.
+// into the same DIR skips it. Runs interrupted or crashed have no `done` or no result and run
+// again.
 struct DoneMarker {
   int exit_code = -1;
   double wall_s = 0;

@@ -35,7 +35,8 @@ std::optional<sweep_detail::Json> sweep_detail::readJson(const std::filesystem::
 
 std::optional<sweep_detail::DoneMarker> sweep_detail::readDone(const std::filesystem::path& dir) {
   const auto j = readJson(dir / "done");
-  if (!j || !j->is_object() || !j->contains("exit_code") || !(*j)["exit_code"].is_number_integer()) return std::nullopt;
+  if (!j || !j->is_object() || !j->contains("exit_code") || !(*j)["exit_code"].is_number_integer())
+    return std::nullopt;
   DoneMarker d;
   d.exit_code = (*j)["exit_code"].get<int>();
   if (j->contains("wall_s") && (*j)["wall_s"].is_number()) d.wall_s = (*j)["wall_s"].get<double>();
@@ -85,10 +86,12 @@ struct Running {
   std::chrono::steady_clock::time_point start;
 };
 
-pid_t spawnRun(const std::string& exe, const SweepPlan& plan, const SweepRun& run, const fs::path& dir) {
+pid_t spawnRun(const std::string& exe, const SweepPlan& plan, const SweepRun& run,
+               const fs::path& dir) {
   fs::remove_all(dir);  // a stale, incomplete attempt: start clean
   fs::create_directories(dir);
-  core::writeFileAtomically((dir / "sweep_run.json").string(), runMetadata(plan, run).dump(2) + "\n");
+  core::writeFileAtomically((dir / "sweep_run.json").string(),
+                            runMetadata(plan, run).dump(2) + "\n");
   std::vector<std::string> args = {exe, "run", run.base_path, "--out", dir.string(), "--quiet"};
   for (const auto& o : run.overrides) {
     args.push_back("--set");
@@ -104,7 +107,8 @@ pid_t spawnRun(const std::string& exe, const SweepPlan& plan, const SweepRun& ru
   int rc = 0;
   const pid_t pid = spawnProcess(spec, &rc);
   if (rc != 0) {
-    std::ofstream(log, std::ios::app) << "cannot start " << exe << ": " << std::strerror(rc) << "\n";
+    std::ofstream(log, std::ios::app)
+        << "cannot start " << exe << ": " << std::strerror(rc) << "\n";
     return -1;
   }
   return pid;
@@ -112,7 +116,8 @@ pid_t spawnRun(const std::string& exe, const SweepPlan& plan, const SweepRun& ru
 
 }  // namespace
 
-SweepRunState sweepRunState(const SweepPlan& plan, const SweepRun& run, const std::string& out_dir) {
+SweepRunState sweepRunState(const SweepPlan& plan, const SweepRun& run,
+                            const std::string& out_dir) {
   const fs::path dir = fs::path(out_dir) / "runs" / run.id;
   SweepRunState s;
   std::error_code ec;
@@ -125,11 +130,14 @@ SweepRunState sweepRunState(const SweepPlan& plan, const SweepRun& run, const st
 
 // ------------------------------------------------------------------------------------ running
 SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
-  if (options.jobs < 1) throw InputError("--jobs " + std::to_string(options.jobs) + ": must be at least 1");
-  if (options.shard.count < 1 || options.shard.index < 1 || options.shard.index > options.shard.count)
+  if (options.jobs < 1)
+    throw InputError("--jobs " + std::to_string(options.jobs) + ": must be at least 1");
+  if (options.shard.count < 1 || options.shard.index < 1 ||
+      options.shard.index > options.shard.count)
     throw InputError("--shard: K must be in 1..N");
   const std::string exe = options.executable.empty() ? requireSelfExecutable() : options.executable;
-  const fs::path out = options.out_dir.empty() ? fs::path("out") / plan.name : fs::path(options.out_dir);
+  const fs::path out =
+      options.out_dir.empty() ? fs::path("out") / plan.name : fs::path(options.out_dir);
   const fs::path runs_dir = out / "runs";
   std::error_code ec;
   fs::create_directories(runs_dir, ec);
@@ -139,7 +147,9 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   SweepSummary sum;
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(options.shard.count)) != options.shard.index - 1) continue;
+    if (static_cast<int>(i % static_cast<std::size_t>(options.shard.count)) !=
+        options.shard.index - 1)
+      continue;
     ++sum.total;
     const fs::path dir = runs_dir / plan.runs[i].id;
     if (isComplete(plan, plan.runs[i], dir)) {
@@ -153,8 +163,9 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   auto interrupted = [&] { return options.interrupt && options.interrupt->load(); };
   auto progress = [&](int running) {
     if (!options.progress) return;
-    std::printf("\r\033[K%s: %d/%d runs done, %d running, %d failed honestly, %d errors", plan.name.c_str(),
-                sum.executed + sum.skipped, sum.total, running, sum.failed, sum.errors);
+    std::printf("\r\033[K%s: %d/%d runs done, %d running, %d failed honestly, %d errors",
+                plan.name.c_str(), sum.executed + sum.skipped, sum.total, running, sum.failed,
+                sum.errors);
     std::fflush(stdout);
   };
   auto report = [&](const std::string& msg) {
@@ -170,16 +181,19 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   while (true) {
     if (interrupted() && !stopping) {
       stopping = true;
-      for (const auto& [pid, r] : running) kill(pid, SIGTERM);  // ends the run cleanly, with what it has
+      for (const auto& [pid, r] : running)
+        kill(pid, SIGTERM);  // ends the run cleanly, with what it has
     }
-    while (!stopping && running.size() < static_cast<std::size_t>(options.jobs) && next < todo.size()) {
+    while (!stopping && running.size() < static_cast<std::size_t>(options.jobs) &&
+           next < todo.size()) {
       const std::size_t i = todo[next++];
       const pid_t pid = spawnRun(exe, plan, plan.runs[i], runs_dir / plan.runs[i].id);
       if (pid < 0) {
         ++sum.executed;
         ++sum.errors;
         sum.error_runs.push_back(plan.runs[i].id);
-        core::writeFileAtomically((runs_dir / plan.runs[i].id / "done").string(), "{\"exit_code\": 127, \"wall_s\": 0}\n");
+        core::writeFileAtomically((runs_dir / plan.runs[i].id / "done").string(),
+                                  "{\"exit_code\": 127, \"wall_s\": 0}\n");
         report("run " + plan.runs[i].id + ": cannot start " + exe);
         continue;
       }
@@ -196,7 +210,8 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
     auto it = running.find(pid);
     if (it == running.end()) continue;
     const SweepRun& run = plan.runs[it->second.run];
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
     running.erase(it);
     const fs::path dir = runs_dir / run.id;
     int code = 0;
@@ -209,11 +224,12 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
       code = 128 + sig;  // the shell's convention
       how = std::string("killed by signal ") + std::to_string(sig) + " (" + strsignal(sig) + ")";
     }
-    // After an interrupt a run that stopped early is not a measurement: no `done`, so it runs again.
+    // After an interrupt a run that stopped early is not a measurement: no `done`, so it runs
+    // again.
     if (stopping) {
       const auto result = readJson(dir / "result.json");
-      const bool whole =
-          (code == 0 || code == 1) && result && result->is_object() && result->value("stopped", "") != "interrupted";
+      const bool whole = (code == 0 || code == 1) && result && result->is_object() &&
+                         result->value("stopped", "") != "interrupted";
       if (!whole) {
         ++incomplete;
         continue;
@@ -245,11 +261,12 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   std::ostringstream line;
   line << "sweep " << plan.name << ": " << sum.total << " runs";
   if (options.shard.count > 1)
-    line << " in shard " << options.shard.index << "/" << options.shard.count << " of " << plan.runs.size();
+    line << " in shard " << options.shard.index << "/" << options.shard.count << " of "
+         << plan.runs.size();
   line << ", " << sum.executed << " executed, " << sum.skipped << " skipped as complete";
   if (stopping) line << ", " << incomplete << " left by the interrupt";
-  line << ": " << sum.succeeded << " reached the goal, " << sum.failed << " failed honestly, " << sum.errors
-       << " errors";
+  line << ": " << sum.succeeded << " reached the goal, " << sum.failed << " failed honestly, "
+       << sum.errors << " errors";
   line << " -> " << (out / "results.csv").string() << " (" << sum.rows << " rows)";
   sum.line = line.str();
   return sum;

@@ -31,11 +31,13 @@ struct Row {
   std::optional<Json> result;
 };
 
-void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std::string, std::string>>& out) {
+void flatten(const Json& j, const std::string& prefix,
+             std::vector<std::pair<std::string, std::string>>& out) {
   for (auto it = j.begin(); it != j.end(); ++it) {
     const std::string key = prefix.empty() ? it.key() : prefix + "." + it.key();
     const Json& v = it.value();
-    if (prefix.empty() && it.key() == "config") continue;  // the swept keys have columns of their own
+    if (prefix.empty() && it.key() == "config")
+      continue;  // the swept keys have columns of their own
     if (v.is_object()) {
       flatten(v, key, out);
     } else if (v.is_array()) {
@@ -92,7 +94,8 @@ std::vector<Row> gatherRows(const SweepPlan& plan, const fs::path& runs_dir) {
   return rows;
 }
 
-const std::string* lookup(const std::vector<std::pair<std::string, std::string>>& kv, const std::string& key) {
+const std::string* lookup(const std::vector<std::pair<std::string, std::string>>& kv,
+                          const std::string& key) {
   for (const auto& [k, v] : kv)
     if (k == key) return &v;
   return nullptr;
@@ -157,7 +160,9 @@ std::string realText(double x) {
   return buf;
 }
 
-std::string realText(const Json* v) { return v && v->is_number() ? realText(v->get<double>()) : std::string(); }
+std::string realText(const Json* v) {
+  return v && v->is_number() ? realText(v->get<double>()) : std::string();
+}
 
 std::string intText(const Json* v) {
   if (!v || !v->is_number()) return "";
@@ -176,7 +181,9 @@ std::string plannerName(const std::vector<std::pair<std::string, std::string>>& 
   std::string name = "softpath";
   for (const auto& [k, v] : combo) name += "_" + (isNumber(v) ? lastComponent(k) + v : v);
   std::string out;
-  for (char c : name) out += std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' ? c : '_';
+  for (char c : name)
+    out +=
+        std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_' ? c : '_';
   return out;
 }
 
@@ -197,17 +204,20 @@ std::string cpuInfo() {
     if (line.rfind("processor", 0) == 0) ++n;
     if (model.empty() && line.rfind("model name", 0) == 0) model = line.substr(line.find(':') + 2);
   }
-  return (model.empty() ? std::string("unknown CPU") : model) + ", " + std::to_string(n) + " logical cores\n";
+  return (model.empty() ? std::string("unknown CPU") : model) + ", " + std::to_string(n) +
+         " logical cores\n";
 }
 
-std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows, const std::string& started_at) {
+std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows,
+                    const std::string& started_at) {
   // One planner per combination without its seed; its runs are that combination's seeds and bases.
   struct Planner {
     std::vector<std::pair<std::string, std::string>> combo;
     std::vector<const Row*> runs;
   };
   std::vector<Planner> planners;
-  std::vector<std::string> stops = {"goal", "no_path", "max_steps", "diverged", "interrupted", "max_wall"};
+  std::vector<std::string> stops = {"goal",     "no_path",     "max_steps",
+                                    "diverged", "interrupted", "max_wall"};
   double total_s = 0, time_limit = -1;
   for (const auto& r : rows) {
     if (!r.done) continue;  // still running, or interrupted: not a measurement
@@ -215,14 +225,17 @@ std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows, const s
     std::vector<std::pair<std::string, std::string>> combo;
     for (const auto& kv : r.parameters)
       if (kv.first != "seed") combo.push_back(kv);
-    auto it = std::find_if(planners.begin(), planners.end(), [&](const Planner& p) { return p.combo == combo; });
+    auto it = std::find_if(planners.begin(), planners.end(),
+                           [&](const Planner& p) { return p.combo == combo; });
     if (it == planners.end()) it = planners.insert(planners.end(), Planner{combo, {}});
     it->runs.push_back(&r);
     if (r.result) {
       if (const Json* s = path(*r.result, {"stopped"});
-          s && s->is_string() && std::find(stops.begin(), stops.end(), s->get<std::string>()) == stops.end())
+          s && s->is_string() &&
+          std::find(stops.begin(), stops.end(), s->get<std::string>()) == stops.end())
         stops.push_back(s->get<std::string>());
-      if (const Json* w = path(*r.result, {"config", "simulation", "max_wall_s"}); w && w->is_number())
+      if (const Json* w = path(*r.result, {"config", "simulation", "max_wall_s"});
+          w && w->is_number())
         time_limit = std::max(time_limit, w->get<double>());
     }
   }
@@ -254,7 +267,8 @@ std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows, const s
   std::set<std::string> names;
   for (const auto& p : planners) {
     std::string name = plannerName(p.combo);
-    for (int k = 2; !names.insert(name).second; ++k) name = plannerName(p.combo) + "_" + std::to_string(k);
+    for (int k = 2; !names.insert(name).second; ++k)
+      name = plannerName(p.combo) + "_" + std::to_string(k);
     out << name << "\n" << p.combo.size() << " common properties\n";
     for (const auto& [k, v] : p.combo) out << k << " = " << v << "\n";
     const char* props[] = {"time REAL",
@@ -280,7 +294,8 @@ std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows, const s
       const Json& j = r->result ? *r->result : kNone;
       std::string stopped_index = std::to_string(stops.size() - 1);
       if (const Json* s = path(j, {"stopped"}); s && s->is_string())
-        stopped_index = std::to_string(std::find(stops.begin(), stops.end(), s->get<std::string>()) - stops.begin());
+        stopped_index = std::to_string(
+            std::find(stops.begin(), stops.end(), s->get<std::string>()) - stops.begin());
       const Json* success = path(j, {"success"});
       const std::string* seed = lookup(r->parameters, "seed");
       const std::vector<std::string> values = {
@@ -310,7 +325,8 @@ std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows, const s
 
 }  // namespace
 
-int writeSweepTables(const SweepPlan& plan, const std::string& out_dir, const std::string& started_at) {
+int writeSweepTables(const SweepPlan& plan, const std::string& out_dir,
+                     const std::string& started_at) {
   const fs::path out(out_dir);
   const std::vector<Row> rows = gatherRows(plan, out / "runs");
   const std::vector<std::string> param_cols = parameterColumns(plan, rows);

@@ -6,8 +6,8 @@
 #include <spawn.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
-#include <csignal>
 #include <unistd.h>
+#include <csignal>
 
 #include <algorithm>
 #include <array>
@@ -27,8 +27,8 @@
 #include "core/Files.h"
 #include "core/InputLimits.h"
 #include "experiments/OutputLock.h"
-#include "experiments/Process.h"
 #include "experiments/OutputWriter.h"
+#include "experiments/Process.h"
 #include "experiments/SelfExecutable.h"
 
 extern char** environ;
@@ -43,13 +43,15 @@ namespace {
 
 constexpr const char* kBundleName = "softpath-viewer.js";
 constexpr const char* kBuildHint =
-    "build it with nodejs and npm installed (apt-get install nodejs npm, or bash scripts/install-deps.sh), "
+    "build it with nodejs and npm installed (apt-get install nodejs npm, or bash "
+    "scripts/install-deps.sh), "
     "then reconfigure and rebuild: cmake -S . -B build && cmake --build build";
 
 // What a run writes is far below these; a file above them is not a run's, and would take
 // gigabytes once inlined into viewer.html (docs/failure-modes.md#limits).
-constexpr std::uintmax_t kMaxRunFileBytes = 256 * core::kMiB;  // rest.obj, frames, scene.obj, log.csv, roadmap.json
-constexpr std::uintmax_t kMaxResultBytes = 64 * core::kMiB;    // result.json
+constexpr std::uintmax_t kMaxRunFileBytes =
+    256 * core::kMiB;  // rest.obj, frames, scene.obj, log.csv, roadmap.json
+constexpr std::uintmax_t kMaxResultBytes = 64 * core::kMiB;  // result.json
 constexpr int kMaxJsonDepth = 256;
 
 std::string readFile(const fs::path& p) {
@@ -68,7 +70,8 @@ std::string base64(const std::uint8_t* data, std::size_t n) {
   out.reserve((n + 2) / 3 * 4);
   std::size_t i = 0;
   for (; i + 2 < n; i += 3) {
-    const std::uint32_t v = (std::uint32_t(data[i]) << 16) | (std::uint32_t(data[i + 1]) << 8) | data[i + 2];
+    const std::uint32_t v =
+        (std::uint32_t(data[i]) << 16) | (std::uint32_t(data[i + 1]) << 8) | data[i + 2];
     out += A[v >> 18];
     out += A[(v >> 12) & 63];
     out += A[(v >> 6) & 63];
@@ -102,8 +105,8 @@ std::string base64Of(const std::vector<T>& v) {
 // ---- OBJ (as OutputWriter writes it; polygons fanned, v/vt/vn face tokens accepted) --------
 
 struct Obj {
-  std::vector<double> v;          // xyz per vertex
-  std::vector<std::uint32_t> f;   // 0-based triangle indices
+  std::vector<double> v;         // xyz per vertex
+  std::vector<std::uint32_t> f;  // 0-based triangle indices
 };
 
 // The statements an OBJ file may hold; anything else (random bytes, a binary file) is not one.
@@ -112,7 +115,8 @@ bool objStatement(const std::string& line) {
   const std::size_t a = line.find_first_not_of(" \t\r");
   if (a == std::string::npos || line[a] == '#') return true;
   const std::string kw = line.substr(a, line.find_first_of(" \t\r", a) - a);
-  static const char* const known[] = {"v", "vt", "vn", "vp", "f", "l", "p", "o", "g", "s", "usemtl", "mtllib"};
+  static const char* const known[] = {"v", "vt", "vn", "vp", "f",      "l",
+                                      "p", "o",  "g",  "s",  "usemtl", "mtllib"};
   return std::any_of(std::begin(known), std::end(known), [&](const char* k) { return kw == k; });
 }
 
@@ -125,7 +129,8 @@ Obj readObj(const fs::path& p) {
   while (std::getline(in, line)) {
     ++line_no;
     if (!objStatement(line))
-      throw InputError(p.string() + ":" + std::to_string(line_no) + ": not OBJ text (a line that is no OBJ statement)");
+      throw InputError(p.string() + ":" + std::to_string(line_no) +
+                       ": not OBJ text (a line that is no OBJ statement)");
     if (line.size() < 2) continue;
     if (line[0] == 'v' && line[1] == ' ') {
       const char* s = line.c_str() + 2;
@@ -133,7 +138,8 @@ Obj readObj(const fs::path& p) {
         char* end = nullptr;
         const double x = std::strtod(s, &end);
         if (end == s || !std::isfinite(x))
-          throw InputError(p.string() + ":" + std::to_string(line_no) + ": malformed vertex: " + line);
+          throw InputError(p.string() + ":" + std::to_string(line_no) +
+                           ": malformed vertex: " + line);
         o.v.push_back(x);
         s = end;
       }
@@ -144,14 +150,18 @@ Obj readObj(const fs::path& p) {
         char* end = nullptr;
         const long idx = std::strtol(tok.c_str(), &end, 10);
         if (end == tok.c_str() || idx == 0)
-          throw InputError(p.string() + ":" + std::to_string(line_no) + ": malformed face: " + line);
+          throw InputError(p.string() + ":" + std::to_string(line_no) +
+                           ": malformed face: " + line);
         const long nv = static_cast<long>(o.v.size() / 3);
         const long i0 = idx > 0 ? idx - 1 : nv + idx;
         if (i0 < 0 || i0 >= nv)
-          throw InputError(p.string() + ":" + std::to_string(line_no) + ": face index out of range: " + line);
+          throw InputError(p.string() + ":" + std::to_string(line_no) +
+                           ": face index out of range: " + line);
         poly.push_back(i0);
       }
-      if (poly.size() < 3) throw InputError(p.string() + ":" + std::to_string(line_no) + ": face with fewer than 3 vertices");
+      if (poly.size() < 3)
+        throw InputError(p.string() + ":" + std::to_string(line_no) +
+                         ": face with fewer than 3 vertices");
       for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
         o.f.push_back(static_cast<std::uint32_t>(poly[0]));
         o.f.push_back(static_cast<std::uint32_t>(poly[k]));
@@ -164,7 +174,9 @@ Obj readObj(const fs::path& p) {
 
 json meshJson(const Obj& o) {
   std::vector<float> pos(o.v.begin(), o.v.end());
-  return {{"positions", base64Of(pos)}, {"faces", base64Of(o.f)}, {"vertices", o.v.size() / 3},
+  return {{"positions", base64Of(pos)},
+          {"faces", base64Of(o.f)},
+          {"vertices", o.v.size() / 3},
           {"triangles", o.f.size() / 3}};
 }
 
@@ -176,9 +188,11 @@ std::vector<std::pair<int, fs::path>> listFrames(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) return frames;
   for (const auto& e : fs::directory_iterator(dir)) {
     const std::string name = e.path().filename().string();
-    if (name.size() < 11 || name.rfind("frame_", 0) != 0 || e.path().extension() != ".obj") continue;
+    if (name.size() < 11 || name.rfind("frame_", 0) != 0 || e.path().extension() != ".obj")
+      continue;
     const std::string digits = name.substr(6, name.size() - 10);
-    if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+    if (digits.empty() ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
       continue;
     frames.emplace_back(std::stoi(digits), e.path());
   }
@@ -192,8 +206,9 @@ std::vector<std::pair<int, fs::path>> listFrames(const fs::path& dir) {
 json framesJson(const fs::path& out_dir, const Obj& rest) {
   const auto frames = listFrames(out_dir / "frames");
   if (frames.empty())
-    throw InputError((out_dir / "frames").string() +
-                     ": no frames (frame_NNNNNN.obj): run with output.frames_every > 0 (the default is 10)");
+    throw InputError(
+        (out_dir / "frames").string() +
+        ": no frames (frame_NNNNNN.obj): run with output.frames_every > 0 (the default is 10)");
   const std::size_t n3 = rest.v.size();
   std::vector<std::uint16_t> q;
   q.reserve(frames.size() * n3);
@@ -203,8 +218,9 @@ json framesJson(const fs::path& out_dir, const Obj& rest) {
   for (const auto& [step, path] : frames) {
     const Obj o = readObj(path);
     if (o.v.size() != n3)
-      throw InputError(path.string() + ": " + std::to_string(o.v.size() / 3) + " vertices, rest.obj has " +
-                       std::to_string(n3 / 3) + ": frames and rest.obj are not of the same run");
+      throw InputError(path.string() + ": " + std::to_string(o.v.size() / 3) +
+                       " vertices, rest.obj has " + std::to_string(n3 / 3) +
+                       ": frames and rest.obj are not of the same run");
     std::array<float, 3> lo{}, ext{};
     for (int k = 0; k < 3; ++k) {
       double mn = std::numeric_limits<double>::infinity(), mx = -mn;
@@ -221,8 +237,11 @@ json framesJson(const fs::path& out_dir, const Obj& rest) {
     }
     steps.push_back(step);
   }
-  return {{"count", frames.size()}, {"steps", steps}, {"encoding", "uint16 per frame box"},
-          {"boxes", base64Of(boxes)}, {"positions", base64Of(q)}};
+  return {{"count", frames.size()},
+          {"steps", steps},
+          {"encoding", "uint16 per frame box"},
+          {"boxes", base64Of(boxes)},
+          {"positions", base64Of(q)}};
 }
 
 // ---- log.csv --------------------------------------------------------------------------------
@@ -238,8 +257,16 @@ json logJson(const fs::path& p) {
     std::istringstream hs(header);
     for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
   }
-  const std::vector<std::string> wanted = {"step", "t", "cx", "cy", "cz", "volume", "energy", "max_strain",
-                                           "min_clearance", "target_milestone"};
+  const std::vector<std::string> wanted = {"step",
+                                           "t",
+                                           "cx",
+                                           "cy",
+                                           "cz",
+                                           "volume",
+                                           "energy",
+                                           "max_strain",
+                                           "min_clearance",
+                                           "target_milestone"};
   std::map<std::string, int> col;
   for (const auto& w : wanted) {
     const auto it = std::find(names.begin(), names.end(), w);
@@ -259,24 +286,29 @@ json logJson(const fs::path& p) {
     while (true) {
       char* end = nullptr;
       const double v = std::strtod(s, &end);  // "inf" and "nan" parse too
-      if (end == s) throw InputError(p.string() + ":" + std::to_string(line_no) + ": not a number: " + line);
+      if (end == s)
+        throw InputError(p.string() + ":" + std::to_string(line_no) + ": not a number: " + line);
       cells.push_back(v);
       if (*end == '\0') break;
-      if (*end != ',') throw InputError(p.string() + ":" + std::to_string(line_no) + ": malformed row: " + line);
+      if (*end != ',')
+        throw InputError(p.string() + ":" + std::to_string(line_no) + ": malformed row: " + line);
       s = end + 1;
     }
     if (cells.size() != names.size())
-      throw InputError(p.string() + ":" + std::to_string(line_no) + ": " + std::to_string(cells.size()) +
-                       " columns, the header has " + std::to_string(names.size()));
+      throw InputError(p.string() + ":" + std::to_string(line_no) + ": " +
+                       std::to_string(cells.size()) + " columns, the header has " +
+                       std::to_string(names.size()));
     step.push_back(static_cast<std::int32_t>(cells[col["step"]]));
     target.push_back(static_cast<std::int32_t>(cells[col["target_milestone"]]));
     for (const char* k : {"t", "cx", "cy", "cz", "volume", "energy", "max_strain", "min_clearance"})
       f[k].push_back(static_cast<float>(cells[col[k]]));
   }
-  json j = {{"rows", step.size()}, {"step", base64Of(step)}, {"target_milestone", base64Of(target)}};
+  json j = {
+      {"rows", step.size()}, {"step", base64Of(step)}, {"target_milestone", base64Of(target)}};
   for (const auto& [k, v] : f) j[k] = base64Of(v);
   if (step.empty())
-    for (const char* k : {"t", "cx", "cy", "cz", "volume", "energy", "max_strain", "min_clearance"}) j[k] = "";
+    for (const char* k : {"t", "cx", "cy", "cz", "volume", "energy", "max_strain", "min_clearance"})
+      j[k] = "";
   return j;
 }
 
@@ -337,12 +369,15 @@ void answer(int fd, const fs::path& file) {
   auto respond = [&](const char* status, const char* type, const std::string& body, bool head) {
     sendAll(fd, std::string("HTTP/1.1 ") + status + "\r\nContent-Type: " + type +
                     "\r\nContent-Length: " + std::to_string(body.size()) +
-                    "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n" + (head ? std::string() : body));
+                    "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n" +
+                    (head ? std::string() : body));
   };
   const bool head = method == "HEAD";
-  if (method != "GET" && !head) return respond("405 Method Not Allowed", "text/plain", "GET only\n", false);
+  if (method != "GET" && !head)
+    return respond("405 Method Not Allowed", "text/plain", "GET only\n", false);
   const std::string path = target.substr(0, target.find('?'));
-  if (path != "/" && path != name) return respond("404 Not Found", "text/plain", "not found: " + path + "\n", head);
+  if (path != "/" && path != name)
+    return respond("404 Not Found", "text/plain", "not found: " + path + "\n", head);
   std::string body;
   try {
     body = readFile(file);
@@ -370,12 +405,15 @@ std::optional<fs::path> findViewerDir() {
 
 json viewerData(const fs::path& out_dir) {
   std::error_code ec;
-  if (!fs::is_directory(out_dir, ec)) throw InputError(out_dir.string() + ": no such directory (a run's --out DIR)");
+  if (!fs::is_directory(out_dir, ec))
+    throw InputError(out_dir.string() + ": no such directory (a run's --out DIR)");
   const fs::path rest_path = out_dir / "rest.obj";
   if (!fs::exists(rest_path, ec))
-    throw InputError(rest_path.string() + ": missing: " + out_dir.string() + " is not the output of softpath run");
+    throw InputError(rest_path.string() + ": missing: " + out_dir.string() +
+                     " is not the output of softpath run");
   const Obj rest = readObj(rest_path);
-  if (rest.v.empty() || rest.f.empty()) throw InputError(rest_path.string() + ": no vertices or no faces");
+  if (rest.v.empty() || rest.f.empty())
+    throw InputError(rest_path.string() + ": no vertices or no faces");
   json d;
   d["format"] = 1;
   d["rest"] = meshJson(rest);
@@ -384,7 +422,8 @@ json viewerData(const fs::path& out_dir) {
   d["roadmap"] = readJson(out_dir / "roadmap.json", kMaxRunFileBytes);
   d["log"] = logJson(out_dir / "log.csv");
   const fs::path scene_path = out_dir / "scene.obj";
-  d["scene"] = fs::exists(fs::symlink_status(scene_path, ec)) ? meshJson(readObj(scene_path)) : json(nullptr);
+  d["scene"] = fs::exists(fs::symlink_status(scene_path, ec)) ? meshJson(readObj(scene_path))
+                                                              : json(nullptr);
   std::string name = fs::absolute(out_dir).lexically_normal().filename().string();
   if (d["result"].is_object() && d["result"].contains("name") && d["result"]["name"].is_string())
     name = d["result"]["name"].get<std::string>();
@@ -399,17 +438,21 @@ std::string viewerHtml(const json& data, const std::string& bundle_js) {
   const std::string dumped = data.dump(-1, ' ', false, json::error_handler_t::replace);
   payload.reserve(dumped.size());
   for (char c : dumped) {
-    if (c == '<') payload += "\\u003c";
-    else payload += c;
+    if (c == '<')
+      payload += "\\u003c";
+    else
+      payload += c;
   }
   // Inside the script, "</script" (any case) would end it early: "<\/" is the same in JS strings,
   // template literals and regular expressions.
   std::string script;
   script.reserve(bundle_js.size());
   for (std::size_t i = 0; i < bundle_js.size(); ++i) {
-    if (bundle_js[i] == '<' && i + 1 < bundle_js.size() && bundle_js[i + 1] == '/' && i + 8 <= bundle_js.size()) {
+    if (bundle_js[i] == '<' && i + 1 < bundle_js.size() && bundle_js[i + 1] == '/' &&
+        i + 8 <= bundle_js.size()) {
       std::string w = bundle_js.substr(i + 2, 6);
-      std::transform(w.begin(), w.end(), w.begin(), [](unsigned char c) { return std::tolower(c); });
+      std::transform(w.begin(), w.end(), w.begin(),
+                     [](unsigned char c) { return std::tolower(c); });
       if (w == "script") {
         script += "<\\/";
         ++i;
@@ -421,15 +464,19 @@ std::string viewerHtml(const json& data, const std::string& bundle_js) {
   std::string title = data.value("name", std::string("run"));
   std::string safe_title;
   for (char c : title) {
-    if (c == '<') safe_title += "&lt;";
-    else if (c == '&') safe_title += "&amp;";
-    else safe_title += c;
+    if (c == '<')
+      safe_title += "&lt;";
+    else if (c == '&')
+      safe_title += "&amp;";
+    else
+      safe_title += c;
   }
   std::string html;
   html.reserve(payload.size() + script.size() + 512);
-  html += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
-          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
-          "<meta name=\"generator\" content=\"softpath view\">\n<title>softpath: ";
+  html +=
+      "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
+      "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">\n"
+      "<meta name=\"generator\" content=\"softpath view\">\n<title>softpath: ";
   html += safe_title;
   html += "</title>\n</head>\n<body>\n<script type=\"application/json\" id=\"softpath-data\">";
   html += payload;
@@ -456,7 +503,8 @@ fs::path writeViewer(const fs::path& out_dir) {
 }
 
 void serveFile(const fs::path& file, int port, const std::atomic<bool>* stop) {
-  if (port < 0 || port > 65535) throw InputError("--port " + std::to_string(port) + ": must be in [0, 65535]");
+  if (port < 0 || port > 65535)
+    throw InputError("--port " + std::to_string(port) + ": must be in [0, 65535]");
   const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
   const int one = 1;
@@ -472,8 +520,8 @@ void serveFile(const fs::path& file, int port, const std::atomic<bool>* stop) {
   }
   socklen_t len = sizeof addr;
   getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  std::printf("serving %s on http://127.0.0.1:%d/%s (Ctrl-C to stop)\n", file.string().c_str(), ntohs(addr.sin_port),
-              file.filename().string().c_str());
+  std::printf("serving %s on http://127.0.0.1:%d/%s (Ctrl-C to stop)\n", file.string().c_str(),
+              ntohs(addr.sin_port), file.filename().string().c_str());
   std::fflush(stdout);
   while (!(stop && stop->load())) {
     pollfd p{fd, POLLIN, 0};
@@ -499,21 +547,24 @@ std::vector<int> parseFrameList(const std::string& text, int frame_count) {
     char* end = nullptr;
     if (tok.back() == '%') {
       const double p = std::strtod(tok.c_str(), &end);
-      if (tok.size() < 2 || end != tok.c_str() + tok.size() - 1 || !std::isfinite(p) || p < 0 || p > 100)
+      if (tok.size() < 2 || end != tok.c_str() + tok.size() - 1 || !std::isfinite(p) || p < 0 ||
+          p > 100)
         throw InputError(where + ": a percentage must be a number in [0, 100] followed by %");
       out.push_back(static_cast<int>(std::lround(p / 100.0 * (frame_count - 1))));
     } else {
       const long i = std::strtol(tok.c_str(), &end, 10);
       if (end != tok.c_str() + tok.size())
-        throw InputError(where + ": not a frame index (0-based, negative from the end) or a percentage (50%)");
+        throw InputError(
+            where + ": not a frame index (0-based, negative from the end) or a percentage (50%)");
       const long j = i < 0 ? frame_count + i : i;
       if (j < 0 || j >= frame_count)
-        throw InputError(where + ": out of range: the run has " + std::to_string(frame_count) + " frames (0 to " +
-                         std::to_string(frame_count - 1) + ")");
+        throw InputError(where + ": out of range: the run has " + std::to_string(frame_count) +
+                         " frames (0 to " + std::to_string(frame_count - 1) + ")");
       out.push_back(static_cast<int>(j));
     }
   }
-  if (out.empty() || text.back() == ',') throw InputError("--frames '" + text + "': no frames given, or an empty entry");
+  if (out.empty() || text.back() == ',')
+    throw InputError("--frames '" + text + "': no frames given, or an empty entry");
   return out;
 }
 
@@ -521,7 +572,8 @@ ImageSize parseImageSize(const std::string& text) {
   ImageSize s;
   char x = 0;
   char extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 || (x != 'x' && x != 'X'))
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 ||
+      (x != 'x' && x != 'X'))
     throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1200x800");
   if (s.width < 16 || s.height < 16 || s.width > 8192 || s.height > 8192)
     throw InputError("--size '" + text + "': each side must be in [16, 8192] pixels");
@@ -539,16 +591,24 @@ int writeFigures(const fs::path& out_dir, const std::string& frames, const std::
   const fs::path modules = *dir / "node_modules";
   std::error_code ec;
   if (!fs::exists(script, ec) || !fs::exists(modules / "playwright-core", ec))
-    throw InputError((*dir).string() + ": figures.cjs or node_modules/playwright-core missing; " + kBuildHint);
+    throw InputError((*dir).string() + ": figures.cjs or node_modules/playwright-core missing; " +
+                     kBuildHint);
   const auto node = findProgram({"node", "nodejs"});
-  if (!node) throw InputError("softpath figures needs Node.js: apt-get install nodejs (or bash scripts/install-deps.sh)");
+  if (!node)
+    throw InputError(
+        "softpath figures needs Node.js: apt-get install nodejs (or bash scripts/install-deps.sh)");
   std::string chromium;
-  if (const char* env = std::getenv("SOFTPATH_CHROMIUM")) chromium = env;
-  else if (access("/usr/bin/chromium", X_OK) == 0) chromium = "/usr/bin/chromium";
-  else if (const auto c = findProgram({"chromium", "chromium-browser"})) chromium = c->string();
+  if (const char* env = std::getenv("SOFTPATH_CHROMIUM"))
+    chromium = env;
+  else if (access("/usr/bin/chromium", X_OK) == 0)
+    chromium = "/usr/bin/chromium";
+  else if (const auto c = findProgram({"chromium", "chromium-browser"}))
+    chromium = c->string();
   if (chromium.empty() || access(chromium.c_str(), X_OK) != 0)
-    throw InputError("softpath figures needs Chromium: apt-get install chromium (or bash scripts/install-deps.sh)" +
-                     std::string(chromium.empty() ? "" : "; not executable: " + chromium));
+    throw InputError(
+        "softpath figures needs Chromium: apt-get install chromium (or bash "
+        "scripts/install-deps.sh)" +
+        std::string(chromium.empty() ? "" : "; not executable: " + chromium));
   const fs::path fig_dir = out_dir / "figures";
   fs::create_directories(fig_dir, ec);
   if (ec) throw InputError(fig_dir.string() + ": cannot create: " + ec.message());
@@ -558,10 +618,14 @@ int writeFigures(const fs::path& out_dir, const std::string& frames, const std::
     idx += std::to_string(i);
     steps += std::to_string(frames_found[static_cast<std::size_t>(i)].first);
   }
-  std::vector<std::string> args = {node->string(), script.string(), "--html", fs::absolute(html).string(),
-                                   "--out", fs::absolute(fig_dir).string(), "--frames", idx, "--steps", steps,
-                                   "--size", std::to_string(sz.width) + "x" + std::to_string(sz.height),
-                                   "--chromium", chromium};
+  std::vector<std::string> args = {
+      node->string(), script.string(),
+      "--html",       fs::absolute(html).string(),
+      "--out",        fs::absolute(fig_dir).string(),
+      "--frames",     idx,
+      "--steps",      steps,
+      "--size",       std::to_string(sz.width) + "x" + std::to_string(sz.height),
+      "--chromium",   chromium};
   SpawnSpec spec;
   spec.argv = std::move(args);
   spec.stdin_null = false;
@@ -572,8 +636,8 @@ int writeFigures(const fs::path& out_dir, const std::string& frames, const std::
   if (pid < 0) throw std::runtime_error("cannot start " + node->string());
   const int status = waitForProcess(pid, stop);
   if (stop && stop->load()) {
-    std::fprintf(stderr, "interrupted: %s is complete, figures in %s may be missing\n", html.string().c_str(),
-                 fig_dir.string().c_str());
+    std::fprintf(stderr, "interrupted: %s is complete, figures in %s may be missing\n",
+                 html.string().c_str(), fig_dir.string().c_str());
     return 1;
   }
   if (WIFEXITED(status)) return WEXITSTATUS(status) == 0 ? 0 : (WEXITSTATUS(status) == 2 ? 2 : 1);

@@ -1,9 +1,10 @@
 #pragma once
 // `softpath view` and `softpath figures` (docs/viewer.md). view reads a run's output directory
-// (result.json, log.csv, rest.obj, frames/, scene.obj, roadmap.json) and writes OUT_DIR/viewer.html:
-// one self-contained page with the bundled viewer script (viewer/, built by CMake with npm and
-// esbuild) and the run's data inlined, so that it opens from file:// with no server. figures
-// drives headless Chromium over that page (viewer/figures.cjs, playwright-core) to write PNGs.
+// (result.json, log.csv, rest.obj, frames/, scene.obj, roadmap.json) and writes
+// OUT_DIR/viewer.html: one self-contained page with the bundled viewer script (viewer/, built by
+// CMake with npm and esbuild) and the run's data inlined, so that it opens from file:// with no
+// server. figures drives headless Chromium over that page (viewer/figures.cjs, playwright-core) to
+// write PNGs.
 #include <atomic>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -48,7 +49,7 @@ ImageSize parseImageSize(const std::string& text);
 // `softpath figures`: writes viewer.html, then OUT_DIR/figures/frame_<step>.png for each chosen
 // frame and OUT_DIR/figures/sequence.png with the robot at all of them. Returns the exit code.
 // When *stop is set meanwhile, the renderer gets SIGTERM and the exit code is 1.
-int writeFigures(const std::filesystem::path& out_dir, const std::string& frames, const std::string& size,
-                 const std::atomic<bool>* stop = nullptr);
+int writeFigures(const std::filesystem::path& out_dir, const std::string& frames,
+                 const std::string& size, const std::atomic<bool>* stop = nullptr);
 
 }  // namespace softpath::experiments

@@ -36,12 +36,17 @@ class ExpansionCounter final : public YAML::EventHandler {
     const auto it = sizes_.find(a);
     add(m, it == sizes_.end() ? 1 : it->second);
   }
-  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a, const std::string&) override { leaf(m, a); }
-  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                const std::string&) override {
+    leaf(m, a);
+  }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                       YAML::EmitterStyle::value) override {
     open(m, a);
   }
   void OnSequenceEnd() override { close(); }
-  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a, YAML::EmitterStyle::value) override {
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t a,
+                  YAML::EmitterStyle::value) override {
     open(m, a);
   }
   void OnMapEnd() override { close(); }
@@ -50,8 +55,9 @@ class ExpansionCounter final : public YAML::EventHandler {
   void add(const YAML::Mark& m, std::uint64_t n) {
     total_ += n;
     if (total_ > kMaxYamlNodes)
-      throw core::InputError(source_ + ":" + std::to_string(m.line + 1) + ": the YAML expands to more than " +
-                             std::to_string(kMaxYamlNodes) + " nodes with its aliases (*name) expanded, the limit; " +
+      throw core::InputError(source_ + ":" + std::to_string(m.line + 1) +
+                             ": the YAML expands to more than " + std::to_string(kMaxYamlNodes) +
+                             " nodes with its aliases (*name) expanded, the limit; " +
                              "a config needs a few hundred");
   }
   void leaf(const YAML::Mark& m, YAML::anchor_t a) {
@@ -60,7 +66,8 @@ class ExpansionCounter final : public YAML::EventHandler {
   }
   void open(const YAML::Mark& m, YAML::anchor_t a) {
     if (static_cast<int>(open_.size()) >= kMaxYamlDepth)
-      throw core::InputError(source_ + ":" + std::to_string(m.line + 1) + ": YAML nested deeper than the limit of " +
+      throw core::InputError(source_ + ":" + std::to_string(m.line + 1) +
+                             ": YAML nested deeper than the limit of " +
                              std::to_string(kMaxYamlDepth) + " levels");
     add(m, 1);
     open_.push_back({a, total_});
@@ -87,18 +94,19 @@ class ExpansionCounter final : public YAML::EventHandler {
 
 void checkYamlText(const std::string& source, const std::string& text) {
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos) {
-    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
+    const auto line =
+        1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
     const std::size_t bol = text.rfind('\n', nul);
     const std::size_t column = nul - (bol == std::string::npos ? 0 : bol + 1) + 1;
     throw core::InputError(source + ":" + std::to_string(line) + ": a NUL byte (\\0) at column " +
-                           std::to_string(column) + "; a config is text (a binary file, or a file cut off?)");
+                           std::to_string(column) +
+                           "; a config is text (a binary file, or a file cut off?)");
   }
   std::istringstream in(text);
   try {
     YAML::Parser parser(in);
     ExpansionCounter counter(source);
-    while (counter.goOn() && parser.HandleNextDocument(counter)) {
-    }
+    while (counter.goOn() && parser.HandleNextDocument(counter)) {}
   } catch (const YAML::Exception&) {
     // Malformed YAML is reported, with its line, by the loader that reads it next.
   }

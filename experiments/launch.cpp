@@ -28,6 +28,7 @@ int main(int, char** argv) {
     std::strcpy(slash ? slash + 1 : path, "softpath-core");
     execv(path, argv);
   }
-  std::fprintf(stderr, "internal error: cannot start %s: %s\n", n > 0 ? path : "softpath-core", std::strerror(errno));
+  std::fprintf(stderr, "internal error: cannot start %s: %s\n", n > 0 ? path : "softpath-core",
+               std::strerror(errno));
   return 3;
 }

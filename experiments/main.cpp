@@ -1,7 +1,7 @@
 // softpath: the command line (docs/usage.md). Bad input of any kind ends with one message and exit
 // code 2; planning outcomes are 0 (goal reached) or 1 (honest failure).
-#include <CLI/CLI.hpp>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <atomic>
@@ -16,9 +16,9 @@
 #include "experiments/ConfigLoader.h"
 #include "experiments/ConfigReference.h"
 #include "experiments/Experiment.h"
-#include "experiments/StopSignals.h"
 #include "experiments/SelfExecutable.h"
 #include "experiments/SlurmArray.h"
+#include "experiments/StopSignals.h"
 #include "experiments/Sweep.h"
 #include "experiments/Viewer.h"
 #include "geometry/ExactVolume.h"
@@ -33,14 +33,16 @@ extern "C" void onSignal(int) { g_interrupted.store(true); }
 // initialisers included (a preinit function of the executable runs first): one that arrives in
 // the first milliseconds stays pending until main() catches it, instead of killing the process
 // before it has written anything.
-extern "C" void blockStopSignalsEarly(int, char**, char**) { softpath::experiments::blockStopSignals(); }
-__attribute__((section(".preinit_array"), used)) void (*kBlockStopSignalsEarly)(int, char**, char**) =
-    blockStopSignalsEarly;
+extern "C" void blockStopSignalsEarly(int, char**, char**) {
+  softpath::experiments::blockStopSignals();
+}
+__attribute__((section(".preinit_array"),
+               used)) void (*kBlockStopSignalsEarly)(int, char**, char**) = blockStopSignalsEarly;
 
 // SIGINT, SIGTERM and SIGHUP end a run at its next step (docs/usage.md). They are blocked from the
 // first instruction (the launcher, launch.cpp, and blockStopSignalsEarly above) across the
-// thread-pinning restart below, and a sweep starts its runs with them blocked (SweepRunner.cpp): one
-// that arrives before a command takes it stays pending instead of killing the process before it
+// thread-pinning restart below, and a sweep starts its runs with them blocked (SweepRunner.cpp):
+// one that arrives before a command takes it stays pending instead of killing the process before it
 // has written anything.
 using softpath::experiments::kStopSignals;
 sigset_t stopSignals() { return softpath::experiments::stopSignalSet(); }
@@ -85,8 +87,9 @@ fs::path scenesDir() {
 // --seed as the config's `seed` takes it: a decimal integer in [0, 2147483647], so that
 // `--seed 0x10` and `--set seed=0x10` are both refused, with the real range in the message.
 std::string checkedSeed(const std::string& text) {
-  const bool digits = !text.empty() && text.size() <= 10 &&
-                      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
+  const bool digits =
+      !text.empty() && text.size() <= 10 &&
+      std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
   if (!digits || std::stoll(text) > 2147483647LL)
     throw core::InputError("--seed '" + text + "': expected a decimal integer in [0, 2147483647]");
   return text;
@@ -108,13 +111,15 @@ int cmdRun(const std::string& config_path, const std::string& out, const std::st
   return s.exit_code;
 }
 
-int cmdSweep(const std::string& sweep_path, const std::string& out, const std::string& shard, int jobs, bool quiet) {
+int cmdSweep(const std::string& sweep_path, const std::string& out, const std::string& shard,
+             int jobs, bool quiet) {
   experiments::SweepOptions opt;
   // Options first, then the whole sweep file: bad input of either kind runs nothing.
   if (!shard.empty()) opt.shard = experiments::parseShard(shard);
   if (jobs < 1) throw core::InputError("--jobs " + std::to_string(jobs) + ": must be at least 1");
   opt.jobs = jobs;
-  catchStopSignals(false);  // so that Ctrl-C ends the checking of the runs and wakes the wait for them
+  catchStopSignals(
+      false);  // so that Ctrl-C ends the checking of the runs and wakes the wait for them
   const experiments::SweepPlan plan = experiments::loadSweep(sweep_path, &g_interrupted);
   opt.out_dir = out;
   opt.progress = !quiet && isatty(STDOUT_FILENO);
@@ -125,7 +130,8 @@ int cmdSweep(const std::string& sweep_path, const std::string& out, const std::s
 }
 
 // A signal while viewer.html is written lets it finish (it is written whole or not at all) and
-// then ends with exit 1; while serving, it is the way to stop, and ends with exit 0 (docs/viewer.md).
+// then ends with exit 1; while serving, it is the way to stop, and ends with exit 0
+// (docs/viewer.md).
 int cmdView(const std::string& dir, bool serve, int port) {
   catchStopSignals(true);
   const fs::path html = experiments::writeViewer(dir);
@@ -146,22 +152,29 @@ int cmdValidate(const std::string& config_path) {
   std::printf("config %s: valid\n", config_path.c_str());
   for (std::size_t i = 0; i < e.scene.obstacles.size(); ++i) {
     const auto& m = e.scene.obstacles[i];
-    std::printf("  %s: %d triangles, %d vertices, volume %.6g\n", e.scene.obstacle_labels[i].c_str(), m.numFaces(),
-                m.numVertices(), geometry::exactVolume(m));
+    std::printf("  %s: %d triangles, %d vertices, volume %.6g\n",
+                e.scene.obstacle_labels[i].c_str(), m.numFaces(), m.numVertices(),
+                geometry::exactVolume(m));
   }
   for (const auto& r : e.scene.reports)
-    std::printf("  mesh %s: %d -> %d faces, merged %d vertices, removed %d degenerate and %d duplicate faces, "
-                "flipped %d faces, reoriented %d of %d components, %s\n",
-                r.path.c_str(), r.input_faces, r.input_faces - r.removed_degenerate - r.removed_duplicate, r.merged_vertices,
-                r.removed_degenerate, r.removed_duplicate, r.flipped_faces, r.reoriented_components, r.components,
-                r.closed ? "closed" : "open");
-  std::printf("  obstacles: %d triangles in all, %s\n", e.obstacles.numTriangles(),
-              e.obstacles.closed() ? "closed" : "not closed (inside tests fall back to surface distance)");
+    std::printf(
+        "  mesh %s: %d -> %d faces, merged %d vertices, removed %d degenerate and %d duplicate "
+        "faces, "
+        "flipped %d faces, reoriented %d of %d components, %s\n",
+        r.path.c_str(), r.input_faces, r.input_faces - r.removed_degenerate - r.removed_duplicate,
+        r.merged_vertices, r.removed_degenerate, r.removed_duplicate, r.flipped_faces,
+        r.reoriented_components, r.components, r.closed ? "closed" : "open");
+  std::printf(
+      "  obstacles: %d triangles in all, %s\n", e.obstacles.numTriangles(),
+      e.obstacles.closed() ? "closed" : "not closed (inside tests fall back to surface distance)");
   const auto& robot = *e.robot;
-  std::printf("  robot: %d nodes, %d triangles, %d springs (%d on edges), volume %.6g (exact %.6g), radius %.4g, mass %g\n",
-              robot.numNodes(), static_cast<int>(robot.faces().rows()), static_cast<int>(robot.springs().size()),
-              robot.numEdgeSprings(), robot.restVolume(), geometry::exactVolume(robot.surface(robot.restPositions())),
-              robot.characteristicRadius(), robot.totalMass());
+  std::printf(
+      "  robot: %d nodes, %d triangles, %d springs (%d on edges), volume %.6g (exact %.6g), radius "
+      "%.4g, mass %g\n",
+      robot.numNodes(), static_cast<int>(robot.faces().rows()),
+      static_cast<int>(robot.springs().size()), robot.numEdgeSprings(), robot.restVolume(),
+      geometry::exactVolume(robot.surface(robot.restPositions())), robot.characteristicRadius(),
+      robot.totalMass());
   std::printf("  resolved: %s\n", e.resolved.toJson().dump().c_str());
   for (const auto& w : e.warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;
@@ -178,8 +191,10 @@ int cmdScenes() {
     std::ifstream in(f);
     std::string first;
     std::getline(in, first);
-    if (first.rfind("#", 0) == 0) first = first.substr(first.find_first_not_of("# "));
-    else first.clear();
+    if (first.rfind("#", 0) == 0)
+      first = first.substr(first.find_first_not_of("# "));
+    else
+      first.clear();
     // Sweep files (docs/sweeps.md) live beside the configs: they name a `base`, configs never do.
     bool sweep = false;
     for (std::string line; !sweep && std::getline(in, line);) sweep = line.rfind("base:", 0) == 0;
@@ -187,7 +202,6 @@ int cmdScenes() {
   }
   return 0;
 }
-
 
 // OpenBLAS and OpenMP size their thread pools when the libraries load, before main: restart once
 // with one thread each unless the user chose otherwise (solvers/ThreadPinning.h).
@@ -211,7 +225,8 @@ void checkSubcommand(CLI::App& app, int argc, char** argv) {
     if (sub->get_description().empty()) continue;  // hidden: config-reference
     names += (names.empty() ? "" : ", ") + sub->get_name();
   }
-  throw core::InputError("unknown subcommand '" + word + "'; one of: " + names + " (softpath --help)");
+  throw core::InputError("unknown subcommand '" + word + "'; one of: " + names +
+                         " (softpath --help)");
 }
 
 int main(int argc, char** argv) {
@@ -228,46 +243,58 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   bool quiet = false;
 
-  auto* run = app.add_subcommand("run", "run one experiment: roadmap, path estimate, simulation, output");
+  auto* run =
+      app.add_subcommand("run", "run one experiment: roadmap, path estimate, simulation, output");
   run->add_option("config", config_path, "experiment config (YAML)")->required();
   run->add_option("--out", out, "output directory (default out/<name>)");
   run->add_option("--seed", seed, "random seed in [0, 2147483647] (overrides the config's seed)");
   run->add_option("--set", sets, "override a config key: --set simulation.dt=0.001 (repeatable)");
   run->add_flag("--quiet", quiet, "no progress line");
 
-  auto* validate = app.add_subcommand("validate", "load and check a config and its meshes; run nothing");
+  auto* validate =
+      app.add_subcommand("validate", "load and check a config and its meshes; run nothing");
   validate->add_option("config", config_path, "experiment config (YAML)")->required();
 
   std::string shard;
   int jobs = 1;
-  auto* sweep = app.add_subcommand("sweep", "run the cross product of parameter lists over base configs (docs/sweeps.md)");
+  auto* sweep = app.add_subcommand(
+      "sweep", "run the cross product of parameter lists over base configs (docs/sweeps.md)");
   sweep->add_option("sweep", config_path, "sweep file (YAML)")->required();
   sweep->add_option("--out", out, "output directory (default out/<sweep name>)");
-  sweep->add_option("--shard", shard, "run only shard K of N: the runs i with i % N == K-1 (e.g. 2/4)");
+  sweep->add_option("--shard", shard,
+                    "run only shard K of N: the runs i with i % N == K-1 (e.g. 2/4)");
   sweep->add_option("--jobs", jobs, "runs at once (default 1)");
   sweep->add_flag("--quiet", quiet, "no progress line");
   experiments::SlurmOptions slurm;  // docs/cluster.md
-  sweep->add_flag("--slurm", slurm.submit, "submit the sweep to Slurm as a job array, one task per shard");
-  sweep->add_flag("--merge", slurm.merge, "merge the shards' runs in --out into one table, report missing ones");
-  sweep->add_option("--shards", slurm.shards, "array tasks for --slurm (default one per run, at most 1000)");
+  sweep->add_flag("--slurm", slurm.submit,
+                  "submit the sweep to Slurm as a job array, one task per shard");
+  sweep->add_flag("--merge", slurm.merge,
+                  "merge the shards' runs in --out into one table, report missing ones");
+  sweep->add_option("--shards", slurm.shards,
+                    "array tasks for --slurm (default one per run, at most 1000)");
   sweep->add_option("--partition", slurm.partition, "Slurm partition for --slurm");
-  sweep->add_option("--time", slurm.time, "Slurm time limit per array task for --slurm (e.g. 2:00:00)");
-  sweep->add_option("--array-parallel", slurm.array_parallel, "at most M array tasks at once for --slurm");
+  sweep->add_option("--time", slurm.time,
+                    "Slurm time limit per array task for --slurm (e.g. 2:00:00)");
+  sweep->add_option("--array-parallel", slurm.array_parallel,
+                    "at most M array tasks at once for --slurm");
   sweep->add_flag("--dry-run", slurm.dry_run, "print the --slurm job script, submit nothing");
 
   app.add_subcommand("scenes", "list the built-in experiment configs");
 
   bool serve = false;
   int port = 8000;
-  auto* view = app.add_subcommand("view", "write OUT_DIR/viewer.html, a self-contained viewer of a run (docs/viewer.md)");
+  auto* view = app.add_subcommand(
+      "view", "write OUT_DIR/viewer.html, a self-contained viewer of a run (docs/viewer.md)");
   view->add_option("out_dir", out, "a run's output directory")->required();
   view->add_flag("--serve", serve, "also serve viewer.html on 127.0.0.1 until Ctrl-C");
   view->add_option("--port", port, "port for --serve (0: any free port; default 8000)");
 
   std::string fig_frames = "0,25%,50%,75%,100%", fig_size = "1200x800";
-  auto* figures = app.add_subcommand("figures", "render PNG snapshots of a run through headless Chromium (docs/viewer.md)");
+  auto* figures = app.add_subcommand(
+      "figures", "render PNG snapshots of a run through headless Chromium (docs/viewer.md)");
   figures->add_option("out_dir", out, "a run's output directory")->required();
-  figures->add_option("--frames", fig_frames, "frame indices or percentages along the frames (default 0,25%,50%,75%,100%)");
+  figures->add_option("--frames", fig_frames,
+                      "frame indices or percentages along the frames (default 0,25%,50%,75%,100%)");
   figures->add_option("--size", fig_size, "image size WIDTHxHEIGHT (default 1200x800)");
 
   // Hidden (no help text): docs/config-reference.md's generated tables, checked or rewritten.
@@ -291,7 +318,8 @@ int main(int argc, char** argv) {
       watchStopSignals();
       return cmdRun(config_path, out, seed, sets, quiet);
     }
-    if (!(sweep->parsed() && !slurm.any()) && !view->parsed() && !figures->parsed()) defaultStopSignals();
+    if (!(sweep->parsed() && !slurm.any()) && !view->parsed() && !figures->parsed())
+      defaultStopSignals();
     if (validate->parsed()) return cmdValidate(config_path);
     if (sweep->parsed() && slurm.any())
       return experiments::slurmSweep({config_path, out, shard, jobs, "", slurm});
@@ -301,7 +329,8 @@ int main(int argc, char** argv) {
       catchStopSignals(false);  // so that a signal wakes the wait for the renderer
       return experiments::writeFigures(out, fig_frames, fig_size, &g_interrupted);
     }
-    if (reference->parsed()) return experiments::configReferenceCommand(config_path, write_reference);
+    if (reference->parsed())
+      return experiments::configReferenceCommand(config_path, write_reference);
     return cmdScenes();
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
@@ -314,8 +343,10 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::bad_alloc&) {
     // Not a bug: the input asked for more memory than there is (or than ulimit -v allows).
-    std::fprintf(stderr, "error: out of memory (the limits in docs/failure-modes.md#limits keep most inputs "
-                         "far below it; a smaller roadmap, robot or scene needs less)\n");
+    std::fprintf(
+        stderr,
+        "error: out of memory (the limits in docs/failure-modes.md#limits keep most inputs "
+        "far below it; a smaller roadmap, robot or scene needs less)\n");
     return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "internal error: %s\n", e.what());

@@ -27,8 +27,8 @@ std::int64_t cellOf(double x, double origin, double cell) {
 }  // namespace
 
 std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Vector3d>& lo,
-                                                     const std::vector<Eigen::Vector3d>& hi, double tol,
-                                                     std::size_t max_pairs) {
+                                                     const std::vector<Eigen::Vector3d>& hi,
+                                                     double tol, std::size_t max_pairs) {
   std::vector<std::pair<int, int>> pairs;
   const int n = static_cast<int>(lo.size());
   if (n < 2) return pairs;
@@ -44,7 +44,8 @@ std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Ve
   std::vector<double> sorted = ext;
   std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.end());
   double base = sorted[n / 2];
-  if (!(base > 0) || !std::isfinite(base)) base = std::max(*std::max_element(ext.begin(), ext.end()), 1e-300);
+  if (!(base > 0) || !std::isfinite(base))
+    base = std::max(*std::max_element(ext.begin(), ext.end()), 1e-300);
   constexpr int kLevels = 64;
   std::vector<int> level(n);
   std::array<std::vector<Entry>, kLevels> grid;
@@ -53,9 +54,12 @@ std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Ve
     while (L + 1 < kLevels && std::ldexp(base, L) < ext[b]) ++L;
     level[b] = L;
     const double cell = std::ldexp(base, L);
-    for (std::int64_t k = cellOf(lo[b].z(), origin.z(), cell); k <= cellOf(hi[b].z(), origin.z(), cell); ++k)
-      for (std::int64_t j = cellOf(lo[b].y(), origin.y(), cell); j <= cellOf(hi[b].y(), origin.y(), cell); ++j)
-        for (std::int64_t i = cellOf(lo[b].x(), origin.x(), cell); i <= cellOf(hi[b].x(), origin.x(), cell); ++i)
+    for (std::int64_t k = cellOf(lo[b].z(), origin.z(), cell);
+         k <= cellOf(hi[b].z(), origin.z(), cell); ++k)
+      for (std::int64_t j = cellOf(lo[b].y(), origin.y(), cell);
+           j <= cellOf(hi[b].y(), origin.y(), cell); ++j)
+        for (std::int64_t i = cellOf(lo[b].x(), origin.x(), cell);
+             i <= cellOf(hi[b].x(), origin.x(), cell); ++i)
           grid[L].push_back({i, j, k, b});
   }
   for (auto& g : grid) std::sort(g.begin(), g.end());
@@ -69,20 +73,26 @@ std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Ve
       const auto& g = grid[L];
       if (g.empty()) continue;
       const double cell = std::ldexp(base, L);
-      for (std::int64_t k = cellOf(qlo.z(), origin.z(), cell); k <= cellOf(qhi.z(), origin.z(), cell); ++k)
-        for (std::int64_t j = cellOf(qlo.y(), origin.y(), cell); j <= cellOf(qhi.y(), origin.y(), cell); ++j)
-          for (std::int64_t i = cellOf(qlo.x(), origin.x(), cell); i <= cellOf(qhi.x(), origin.x(), cell); ++i)
+      for (std::int64_t k = cellOf(qlo.z(), origin.z(), cell);
+           k <= cellOf(qhi.z(), origin.z(), cell); ++k)
+        for (std::int64_t j = cellOf(qlo.y(), origin.y(), cell);
+             j <= cellOf(qhi.y(), origin.y(), cell); ++j)
+          for (std::int64_t i = cellOf(qlo.x(), origin.x(), cell);
+               i <= cellOf(qhi.x(), origin.x(), cell); ++i)
             for (auto it = std::lower_bound(g.begin(), g.end(), Entry{i, j, k, -1});
                  it != g.end() && it->i == i && it->j == j && it->k == k; ++it) {
               const int b = it->id;
               if (b == a || seen[b] == a || (level[b] == level[a] && b < a)) continue;
               seen[b] = a;
-              if ((lo[a].array() > hi[b].array() + tol).any() || (lo[b].array() > hi[a].array() + tol).any()) continue;
+              if ((lo[a].array() > hi[b].array() + tol).any() ||
+                  (lo[b].array() > hi[a].array() + tol).any())
+                continue;
               pairs.emplace_back(std::min(a, b), std::max(a, b));
               if (pairs.size() > max_pairs)
-                throw core::InputError("obstacles: more than " + std::to_string(max_pairs) +
-                                       " pairs of obstacle triangles overlap, the limit: the obstacles overlap too "
-                                       "much (merge overlapping ones into one closed mesh, or use coarser ones)");
+                throw core::InputError(
+                    "obstacles: more than " + std::to_string(max_pairs) +
+                    " pairs of obstacle triangles overlap, the limit: the obstacles overlap too "
+                    "much (merge overlapping ones into one closed mesh, or use coarser ones)");
             }
     }
   }

@@ -16,7 +16,7 @@ namespace softpath::geometry::detail {
 // Every pair (a, b), a < b, of boxes [lo, hi] that overlap when grown by tol, sorted. Throws
 // core::InputError when there are more than max_pairs (the obstacles overlap too much).
 std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Vector3d>& lo,
-                                                     const std::vector<Eigen::Vector3d>& hi, double tol,
-                                                     std::size_t max_pairs);
+                                                     const std::vector<Eigen::Vector3d>& hi,
+                                                     double tol, std::size_t max_pairs);
 
 }  // namespace softpath::geometry::detail

@@ -33,16 +33,18 @@ void checkObjFaceIndices(const std::string& path) {
       char* end = nullptr;
       const long long idx = std::strtoll(tok.c_str(), &end, 10);
       if (end == tok.c_str()) continue;  // diagnoseObj names malformed faces
-      // Beyond an int no mesh is read anyway; an index that does not fit in 64 bits is refused here.
+      // Beyond an int no mesh is read anyway; an index that does not fit in 64 bits is refused
+      // here.
       if (errno == ERANGE || std::llabs(idx) > INT_MAX)
-        throw core::InputError(path + ":" + std::to_string(n) + ": face index " + tok.substr(0, 40) +
-                               " is out of range (more than 2147483647)");
+        throw core::InputError(path + ":" + std::to_string(n) + ": face index " +
+                               tok.substr(0, 40) + " is out of range (more than 2147483647)");
       if (std::llabs(idx) > worst) worst = std::llabs(idx), worst_line = n, worst_token = tok;
     }
   }
   if (worst > vertices)
-    throw core::InputError(path + ":" + std::to_string(worst_line) + ": face index " + worst_token.substr(0, 40) +
-                           " is out of range: the file has " + std::to_string(vertices) + " vertices");
+    throw core::InputError(path + ":" + std::to_string(worst_line) + ": face index " +
+                           worst_token.substr(0, 40) + " is out of range: the file has " +
+                           std::to_string(vertices) + " vertices");
 }
 
 void checkCoordinate(const std::string& path, std::size_t vertex, double x, double y, double z) {
@@ -50,7 +52,8 @@ void checkCoordinate(const std::string& path, std::size_t vertex, double x, doub
   if (m <= core::kMaxCoordinate) return;
   char b[64];
   std::snprintf(b, sizeof b, "%g", m);
-  throw core::InputError(path + ": vertex " + std::to_string(vertex + 1) + " has a coordinate of magnitude " + b +
+  throw core::InputError(path + ": vertex " + std::to_string(vertex + 1) +
+                         " has a coordinate of magnitude " + b +
                          ", beyond the limit of 1e12 (scale the mesh to a smaller unit)");
 }
 

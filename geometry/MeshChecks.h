@@ -10,7 +10,8 @@ namespace softpath::geometry {
 // the line.
 void checkObjFaceIndices(const std::string& path);
 
-// A vertex coordinate beyond +-core::kMaxCoordinate (InputLimits.h). Throws InputError naming the vertex.
+// A vertex coordinate beyond +-core::kMaxCoordinate (InputLimits.h). Throws InputError naming the
+// vertex.
 void checkCoordinate(const std::string& path, std::size_t vertex, double x, double y, double z);
 
 }  // namespace softpath::geometry

@@ -17,8 +17,8 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -46,7 +46,8 @@ using core::InputError;
 
 std::string lowerExtension(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
   return ext;
 }
 
@@ -68,9 +69,11 @@ long lineOf(const std::string& path, std::streamoff pos) {
 // CGAL does (File_scanner_OFF::scan_vertex, scan_facet): after the header's three counts, skip
 // blanks and '#' lines; the rest of that line, up to a '#', is the element, its numbers read with
 // CGAL's own parser. `in` stands right after the header's last count.
-void checkOffBody(const std::string& path, std::ifstream& in, const std::string& magic, long long nv, long long nf) {
+void checkOffBody(const std::string& path, std::ifstream& in, const std::string& magic,
+                  long long nv, long long nf) {
   const std::string prefix = magic.substr(0, magic.size() - 3);
-  const bool colors = prefix.find('C') != std::string::npos, normals = prefix.find('N') != std::string::npos,
+  const bool colors = prefix.find('C') != std::string::npos,
+             normals = prefix.find('N') != std::string::npos,
              textures = prefix.find("ST") != std::string::npos;
   const std::size_t h = prefix.find('4') != std::string::npos ? 1 : 0;
   const std::size_t need = 3 + h + (normals ? 3 + h : 0) + (textures ? 2 + h : 0);
@@ -81,15 +84,17 @@ void checkOffBody(const std::string& path, std::ifstream& in, const std::string&
     for (in >> std::ws; in.peek() == '#'; in >> std::ws) std::getline(in, line);
     const std::streamoff at = in.tellg();
     if (!std::getline(in, line))
-      throw InputError(path + ": " + what + " " + std::to_string(k + 1) + " of the " + std::to_string(n) + " the " +
-                       magic + " header declares is missing (truncated file, or a wrong count in the header)");
+      throw InputError(
+          path + ": " + what + " " + std::to_string(k + 1) + " of the " + std::to_string(n) +
+          " the " + magic +
+          " header declares is missing (truncated file, or a wrong count in the header)");
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line.resize(hash);
     std::istringstream ls(line);
     entries.clear();
     for (double x; ls >> CGAL::IO::iformat(x);) entries.push_back(x);
-    return path + ":" + std::to_string(at >= 0 ? lineOf(path, at) : 0) + ": " + what + " " + std::to_string(k + 1) +
-           " of " + std::to_string(n);
+    return path + ":" + std::to_string(at >= 0 ? lineOf(path, at) : 0) + ": " + what + " " +
+           std::to_string(k + 1) + " of " + std::to_string(n);
   };
   // The colour entries after the `used` numbers of an element of a COFF file.
   auto checkColour = [&](const std::string& where, std::size_t extra, bool& coloured) {
@@ -98,20 +103,24 @@ void checkOffBody(const std::string& path, std::ifstream& in, const std::string&
       throw InputError(where + " has " + std::to_string(extra) + " colour entries; a " + magic +
                        " colour is 1 (colour map index), 3 or 4 numbers");
     if (extra == 0 && coloured)
-      throw InputError(where + " has no colour while earlier ones have one; give every one a colour, or none");
+      throw InputError(
+          where + " has no colour while earlier ones have one; give every one a colour, or none");
     coloured = coloured || extra != 0;
     // CGAL casts a colour-map index to int and indexes its map with it (clamped above only), and
     // r, g, b to unsigned char (times 255 unless all three are integers): out of range, the
     // cast is undefined (found by fuzzing).
     const double* c = entries.data() + (entries.size() - extra);
     if (extra == 1 && !(c[0] >= 0 && c[0] < 2147483648.0))
-      throw InputError(where + ": colour map index " + std::to_string(c[0]) + " is not a number >= 0");
+      throw InputError(where + ": colour map index " + std::to_string(c[0]) +
+                       " is not a number >= 0");
     if (extra >= 3) {
-      const bool integers = c[0] == std::floor(c[0]) && c[1] == std::floor(c[1]) && c[2] == std::floor(c[2]);
+      const bool integers =
+          c[0] == std::floor(c[0]) && c[1] == std::floor(c[1]) && c[2] == std::floor(c[2]);
       for (int k = 0; k < 3; ++k) {
         const double byte = integers ? c[k] : 255.0 * c[k];
         if (!(byte > -1 && byte < 256))
-          throw InputError(where + ": colour " + std::to_string(c[k]) + (integers ? " is not in 0..255" : " is not in 0..1"));
+          throw InputError(where + ": colour " + std::to_string(c[k]) +
+                           (integers ? " is not in 0..255" : " is not in 0..1"));
       }
     }
   };
@@ -120,7 +129,8 @@ void checkOffBody(const std::string& path, std::ifstream& in, const std::string&
     const std::string where = next("vertex", v, nv);
     if (entries.size() < need)
       throw InputError(where + " has " + std::to_string(entries.size()) + " numbers, a " + magic +
-                       " vertex needs at least " + std::to_string(need) + " (malformed or truncated)");
+                       " vertex needs at least " + std::to_string(need) +
+                       " (malformed or truncated)");
     checkColour(where, entries.size() - need, coloured);
   }
   coloured = false;
@@ -128,15 +138,18 @@ void checkOffBody(const std::string& path, std::ifstream& in, const std::string&
     const std::string where = next("face", f, nf);
     const double size = entries.empty() ? -1 : entries[0];
     if (!(size >= 0) || size != std::floor(size) || size > static_cast<double>(entries.size()) - 1)
-      throw InputError(where + (entries.empty() ? std::string(" is empty")
-                                                : " declares " + std::to_string(entries[0]) + " vertices but lists " +
-                                                      std::to_string(entries.size() - 1) + " numbers") +
+      throw InputError(where +
+                       (entries.empty()
+                            ? std::string(" is empty")
+                            : " declares " + std::to_string(entries[0]) + " vertices but lists " +
+                                  std::to_string(entries.size() - 1) + " numbers") +
                        "; a face is its vertex count, then that many vertex indices");
     const std::size_t n = static_cast<std::size_t>(size);
     for (std::size_t j = 1; j <= n; ++j)
-      if (!(entries[j] >= 0) || entries[j] != std::floor(entries[j]) || entries[j] >= static_cast<double>(nv))
-        throw InputError(where + ": vertex index " + std::to_string(entries[j]) + " is not one of 0.." +
-                         std::to_string(nv - 1));
+      if (!(entries[j] >= 0) || entries[j] != std::floor(entries[j]) ||
+          entries[j] >= static_cast<double>(nv))
+        throw InputError(where + ": vertex index " + std::to_string(entries[j]) +
+                         " is not one of 0.." + std::to_string(nv - 1));
     checkColour(where, entries.size() - 1 - n, coloured);
   }
 }
@@ -173,15 +186,16 @@ bool withPlyType(const std::string& t, F&& f) {
 // read worked: a huge or negative count, or one read past the end of the file (an uninitialised
 // value), allocates without bound (found by fuzzing: 4.7 GB). Walk the body with CGAL's own value
 // reader and bound every list by the bytes left in the file.
-void checkPlyBody(const std::string& path, std::istream& in, int format, const std::vector<PlyElement>& elements,
-                  std::uintmax_t fileSize) {
-  const CGAL::IO::internal::PLY_read_typed_number<std::uint8_t> reader("", static_cast<std::size_t>(format));
+void checkPlyBody(const std::string& path, std::istream& in, int format,
+                  const std::vector<PlyElement>& elements, std::uintmax_t fileSize) {
+  const CGAL::IO::internal::PLY_read_typed_number<std::uint8_t> reader(
+      "", static_cast<std::size_t>(format));
   for (const PlyElement& e : elements) {
     for (long long j = 0; j < e.count; ++j) {
       // Built only for a message: the walk runs over every element of the file.
       auto where = [&](const PlyProperty& p) {
-        return path + ": PLY element '" + e.name + "' " + std::to_string(j + 1) + " of " + std::to_string(e.count) +
-               ", property '" + p.name + "': ";
+        return path + ": PLY element '" + e.name + "' " + std::to_string(j + 1) + " of " +
+               std::to_string(e.count) + ", property '" + p.name + "': ";
       };
       for (const PlyProperty& p : e.properties) {
         auto readValue = [&](auto v) {
@@ -212,7 +226,8 @@ void checkPlyBody(const std::string& path, std::istream& in, int format, const s
         const long double left = at < 0 ? 0 : static_cast<long double>(fileSize) - at;
         if (size < 0 || size > left)
           throw InputError(where(p) + "list of " + std::to_string(static_cast<long long>(size)) +
-                           " entries, more than the " + std::to_string(static_cast<long long>(left)) +
+                           " entries, more than the " +
+                           std::to_string(static_cast<long long>(left)) +
                            " bytes left in the file hold (truncated or corrupt)");
         for (long long i = 0; i < static_cast<long long>(size); ++i) withPlyType(p.type, readValue);
       }
@@ -226,8 +241,8 @@ void checkPlyBody(const std::string& path, std::istream& in, int format, const s
 void checkDeclaredCounts(const std::string& path, const std::string& ext, std::uintmax_t fileSize) {
   std::ifstream in(path, std::ios::binary);
   auto tooLarge = [&](const std::string& what) {
-    throw InputError(path + ": header declares " + what + ", more than the " + std::to_string(fileSize) +
-                     "-byte file can hold (truncated or corrupt)");
+    throw InputError(path + ": header declares " + what + ", more than the " +
+                     std::to_string(fileSize) + "-byte file can hold (truncated or corrupt)");
   };
   if (ext == ".off") {
     // Tokens of the ASCII header, skipping '#' comments; binary OFF is left to CGAL.
@@ -246,8 +261,10 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     static const std::regex keyword("(ST)?C?N?4?n?OFF");
     if (!std::regex_match(tok, keyword)) {
       std::string shown;
-      for (char ch : tok.substr(0, 16)) shown += std::isprint(static_cast<unsigned char>(ch)) ? ch : '?';
-      throw InputError(path + ":1: '" + shown + "' is not an OFF keyword (OFF, COFF, NOFF, STOFF, 4OFF, nOFF, ...)");
+      for (char ch : tok.substr(0, 16))
+        shown += std::isprint(static_cast<unsigned char>(ch)) ? ch : '?';
+      throw InputError(path + ":1: '" + shown +
+                       "' is not an OFF keyword (OFF, COFF, NOFF, STOFF, 4OFF, nOFF, ...)");
     }
     const std::string magic = tok;
     // nOFF gives the dimension first; CGAL reads points of that many coordinates into 3D ones
@@ -267,21 +284,26 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     // The whole token, an embedded NUL included, must be the number: CGAL stops reading there.
     auto whole = [&end](const std::string& tok) { return end == tok.c_str() + tok.size(); };
     const long long nv = std::strtoll(sv.c_str(), &end, 10);
-    if (!whole(sv)) throw InputError(path + ": malformed vertex count '" + sv + "' in the OFF header");
+    if (!whole(sv))
+      throw InputError(path + ": malformed vertex count '" + sv + "' in the OFF header");
     const long long nf = std::strtoll(sf.c_str(), &end, 10);
-    if (!whole(sf)) throw InputError(path + ": malformed face count '" + sf + "' in the OFF header");
+    if (!whole(sf))
+      throw InputError(path + ": malformed face count '" + sf + "' in the OFF header");
     if (nv < 0 || nf < 0) throw InputError(path + ": negative vertex or face count in OFF header");
     // Smallest ASCII vertex is "0 0 0\n", smallest face "0\n".
-    if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 > static_cast<long double>(fileSize))
+    if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 >
+        static_cast<long double>(fileSize))
       tooLarge(std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces");
     if (!next(se)) return;
     const long long ne = std::strtoll(se.c_str(), &end, 10);
     // CGAL would read the first vertex from what follows the number.
-    if (!whole(se)) throw InputError(path + ": malformed edge count '" + se + "' in the OFF header");
+    if (!whole(se))
+      throw InputError(path + ": malformed edge count '" + se + "' in the OFF header");
     // CGAL reads the edge count into an int and doubles it (signed overflow: found by fuzzing);
     // it is unused otherwise, but a file's edges are fewer than its bytes.
     if (ne < 0 || static_cast<std::uintmax_t>(ne) > fileSize)
-      throw InputError(path + ": edge count " + se + " in the OFF header is negative or more than the file can hold");
+      throw InputError(path + ": edge count " + se +
+                       " in the OFF header is negative or more than the file can hold");
     checkOffBody(path, in, magic, nv, nf);
   } else if (ext == ".ply") {
     std::string line;
@@ -297,8 +319,9 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
     std::set<std::string> color_types;  // declared types of the current element's colour channels
     auto checkColors = [&](int n) {
       if (color_types.count("uchar") && color_types.size() > 1)
-        throw InputError(path + ":" + std::to_string(n + 1) + ": PLY element '" + elements.back().name +
-                         "' mixes colour channel types; declare red, green and blue all uchar (or none)");
+        throw InputError(
+            path + ":" + std::to_string(n + 1) + ": PLY element '" + elements.back().name +
+            "' mixes colour channel types; declare red, green and blue all uchar (or none)");
     };
     auto closeElement = [&] {
       minBytes += static_cast<long double>(count) * std::max(props, 1);
@@ -315,7 +338,10 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
       if (n == 0) {  // CGAL takes the format from the second word of the second line
         std::string fmt;
         ls >> fmt;
-        format = fmt == "ascii" ? 0 : fmt == "binary_little_endian" ? 1 : fmt == "binary_big_endian" ? 2 : -1;
+        format = fmt == "ascii"                  ? 0
+                 : fmt == "binary_little_endian" ? 1
+                 : fmt == "binary_big_endian"    ? 2
+                                                 : -1;
         if (format < 0) return;  // CGAL refuses it
       } else if (kw == "element") {
         closeElement();
@@ -323,14 +349,16 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
         count = 0;
         props = 0;
         if (!(ls >> name >> count)) return;
-        if (count < 0 || count > (1LL << 40)) throw InputError(path + ": invalid element count in PLY header");
+        if (count < 0 || count > (1LL << 40))
+          throw InputError(path + ": invalid element count in PLY header");
         elements.push_back({name, count, {}});
         checkColors(n);
         color_types.clear();
       } else if (kw == "property") {
         // CGAL's reader adds the property to the last element without checking there is one.
         if (elements.empty())
-          throw InputError(path + ":" + std::to_string(n + 2) + ": PLY header has a property before any element");
+          throw InputError(path + ":" + std::to_string(n + 2) +
+                           ": PLY header has a property before any element");
         ++props;
         PlyProperty p;
         ls >> p.type;
@@ -344,8 +372,9 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
         if (elements.back().name == "vertex" || elements.back().name == "vertices") {
           if ((name == "x" || name == "y" || name == "z") &&
               (!p.size_type.empty() || !isPlyFloatType(type)))
-            throw InputError(path + ":" + std::to_string(n + 2) + ": PLY vertex coordinate '" + name + "' is declared " +
-                             (p.size_type.empty() ? type : "a list") + "; it must be float or double");
+            throw InputError(path + ":" + std::to_string(n + 2) + ": PLY vertex coordinate '" +
+                             name + "' is declared " + (p.size_type.empty() ? type : "a list") +
+                             "; it must be float or double");
         }
         static const std::set<std::string> channels = {"red", "green", "blue", "r", "g", "b"};
         if (channels.count(name)) color_types.insert(type == "uint8" ? "uchar" : type);
@@ -354,12 +383,14 @@ void checkDeclaredCounts(const std::string& path, const std::string& ext, std::u
         break;
       }
     }
-    if (!ended) throw InputError(path + ": PLY header has no end_header line (truncated or corrupt)");
+    if (!ended)
+      throw InputError(path + ": PLY header has no end_header line (truncated or corrupt)");
     checkColors(n + 1);
     closeElement();
     // Each property takes at least one byte (binary uchar) or two (ASCII digit + space), and an
     // element without properties is still one vertex or face per count.
-    if (minBytes > static_cast<long double>(fileSize)) tooLarge(std::to_string(total) + " elements");
+    if (minBytes > static_cast<long double>(fileSize))
+      tooLarge(std::to_string(total) + " elements");
     checkPlyBody(path, in, format, elements, fileSize);
   }
 }
@@ -380,7 +411,8 @@ void checkBinaryStlFinite(const std::string& path, std::uintmax_t fileSize) {
       float x;
       std::memcpy(&x, rec + 4 * k, sizeof x);
       if (!std::isfinite(x))
-        throw InputError(path + ": triangle " + std::to_string(t + 1) + " has a non-finite vertex coordinate");
+        throw InputError(path + ": triangle " + std::to_string(t + 1) +
+                         " has a non-finite vertex coordinate");
     }
   }
 }
@@ -388,10 +420,11 @@ void checkBinaryStlFinite(const std::string& path, std::uintmax_t fileSize) {
 // CGAL's readers only return false; for OBJ, the common hand-edited format, find the first line
 // that CGAL would stumble on so the message can point at it. Returns "" if nothing is found.
 std::string diagnoseObj(const std::string& path) {
-  static const char* const kKnown[] = {"vt", "vn", "vp", "bevel", "lod", "ctech", "c_interp", "usemap", "usemtl",
-                                       "stech", "d_interp", "mtllib", "shadow_obj", "trace_obj", "o", "g", "s",
-                                       "p", "cstype", "deg", "step", "bmat", "con", "curv", "curv2", "surf", "parm",
-                                       "trim", "hole", "scrv", "sp", "end"};
+  static const char* const kKnown[] = {
+      "vt",     "vn",    "vp",       "bevel",  "lod",        "ctech",     "c_interp", "usemap",
+      "usemtl", "stech", "d_interp", "mtllib", "shadow_obj", "trace_obj", "o",        "g",
+      "s",      "p",     "cstype",   "deg",    "step",       "bmat",      "con",      "curv",
+      "curv2",  "surf",  "parm",     "trim",   "hole",       "scrv",      "sp",       "end"};
   std::ifstream in(path, std::ios::binary);
   std::string line;
   for (long n = 1; std::getline(in, line); ++n) {
@@ -413,13 +446,15 @@ std::string diagnoseObj(const std::string& path) {
       while (ls >> tok) {
         char* end = nullptr;
         std::strtol(tok.c_str(), &end, 10);
-        if (end == tok.c_str() || (*end != '\0' && *end != '/')) return where + "malformed face index";
+        if (end == tok.c_str() || (*end != '\0' && *end != '/'))
+          return where + "malformed face index";
       }
     } else if (std::find(std::begin(kKnown), std::end(kKnown), kw) == std::end(kKnown)) {
-      const bool printable = kw.size() <= 16 && std::all_of(kw.begin(), kw.end(), [](unsigned char ch) {
-                               return std::isprint(ch) != 0;
-                             });
-      return where + (printable ? "unsupported OBJ statement '" + kw + "'" : std::string("not OBJ text"));
+      const bool printable =
+          kw.size() <= 16 &&
+          std::all_of(kw.begin(), kw.end(), [](unsigned char ch) { return std::isprint(ch) != 0; });
+      return where +
+             (printable ? "unsupported OBJ statement '" + kw + "'" : std::string("not OBJ text"));
     }
   }
   return "";
@@ -440,7 +475,8 @@ Polygon withoutRepeats(const Polygon& p) {
 // A plain fan breaks non-convex polygons and, from a corner with collinear neighbours, emits
 // zero-area triangles whose removal would tear a hole; ear clipping avoids both for simple
 // polygons and falls back to a fan for anything it cannot clip (degenerates are dropped later).
-void triangulatePolygon(const std::vector<Point>& pts, const Polygon& poly, std::vector<Polygon>& out) {
+void triangulatePolygon(const std::vector<Point>& pts, const Polygon& poly,
+                        std::vector<Polygon>& out) {
   const std::size_t n = poly.size();
   if (n == 3) {
     out.push_back(poly);
@@ -487,7 +523,9 @@ void triangulatePolygon(const std::vector<Point>& pts, const Polygon& poly, std:
       if (!(cross(a, b, c) > 0)) continue;  // reflex or flat corner: not an ear
       bool empty = true;
       for (std::size_t t : ring) {
-        if (t == a || t == b || t == c || poly[t] == poly[a] || poly[t] == poly[b] || poly[t] == poly[c]) continue;
+        if (t == a || t == b || t == c || poly[t] == poly[a] || poly[t] == poly[b] ||
+            poly[t] == poly[c])
+          continue;
         if (cross(a, b, t) >= 0 && cross(b, c, t) >= 0 && cross(c, a, t) >= 0) {
           empty = false;
           break;
@@ -500,12 +538,14 @@ void triangulatePolygon(const std::vector<Point>& pts, const Polygon& poly, std:
     }
     if (!clipped) break;
   }
-  for (std::size_t k = 1; k + 1 < ring.size(); ++k) out.push_back({poly[ring[0]], poly[ring[k]], poly[ring[k + 1]]});
+  for (std::size_t k = 1; k + 1 < ring.size(); ++k)
+    out.push_back({poly[ring[0]], poly[ring[k]], poly[ring[k + 1]]});
 }
 
 // Signed volume of the faces listed in `faces`, measured from their first vertex to limit
 // cancellation far from the origin.
-double signedVolume(const std::vector<Point>& pts, const std::vector<Polygon>& polys, const std::vector<std::size_t>& faces) {
+double signedVolume(const std::vector<Point>& pts, const std::vector<Polygon>& polys,
+                    const std::vector<std::size_t>& faces) {
   if (faces.empty()) return 0.0;
   const Point& o = pts[polys[faces.front()][0]];
   double six = 0.0;
@@ -530,12 +570,14 @@ constexpr std::uintmax_t kMaxMeshBytes = 256 * core::kMiB;
 core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& rep) {
   const std::string ext = lowerExtension(path);
   if (ext != ".obj" && ext != ".off" && ext != ".stl" && ext != ".ply")
-    throw InputError(path + ": unknown mesh file extension '" + ext + "' (expected .obj, .off, .stl or .ply)");
+    throw InputError(path + ": unknown mesh file extension '" + ext +
+                     "' (expected .obj, .off, .stl or .ply)");
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw InputError(path + ": mesh file not found");
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": not a regular file");
   core::checkInputFile(path, kMaxMeshBytes, "mesh file");
-  if (!std::ifstream(path)) throw InputError(path + ": cannot open mesh file: " + std::strerror(errno));
+  if (!std::ifstream(path))
+    throw InputError(path + ": cannot open mesh file: " + std::strerror(errno));
   const std::uintmax_t fileSize = std::filesystem::file_size(path, ec);
   if (ec) throw InputError(path + ": cannot read mesh file size: " + ec.message());
   if (fileSize == 0) throw InputError(path + ": mesh file is empty");
@@ -575,10 +617,12 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
   for (std::size_t f = 0; f < polygons.size(); ++f)
     for (std::size_t v : polygons[f])
       if (v >= points.size())
-        throw InputError(path + ": face " + std::to_string(f + 1) + " references vertex " + std::to_string(v + 1) +
-                         " but the file has " + std::to_string(points.size()) + " vertices");
+        throw InputError(path + ": face " + std::to_string(f + 1) + " references vertex " +
+                         std::to_string(v + 1) + " but the file has " +
+                         std::to_string(points.size()) + " vertices");
 
-  rep.merged_vertices = static_cast<int>(PMP::merge_duplicate_points_in_polygon_soup(points, polygons));
+  rep.merged_vertices =
+      static_cast<int>(PMP::merge_duplicate_points_in_polygon_soup(points, polygons));
 
   // Triangulate, dropping faces that span no area: repeated indices leave fewer than three
   // corners, and collinear corners (exact predicate) give zero area.
@@ -593,7 +637,8 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
     std::vector<Polygon> tris;
     triangulatePolygon(points, p, tris);
     for (Polygon& t : tris) {
-      if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0] || CGAL::collinear(points[t[0]], points[t[1]], points[t[2]])) {
+      if (t[0] == t[1] || t[1] == t[2] || t[2] == t[0] ||
+          CGAL::collinear(points[t[0]], points[t[1]], points[t[2]])) {
         ++rep.removed_degenerate;
         continue;
       }
@@ -602,7 +647,8 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
   }
   polygons.clear();
   // Keeps one face of each group with the same vertex set (whatever its orientation).
-  rep.removed_duplicate = static_cast<int>(PMP::merge_duplicate_polygons_in_polygon_soup(points, triangles));
+  rep.removed_duplicate =
+      static_cast<int>(PMP::merge_duplicate_polygons_in_polygon_soup(points, triangles));
   PMP::remove_isolated_points_in_polygon_soup(points, triangles);
   if (triangles.empty()) throw InputError(path + ": mesh has no non-degenerate triangles");
 
@@ -610,7 +656,8 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
   // so keep the input corners to tell afterwards which faces ended up flipped.
   const std::size_t uniquePoints = points.size();
   std::vector<std::array<std::size_t, 3>> before(triangles.size());
-  for (std::size_t f = 0; f < triangles.size(); ++f) before[f] = {triangles[f][0], triangles[f][1], triangles[f][2]};
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    before[f] = {triangles[f][0], triangles[f][1], triangles[f][2]};
   std::map<Point, std::size_t> original;  // positions are unique after merging
   // Orients each component consistently; vertices where the surface is not a disk (edges with
   // more than two faces, parts touching at a vertex, orientation conflicts) are duplicated, which
@@ -619,11 +666,13 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
   const std::size_t splitPoints = points.size() - uniquePoints;
   if (!manifold) {
     if (role == MeshRole::Robot)
-      throw InputError(path + ": robot mesh is not manifold or not orientable (" + std::to_string(splitPoints) +
-                       " vertices had to be split: edges shared by more than two faces, parts touching at a "
-                       "vertex, or inconsistent orientation)");
-    rep.warnings.push_back(path + ": " + std::to_string(splitPoints) +
-                           " non-manifold vertices split; touching parts are treated as separate components");
+      throw InputError(
+          path + ": robot mesh is not manifold or not orientable (" + std::to_string(splitPoints) +
+          " vertices had to be split: edges shared by more than two faces, parts touching at a "
+          "vertex, or inconsistent orientation)");
+    rep.warnings.push_back(
+        path + ": " + std::to_string(splitPoints) +
+        " non-manifold vertices split; touching parts are treated as separate components");
   }
   if (!PMP::is_polygon_soup_a_polygon_mesh(triangles))
     throw InputError(path + ": mesh could not be turned into a manifold surface");
@@ -678,8 +727,9 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
       CGAL::Bbox_3 bb;
       for (std::size_t f : ccFaces[c])
         for (std::size_t v : triangles[f]) bb += points[v].bbox();
-      const double diag = std::sqrt(CGAL::square(bb.xmax() - bb.xmin()) + CGAL::square(bb.ymax() - bb.ymin()) +
-                                    CGAL::square(bb.zmax() - bb.zmin()));
+      const double diag =
+          std::sqrt(CGAL::square(bb.xmax() - bb.xmin()) + CGAL::square(bb.ymax() - bb.ymin()) +
+                    CGAL::square(bb.zmax() - bb.zmin()));
       const double vol = signedVolume(points, triangles, ccFaces[c]);
       if (std::abs(vol) <= 1e-12 * diag * diag * diag) {
         if (role == MeshRole::Robot) throw InputError(path + ": robot mesh encloses no volume");
@@ -690,20 +740,22 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
     // Reoriented: most faces of the component now run opposite to how the file listed them.
     std::size_t reversed = 0;
     for (std::size_t f : ccFaces[c]) {
-      const std::array<std::size_t, 3> now = {toOriginal(triangles[f][0]), toOriginal(triangles[f][1]),
-                                              toOriginal(triangles[f][2])};
+      const std::array<std::size_t, 3> now = {
+          toOriginal(triangles[f][0]), toOriginal(triangles[f][1]), toOriginal(triangles[f][2])};
       if (sameCyclicOrder(now, before[f]) == flip[c]) ++reversed;
     }
     if (2 * reversed > ccFaces[c].size()) ++rep.reoriented_components;
     rep.flipped_faces += static_cast<int>(reversed);
   }
   if (rep.flipped_faces > 0)
-    rep.warnings.push_back(path + ": " + std::to_string(rep.flipped_faces) + " of " + std::to_string(triangles.size()) +
+    rep.warnings.push_back(path + ": " + std::to_string(rep.flipped_faces) + " of " +
+                           std::to_string(triangles.size()) +
                            " faces were flipped so that every closed part faces outward");
   rep.closed = openComponents == 0;
   if (openComponents > 0)
-    rep.warnings.push_back(path + ": " + std::to_string(openComponents) + " of " + std::to_string(ncc) +
-                           " components are open (" + std::to_string(totalBorder) +
+    rep.warnings.push_back(path + ": " + std::to_string(openComponents) + " of " +
+                           std::to_string(ncc) + " components are open (" +
+                           std::to_string(totalBorder) +
                            " border edges): inside tests fall back to surface distance");
 
   core::TriangleMesh out;
@@ -715,8 +767,8 @@ core::TriangleMesh load(const std::string& path, MeshRole role, MeshLoadReport& 
     const auto i = static_cast<std::size_t>(f);
     const Polygon& t = triangles[i];
     const bool rev = flip[fcc[f]];
-    out.F.row(static_cast<Eigen::Index>(i)) << static_cast<int>(t[0]), static_cast<int>(rev ? t[2] : t[1]),
-        static_cast<int>(rev ? t[1] : t[2]);
+    out.F.row(static_cast<Eigen::Index>(i)) << static_cast<int>(t[0]),
+        static_cast<int>(rev ? t[2] : t[1]), static_cast<int>(rev ? t[1] : t[2]);
   }
   return out;
 }
@@ -743,18 +795,21 @@ void writeObj(const std::string& path, const core::TriangleMesh& mesh) {
   for (int f = 0; f < mesh.numFaces(); ++f)
     for (int k = 0; k < 3; ++k)
       if (mesh.F(f, k) < 0 || mesh.F(f, k) >= nv)
-        throw InputError(path + ": cannot write OBJ: face " + std::to_string(f) + " references vertex " +
-                         std::to_string(mesh.F(f, k)) + " of " + std::to_string(nv));
+        throw InputError(path + ": cannot write OBJ: face " + std::to_string(f) +
+                         " references vertex " + std::to_string(mesh.F(f, k)) + " of " +
+                         std::to_string(nv));
   std::FILE* fp = std::fopen(path.c_str(), "w");
   if (!fp) throw InputError(path + ": cannot open for writing: " + std::strerror(errno));
   bool ok = true;
   // %.17g round-trips every double exactly.
-  for (int i = 0; i < nv && ok; ++i) ok = std::fprintf(fp, "v %.17g %.17g %.17g\n", mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2)) > 0;
+  for (int i = 0; i < nv && ok; ++i)
+    ok = std::fprintf(fp, "v %.17g %.17g %.17g\n", mesh.V(i, 0), mesh.V(i, 1), mesh.V(i, 2)) > 0;
   for (int f = 0; f < mesh.numFaces() && ok; ++f)
     ok = std::fprintf(fp, "f %d %d %d\n", mesh.F(f, 0) + 1, mesh.F(f, 1) + 1, mesh.F(f, 2) + 1) > 0;
   ok = std::ferror(fp) == 0 && ok;
   const int closeErr = std::fclose(fp);
-  if (!ok || closeErr != 0) throw InputError(path + ": error while writing OBJ: " + std::strerror(errno));
+  if (!ok || closeErr != 0)
+    throw InputError(path + ": error while writing OBJ: " + std::strerror(errno));
 }
 
 }  // namespace softpath::geometry

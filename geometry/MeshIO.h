@@ -17,14 +17,14 @@ enum class MeshRole {
 struct MeshLoadReport {
   std::string path;
   int input_vertices = 0, input_faces = 0;
-  int merged_vertices = 0;       // duplicates merged
-  int removed_degenerate = 0;    // zero-area or repeated-index faces dropped
-  int removed_duplicate = 0;     // faces repeated with the same vertex set dropped
-  int reoriented_components = 0; // components whose orientation was flipped to face outward
-  int flipped_faces = 0;         // faces reversed to make their component consistent and outward
-  int components = 0;            // connected components after cleanup
-  bool closed = false;           // every component is closed (each edge shared by an even number
-                                 // of faces with balanced orientation)
+  int merged_vertices = 0;         // duplicates merged
+  int removed_degenerate = 0;      // zero-area or repeated-index faces dropped
+  int removed_duplicate = 0;       // faces repeated with the same vertex set dropped
+  int reoriented_components = 0;   // components whose orientation was flipped to face outward
+  int flipped_faces = 0;           // faces reversed to make their component consistent and outward
+  int components = 0;              // connected components after cleanup
+  bool closed = false;             // every component is closed (each edge shared by an even number
+                                   // of faces with balanced orientation)
   bool self_intersecting = false;  // only computed for MeshRole::Robot
   std::vector<std::string> warnings;
 };
@@ -32,7 +32,8 @@ struct MeshLoadReport {
 // Throws core::InputError naming the file (and line where the reader reports one) for a missing
 // or unreadable file, an unknown extension, no triangles, non-finite coordinates, and (Robot) an
 // open, non-manifold or self-intersecting surface.
-core::TriangleMesh loadMesh(const std::string& path, MeshRole role, MeshLoadReport* report = nullptr);
+core::TriangleMesh loadMesh(const std::string& path, MeshRole role,
+                            MeshLoadReport* report = nullptr);
 
 // Wavefront OBJ, vertices in order ("v x y z"), faces 1-based ("f a b c"). Throws on IO failure.
 void writeObj(const std::string& path, const core::TriangleMesh& mesh);

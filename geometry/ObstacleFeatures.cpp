@@ -4,9 +4,9 @@
 #include "geometry/BoxPairs.h"
 
 #include <algorithm>
-#include <string>
 #include <limits>
 #include <optional>
+#include <string>
 #include <utility>
 
 namespace softpath::geometry::detail {
@@ -147,9 +147,10 @@ std::vector<Crease> findCreases(const core::TriangleMesh& mesh, const std::vecto
     cr.tri_b = tj;
     creases.push_back(cr);
     if (creases.size() > kMaxCreases)
-      throw core::InputError("obstacles: they intersect one another along more than " + std::to_string(kMaxCreases) +
-                             " segments, the limit: merge overlapping obstacles into one closed mesh, or use "
-                             "coarser ones");
+      throw core::InputError(
+          "obstacles: they intersect one another along more than " + std::to_string(kMaxCreases) +
+          " segments, the limit: merge overlapping obstacles into one closed mesh, or use "
+          "coarser ones");
   }
   // Bucket creases like triangles: every cell whose inflated box their bounding box reaches.
   const double inflate = margin + 1e-9 * grid.h;

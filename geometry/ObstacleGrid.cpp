@@ -25,8 +25,8 @@ constexpr std::int64_t kMaxListEntries = std::int64_t{1} << 28;
 
 }  // namespace
 
-void ObstacleGrid::build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d& box, double cell_size,
-                         double margin, bool closed) {
+void ObstacleGrid::build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d& box,
+                         double cell_size, double margin, bool closed) {
   if (tris.empty()) {
     nx = ny = nz = 0;
     h = cell_size;
@@ -78,8 +78,9 @@ void ObstacleGrid::build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d
       ++entries;
     });
   if (entries > kMaxListEntries)
-    throw core::InputError("ObstacleSet::finalize: the cell lists would hold " + std::to_string(entries) +
-                           " entries (margin " + std::to_string(margin) + " against cell " + std::to_string(h) +
+    throw core::InputError("ObstacleSet::finalize: the cell lists would hold " +
+                           std::to_string(entries) + " entries (margin " + std::to_string(margin) +
+                           " against cell " + std::to_string(h) +
                            "); use a larger cell_size or a smaller margin");
   for (int c = 0; c < ncells; ++c) tri_start[c + 1] += tri_start[c];
   tri_items.assign(tri_start[ncells], 0);
@@ -142,11 +143,13 @@ bool ObstacleGrid::propagateWinding(const std::vector<Tri>& tris) {
         const Vec3 r = refPoint(i, j, k);
         if (j + 1 < ny) {
           const int n = index(i, j + 1, k);
-          if (wind[n] != wind[c] + crossingsBetween(tris, c, n, r, refPoint(i, j + 1, k))) return false;
+          if (wind[n] != wind[c] + crossingsBetween(tris, c, n, r, refPoint(i, j + 1, k)))
+            return false;
         }
         if (k + 1 < nz) {
           const int n = index(i, j, k + 1);
-          if (wind[n] != wind[c] + crossingsBetween(tris, c, n, r, refPoint(i, j, k + 1))) return false;
+          if (wind[n] != wind[c] + crossingsBetween(tris, c, n, r, refPoint(i, j, k + 1)))
+            return false;
         }
       }
   return true;

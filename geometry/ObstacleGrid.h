@@ -26,8 +26,8 @@ struct ObstacleGrid {
   // Lays the grid over `box` grown by a cell and `margin`, lists the triangles, and computes the
   // winding numbers (for a closed set; an open set gets winding numbers that mean nothing).
   // Throws core::InputError when the lists would be absurdly large.
-  void build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d& box, double cell_size, double margin,
-             bool closed);
+  void build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d& box, double cell_size,
+             double margin, bool closed);
 
   int numCells() const { return nx * ny * nz; }
   int index(int i, int j, int k) const { return (k * ny + j) * nx + i; }
@@ -45,7 +45,8 @@ struct ObstacleGrid {
     return lo + (Vec3(i, j, k) + Vec3::Constant(0.5) + ref_offset) * h;
   }
   // Cells (inclusive index ranges, clamped to the grid) that the box [a, b] reaches.
-  void cellRange(const Vec3& a, const Vec3& b, std::array<int, 3>& r0, std::array<int, 3>& r1) const {
+  void cellRange(const Vec3& a, const Vec3& b, std::array<int, 3>& r0,
+                 std::array<int, 3>& r1) const {
     const std::array<int, 3> n = {nx, ny, nz};
     for (int d = 0; d < 3; ++d) {
       r0[d] = std::clamp(static_cast<int>(std::floor((a[d] - lo[d]) * inv_h)), 0, n[d] - 1);
@@ -60,7 +61,8 @@ struct ObstacleGrid {
     if (cell < 0) return 0;
     return windingInCell(tris, p, cell, i, j, k);
   }
-  int windingInCell(const std::vector<Tri>& tris, const Vec3& p, int cell, int i, int j, int k) const {
+  int windingInCell(const std::vector<Tri>& tris, const Vec3& p, int cell, int i, int j,
+                    int k) const {
     int w = wind[cell];
     const int b = tri_start[cell], e = tri_start[cell + 1];
     if (b == e) return w;
@@ -70,7 +72,8 @@ struct ObstacleGrid {
   }
 
  private:
-  int crossingsBetween(const std::vector<Tri>& tris, int c0, int c1, const Vec3& r0, const Vec3& r1) const;
+  int crossingsBetween(const std::vector<Tri>& tris, int c0, int c1, const Vec3& r0,
+                       const Vec3& r1) const;
   bool propagateWinding(const std::vector<Tri>& tris);
 };
 

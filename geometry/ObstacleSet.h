@@ -32,7 +32,7 @@ struct SurfaceProximity {
 
 // Where a moving point a -> b first enters an obstacle.
 struct SurfaceHit {
-  double t = 0;            // a + t (b - a), t in [0, 1]
+  double t = 0;  // a + t (b - a), t in [0, 1]
   Eigen::Vector3d point;
   Eigen::Vector3d normal;  // outward unit normal of the entered triangle
   int triangle = -1;
@@ -76,8 +76,8 @@ class ObstacleSet {
   // First crossing of the segment a -> b from the outside of a triangle to its inside.
   std::optional<SurfaceHit> firstEntry(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
-  // Sharp features (isSharpDihedral in ObstacleFeatures.h, or boundary) inside `box`: vertex ids and
-  // edges (vertex id pairs) of merged(). Used to keep obstacle features out of the robot.
+  // Sharp features (isSharpDihedral in ObstacleFeatures.h, or boundary) inside `box`: vertex ids
+  // and edges (vertex id pairs) of merged(). Used to keep obstacle features out of the robot.
   void sharpFeaturesIn(const Eigen::AlignedBox3d& box, std::vector<int>& vertices,
                        std::vector<std::pair<int, int>>& edges) const;
 

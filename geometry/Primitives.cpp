@@ -34,7 +34,8 @@ struct MeshBuilder {
     TriangleMesh m;
     m.V.resize(static_cast<Eigen::Index>(vertices.size()), 3);
     m.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
-    for (std::size_t i = 0; i < vertices.size(); ++i) m.V.row(static_cast<Eigen::Index>(i)) = vertices[i].transpose();
+    for (std::size_t i = 0; i < vertices.size(); ++i)
+      m.V.row(static_cast<Eigen::Index>(i)) = vertices[i].transpose();
     for (std::size_t i = 0; i < faces.size(); ++i)
       for (int k = 0; k < 3; ++k) m.F(static_cast<Eigen::Index>(i), k) = faces[i][k];
     return m;
@@ -52,7 +53,8 @@ bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 void requirePositive(const char* what, const char* name, double v) {
   if (!(std::isfinite(v) && v > 0.0))
-    throw InputError(std::string(what) + ": " + name + " must be a positive finite number, got " + num(v));
+    throw InputError(std::string(what) + ": " + name + " must be a positive finite number, got " +
+                     num(v));
 }
 
 // Face counts are stored in int; refuse sizes that would overflow rather than wrap silently.
@@ -77,21 +79,21 @@ void basisAround(const Eigen::Vector3d& axis, Eigen::Vector3d& u, Eigen::Vector3
 TriangleMesh icosphere(double radius, int subdivisions, const Eigen::Vector3d& center) {
   requirePositive("icosphere", "radius", radius);
   if (subdivisions < 0 || subdivisions > 7)
-    throw InputError("icosphere: subdivisions must be in 0..7, got " + std::to_string(subdivisions));
+    throw InputError("icosphere: subdivisions must be in 0..7, got " +
+                     std::to_string(subdivisions));
   if (!finite(center)) throw InputError("icosphere: center must be finite");
 
   // Unit icosahedron: vertices are the cyclic permutations of (0, +-1, +-phi).
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> P = {
-      {-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
-      {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
-      {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
+  std::vector<Eigen::Vector3d> P = {{-1, phi, 0}, {1, phi, 0}, {-1, -phi, 0}, {1, -phi, 0},
+                                    {0, -1, phi}, {0, 1, phi}, {0, -1, -phi}, {0, 1, -phi},
+                                    {phi, 0, -1}, {phi, 0, 1}, {-phi, 0, -1}, {-phi, 0, 1}};
   for (auto& p : P) p.normalize();
   // Counter-clockwise seen from outside.
-  std::vector<std::array<int, 3>> F = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-      {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+  std::vector<std::array<int, 3>> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
 
   // Each subdivision splits a triangle in four through its edge midpoints; the midpoint cache
   // keyed by the undirected edge keeps vertices shared (10 * 4^s + 2 of them).
@@ -128,18 +130,20 @@ TriangleMesh icosphere(double radius, int subdivisions, const Eigen::Vector3d& c
   return b.finish();
 }
 
-TriangleMesh cylinder(double radius, double length, int segments, int rings, const Eigen::Vector3d& axis,
-                      bool round_ends) {
+TriangleMesh cylinder(double radius, double length, int segments, int rings,
+                      const Eigen::Vector3d& axis, bool round_ends) {
   requirePositive("cylinder", "radius", radius);
   requirePositive("cylinder", "length", length);
-  if (segments < 3) throw InputError("cylinder: segments must be >= 3, got " + std::to_string(segments));
+  if (segments < 3)
+    throw InputError("cylinder: segments must be >= 3, got " + std::to_string(segments));
   if (rings < 2) throw InputError("cylinder: rings must be >= 2, got " + std::to_string(rings));
   const double axisNorm = axis.norm();
-  if (!finite(axis) || !(axisNorm > 0.0)) throw InputError("cylinder: axis must be a finite non-zero vector");
+  if (!finite(axis) || !(axisNorm > 0.0))
+    throw InputError("cylinder: axis must be a finite non-zero vector");
   requireFaceBudget("cylinder", 2 * static_cast<std::int64_t>(segments) * rings);
   if (round_ends && length < 2.0 * radius)
-    throw InputError("cylinder: with round_ends the length (" + num(length) + ") must be at least twice the radius (" +
-                     num(radius) + ")");
+    throw InputError("cylinder: with round_ends the length (" + num(length) +
+                     ") must be at least twice the radius (" + num(radius) + ")");
 
   const Eigen::Vector3d a = axis / axisNorm;
   Eigen::Vector3d u, v;
@@ -157,7 +161,8 @@ TriangleMesh cylinder(double radius, double length, int segments, int rings, con
       r = radius;
       return;
     }
-    const double s = (2.0 * quarter + straight) * (k + 1) / (rings + 1);  // arc length from the bottom pole
+    const double s =
+        (2.0 * quarter + straight) * (k + 1) / (rings + 1);  // arc length from the bottom pole
     if (s < quarter) {
       const double phi = s / radius;
       t = -0.5 * straight - radius * std::cos(phi), r = radius * std::sin(phi);
@@ -189,7 +194,7 @@ TriangleMesh cylinder(double radius, double length, int segments, int rings, con
   }
   for (int j = 0; j < segments; ++j) {
     b.tri(top, id(rings - 1, j), id(rings - 1, j + 1));  // normal +a
-    b.tri(bottom, id(0, j + 1), id(0, j));                // normal -a
+    b.tri(bottom, id(0, j + 1), id(0, j));               // normal -a
   }
   return b.finish();
 }
@@ -197,9 +202,9 @@ TriangleMesh cylinder(double radius, double length, int segments, int rings, con
 TriangleMesh box(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
   if (!finite(min) || !finite(max)) throw InputError("box: min and max must be finite");
   if (!(min.array() < max.array()).all())
-    throw InputError("box: min must be strictly below max in x, y and z (min = [" + num(min.x()) + ", " +
-                     num(min.y()) + ", " + num(min.z()) + "], max = [" + num(max.x()) + ", " +
-                     num(max.y()) + ", " + num(max.z()) + "])");
+    throw InputError("box: min must be strictly below max in x, y and z (min = [" + num(min.x()) +
+                     ", " + num(min.y()) + ", " + num(min.z()) + "], max = [" + num(max.x()) +
+                     ", " + num(max.y()) + ", " + num(max.z()) + "])");
   MeshBuilder b;
   // Vertex i has x from bit 0, y from bit 1, z from bit 2 (0 = min, 1 = max).
   for (int i = 0; i < 8; ++i)
@@ -221,21 +226,25 @@ TriangleMesh box(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
 }
 
 TriangleMesh cup(const core::CupObstacleConfig& c) {
-  const double R = c.outer_radius, rr = c.rim_radius, rc = c.cavity_radius, H = c.height, w = c.wall;
+  const double R = c.outer_radius, rr = c.rim_radius, rc = c.cavity_radius, H = c.height,
+               w = c.wall;
   if (!finite(c.base_center)) throw InputError("cup: base_center must be finite");
   requirePositive("cup", "outer_radius", R);
   requirePositive("cup", "rim_radius", rr);
   requirePositive("cup", "cavity_radius", rc);
   requirePositive("cup", "height", H);
   requirePositive("cup", "wall", w);
-  if (c.segments < 3) throw InputError("cup: segments must be >= 3, got " + std::to_string(c.segments));
+  if (c.segments < 3)
+    throw InputError("cup: segments must be >= 3, got " + std::to_string(c.segments));
   requireFaceBudget("cup", 12 * static_cast<std::int64_t>(c.segments));
   // The rim must overhang the cavity (that is what makes it a cup rather than a tube) and the
   // cavity must leave a side wall.
   if (!(rr < rc))
-    throw InputError("cup: rim_radius (" + num(rr) + ") must be smaller than cavity_radius (" + num(rc) + ")");
+    throw InputError("cup: rim_radius (" + num(rr) + ") must be smaller than cavity_radius (" +
+                     num(rc) + ")");
   if (!(rc < R))
-    throw InputError("cup: cavity_radius (" + num(rc) + ") must be smaller than outer_radius (" + num(R) + ")");
+    throw InputError("cup: cavity_radius (" + num(rc) + ") must be smaller than outer_radius (" +
+                     num(R) + ")");
   // Floor (wall) + taper and lip (7/3 wall) must fit below the top with a cavity wall left over.
   if (!(H > 4.0 * w))
     throw InputError("cup: height (" + num(H) + ") must exceed 4 * wall (" + num(4.0 * w) + ")");
@@ -261,8 +270,8 @@ TriangleMesh cup(const core::CupObstacleConfig& c) {
   for (int i = 1; i <= 6; ++i) {
     for (int j = 0; j < n; ++j) {
       const double th = 2.0 * std::numbers::pi * j / n;
-      b.add(c.base_center +
-            Eigen::Vector3d(profile[i].x() * std::cos(th), profile[i].x() * std::sin(th), profile[i].y()));
+      b.add(c.base_center + Eigen::Vector3d(profile[i].x() * std::cos(th),
+                                            profile[i].x() * std::sin(th), profile[i].y()));
     }
   }
   const int floorTop = b.add(c.base_center + Eigen::Vector3d(0, 0, profile[7].y()));

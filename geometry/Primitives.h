@@ -18,7 +18,8 @@ core::TriangleMesh icosphere(double radius, int subdivisions,
 // centre vertices become its poles. A flat end meets an opening smaller than itself with a rim
 // that only crushes; a round one is pushed toward the middle of the opening.
 core::TriangleMesh cylinder(double radius, double length, int segments, int rings,
-                            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitX(), bool round_ends = false);
+                            const Eigen::Vector3d& axis = Eigen::Vector3d::UnitX(),
+                            bool round_ends = false);
 
 // Axis-aligned box, 12 faces.
 core::TriangleMesh box(const Eigen::Vector3d& min, const Eigen::Vector3d& max);

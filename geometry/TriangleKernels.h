@@ -47,13 +47,27 @@ inline Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Ei
   const TriangleFeature f = closestTriangleFeature(p, a, b, c);
   double u = 0, v = 0, w = 0;
   switch (f.kind) {
-    case TriangleFeature::kA: u = 1; break;
-    case TriangleFeature::kB: v = 1; break;
-    case TriangleFeature::kC: w = 1; break;
-    case TriangleFeature::kAB: u = 1 - f.v, v = f.v; break;
-    case TriangleFeature::kAC: u = 1 - f.w, w = f.w; break;
-    case TriangleFeature::kBC: v = 1 - f.w, w = f.w; break;
-    case TriangleFeature::kFace: u = 1 - f.v - f.w, v = f.v, w = f.w; break;
+    case TriangleFeature::kA:
+      u = 1;
+      break;
+    case TriangleFeature::kB:
+      v = 1;
+      break;
+    case TriangleFeature::kC:
+      w = 1;
+      break;
+    case TriangleFeature::kAB:
+      u = 1 - f.v, v = f.v;
+      break;
+    case TriangleFeature::kAC:
+      u = 1 - f.w, w = f.w;
+      break;
+    case TriangleFeature::kBC:
+      v = 1 - f.w, w = f.w;
+      break;
+    case TriangleFeature::kFace:
+      u = 1 - f.v - f.w, v = f.v, w = f.w;
+      break;
   }
   if (barycentric) *barycentric = {u, v, w};
   return Eigen::Vector3d(u * a + v * b + w * c);
@@ -61,17 +75,26 @@ inline Eigen::Vector3d closestPointOnTriangle(const Eigen::Vector3d& p, const Ei
 
 // The same point as a vertex plus edge offsets (the obstacle queries' form). Both roundings are
 // kept: changing either one moves the scenario results in their last digits.
-inline Eigen::Vector3d closestPointOnTriangleByEdges(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                                                     const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+inline Eigen::Vector3d closestPointOnTriangleByEdges(const Eigen::Vector3d& p,
+                                                     const Eigen::Vector3d& a,
+                                                     const Eigen::Vector3d& b,
+                                                     const Eigen::Vector3d& c) {
   const TriangleFeature f = closestTriangleFeature(p, a, b, c);
   switch (f.kind) {
-    case TriangleFeature::kA: return a;
-    case TriangleFeature::kB: return b;
-    case TriangleFeature::kC: return c;
-    case TriangleFeature::kAB: return a + f.v * (b - a);
-    case TriangleFeature::kAC: return a + f.w * (c - a);
-    case TriangleFeature::kBC: return b + f.w * (c - b);
-    case TriangleFeature::kFace: break;
+    case TriangleFeature::kA:
+      return a;
+    case TriangleFeature::kB:
+      return b;
+    case TriangleFeature::kC:
+      return c;
+    case TriangleFeature::kAB:
+      return a + f.v * (b - a);
+    case TriangleFeature::kAC:
+      return a + f.w * (c - a);
+    case TriangleFeature::kBC:
+      return b + f.w * (c - b);
+    case TriangleFeature::kFace:
+      break;
   }
   return a + (b - a) * f.v + (c - a) * f.w;
 }
@@ -98,8 +121,8 @@ inline double segmentTriangleParameter(const Eigen::Vector3d& p, const Eigen::Ve
 
 // Signed solid angle of triangle (a, b, c) seen from p (Van Oosterom and Strackee 1983);
 // the sum over a closed outward surface is 4 pi inside and 0 outside.
-inline double solidAngle(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                         const Eigen::Vector3d& c) {
+inline double solidAngle(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                         const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const Eigen::Vector3d x = a - p, y = b - p, z = c - p;
   const double lx = x.norm(), ly = y.norm(), lz = z.norm();
   const double num = x.dot(y.cross(z));
@@ -118,8 +141,8 @@ inline bool lexLess(const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
 // vertex order so that the value is exactly antisymmetric in (u, v) whatever the compiler does
 // with the arithmetic: a line through an edge shared by two triangles then sees opposite signs
 // in the two, and never slips between them.
-inline double edgeValue(const Eigen::Vector3d& r, const Eigen::Vector3d& d, const Eigen::Vector3d& u,
-                        const Eigen::Vector3d& v) {
+inline double edgeValue(const Eigen::Vector3d& r, const Eigen::Vector3d& d,
+                        const Eigen::Vector3d& u, const Eigen::Vector3d& v) {
   if (lexLess(v, u)) return -d.dot((v - r).cross(u - r));
   return d.dot((u - r).cross(v - r));
 }
@@ -172,13 +195,14 @@ inline double segmentSegmentDistance2(const Eigen::Vector3d& p1, const Eigen::Ve
 }
 
 // Squared distance from p to the box [lo, hi] (0 inside).
-inline double boxDistance2(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+inline double boxDistance2(const Eigen::Vector3d& p, const Eigen::Vector3d& lo,
+                           const Eigen::Vector3d& hi) {
   return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).squaredNorm();
 }
 
 // Slab test of the closed segment p + s d, s in [0, 1], against the closed box [lo, hi].
-inline bool segmentHitsBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, const Eigen::Vector3d& lo,
-                           const Eigen::Vector3d& hi) {
+inline bool segmentHitsBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d,
+                           const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   double s0 = 0, s1 = 1;
   for (int i = 0; i < 3; ++i) {
     if (std::abs(d[i]) < 1e-300) {
@@ -197,9 +221,9 @@ inline bool segmentHitsBox(const Eigen::Vector3d& p, const Eigen::Vector3d& d, c
 
 // Separating-axis test of triangle (a, b, c) with normal n = (b - a) x (c - a) (any length)
 // against the box centre +- half (Akenine-Moller).
-inline bool triangleOverlapsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                                const Eigen::Vector3d& n, const Eigen::Vector3d& centre,
-                                const Eigen::Vector3d& half) {
+inline bool triangleOverlapsBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                const Eigen::Vector3d& c, const Eigen::Vector3d& n,
+                                const Eigen::Vector3d& centre, const Eigen::Vector3d& half) {
   const Eigen::Vector3d v0 = a - centre, v1 = b - centre, v2 = c - centre;
   for (int i = 0; i < 3; ++i) {
     if (std::min({v0[i], v1[i], v2[i]}) > half[i]) return false;

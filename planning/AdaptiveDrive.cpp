@@ -12,17 +12,21 @@ double easeFactor(double use, const AdaptiveDriveParams& p) {
   return 1.0 - t * (1.0 - p.floor);
 }
 
-AdaptiveDrive::AdaptiveDrive(double gain, double damping, double stall_time, AdaptiveDriveParams params)
+AdaptiveDrive::AdaptiveDrive(double gain, double damping, double stall_time,
+                             AdaptiveDriveParams params)
     : gain_(gain), damping_(damping), stall_time_(stall_time), params_(params) {}
 
 // A robot that is stalled while pressed to its limits cannot be pushed through: the boost fades
 // out as the ease factor falls to its floor.
 double AdaptiveDrive::effectiveBoost() const {
-  const double room = params_.floor < 1 ? std::clamp((ease_ - params_.floor) / (1 - params_.floor), 0.0, 1.0) : 1.0;
+  const double room =
+      params_.floor < 1 ? std::clamp((ease_ - params_.floor) / (1 - params_.floor), 0.0, 1.0) : 1.0;
   return 1 + (boost_ - 1) * room;
 }
 
-double AdaptiveDrive::scale() const { return params_.enabled ? ease_ * effectiveBoost() * cap_ : 1.0; }
+double AdaptiveDrive::scale() const {
+  return params_.enabled ? ease_ * effectiveBoost() * cap_ : 1.0;
+}
 
 // Easing keeps the full damping: a robot pressed hard against an obstacle should slow down, not
 // coast on with less braking. Boost and cap keep the centroid critically damped.
@@ -30,13 +34,13 @@ double AdaptiveDrive::damping() const {
   return params_.enabled ? damping_ * std::sqrt(effectiveBoost() * cap_) : damping_;
 }
 
-void AdaptiveDrive::observe(const core::LimitCheck& check, const core::LimitsConfig& limits, double penetration,
-                            double stalled_for, double dt) {
+void AdaptiveDrive::observe(const core::LimitCheck& check, const core::LimitsConfig& limits,
+                            double penetration, double stalled_for, double dt) {
   if (!params_.enabled) return;
-  const double use =
-      std::max({limits.max_strain > 0 ? check.max_strain / limits.max_strain : 0.0,
-                limits.max_pressure_change > 0 ? check.pressure_change / limits.max_pressure_change : 0.0,
-                params_.penetration_scale > 0 ? penetration / params_.penetration_scale : 0.0});
+  const double use = std::max(
+      {limits.max_strain > 0 ? check.max_strain / limits.max_strain : 0.0,
+       limits.max_pressure_change > 0 ? check.pressure_change / limits.max_pressure_change : 0.0,
+       params_.penetration_scale > 0 ? penetration / params_.penetration_scale : 0.0});
   const double target = easeFactor(use, params_);
   // Easing acts at once; recovery is rate-limited so that the drive does not snap back the
   // moment a squeeze relaxes.

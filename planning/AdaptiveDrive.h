@@ -4,14 +4,15 @@
 // tunnel's corner beyond the strain limit. The drive scales the configured gain kp by
 //   ease(u) * boost(stall) * cap,
 // where u = max(strain / max_strain, pressure change / max_pressure_change, penetration /
-// contact tolerance) is the robot's use of its limits after the last step. ease is 1 below ease_start, falls linearly to floor at
-// ease_end, and recovers at most at `recovery` per simulated second, so that a squeeze is pushed
-// through slowly and quasi-statically, with less dynamic overshoot. boost grows while the robot
-// makes no progress (from a quarter of stall_time on, to max_boost at three quarters), so that a
-// gentle drive does not stall where a stronger one would pass; it fades out as ease falls to its
-// floor, since a robot stalled at its limits cannot be pushed through. cap halves at each gentle retry
-// of a link that broke a limit. The damping follows the square root of boost and cap, keeping
-// the centroid critically damped; easing keeps the full damping, so that the robot slows down.
+// contact tolerance) is the robot's use of its limits after the last step. ease is 1 below
+// ease_start, falls linearly to floor at ease_end, and recovers at most at `recovery` per simulated
+// second, so that a squeeze is pushed through slowly and quasi-statically, with less dynamic
+// overshoot. boost grows while the robot makes no progress (from a quarter of stall_time on, to
+// max_boost at three quarters), so that a gentle drive does not stall where a stronger one would
+// pass; it fades out as ease falls to its floor, since a robot stalled at its limits cannot be
+// pushed through. cap halves at each gentle retry of a link that broke a limit. The damping follows
+// the square root of boost and cap, keeping the centroid critically damped; easing keeps the full
+// damping, so that the robot slows down.
 #include "core/Config.h"
 #include "core/Limits.h"
 

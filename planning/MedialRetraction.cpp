@@ -33,7 +33,9 @@ Eigen::Vector3d retractTowardMedialAxis(const geometry::ObstacleSet& obstacles,
   // Clearance is 1-Lipschitz, so it equals c0 + t on an interval [0, t*] of the ray and falls
   // behind after: bisect for t*, keeping the free side.
   const double slack = 1e-9 * max_clearance;
-  const auto onRay = [&](double t) { return obstacles.surfaceDistance(p + t * dir) >= c0 + t - slack; };
+  const auto onRay = [&](double t) {
+    return obstacles.surfaceDistance(p + t * dir) >= c0 + t - slack;
+  };
   if (onRay(t_max)) return p + t_max * dir;
   double lo = 0, hi = t_max;
   while (hi - lo > max_clearance / 128) {
@@ -54,8 +56,11 @@ class RetractingSampler final : public ob::ValidStateSampler {
   RetractingSampler(const ob::SpaceInformation* si, ob::ValidStateSamplerPtr inner,
                     const geometry::ObstacleSet& obstacles, const Eigen::AlignedBox3d& workspace,
                     double max_clearance)
-      : ob::ValidStateSampler(si), inner_(std::move(inner)), obstacles_(obstacles),
-        workspace_(workspace), max_clearance_(max_clearance) {
+      : ob::ValidStateSampler(si),
+        inner_(std::move(inner)),
+        obstacles_(obstacles),
+        workspace_(workspace),
+        max_clearance_(max_clearance) {
     name_ = "retracting_" + inner_->getName();
   }
 
@@ -67,8 +72,8 @@ class RetractingSampler final : public ob::ValidStateSampler {
  private:
   bool retract(ob::State* state) const {
     double* v = state->as<ob::RealVectorStateSpace::StateType>()->values;
-    const Eigen::Vector3d q =
-        retractTowardMedialAxis(obstacles_, workspace_, Eigen::Vector3d(v[0], v[1], v[2]), max_clearance_);
+    const Eigen::Vector3d q = retractTowardMedialAxis(
+        obstacles_, workspace_, Eigen::Vector3d(v[0], v[1], v[2]), max_clearance_);
     for (int a = 0; a < 3; ++a) v[a] = q[a];
     return true;
   }
@@ -86,7 +91,8 @@ ob::ValidStateSamplerAllocator retractingSamplerAllocator(ob::ValidStateSamplerA
                                                           const geometry::ObstacleSet& obstacles,
                                                           const Eigen::AlignedBox3d& workspace,
                                                           double max_clearance) {
-  return [inner = std::move(inner), &obstacles, workspace, max_clearance](const ob::SpaceInformation* si) {
+  return [inner = std::move(inner), &obstacles, workspace,
+          max_clearance](const ob::SpaceInformation* si) {
     return std::make_shared<RetractingSampler>(si, inner(si), obstacles, workspace, max_clearance);
   };
 }

@@ -63,7 +63,8 @@ class AlternatingSampler final : public ob::ValidStateSampler {
 
 ob::ValidStateSamplerPtr makeUniformBridge(const ob::SpaceInformation* si, double distance) {
   return std::make_shared<AlternatingSampler>(
-      si, std::vector<ob::ValidStateSamplerPtr>{makeUniform(si, distance), makeBridge(si, distance)});
+      si,
+      std::vector<ob::ValidStateSamplerPtr>{makeUniform(si, distance), makeBridge(si, distance)});
 }
 
 const core::Registry<MakeSampler>& registry() {

@@ -15,8 +15,8 @@
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
-#include <ompl/base/ValidStateSampler.h>
 #include <ompl/base/SpaceInformation.h>
+#include <ompl/base/ValidStateSampler.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/planners/prm/ConnectionStrategy.h>
 #include <ompl/geometric/planners/prm/LazyPRM.h>
@@ -150,8 +150,8 @@ struct OmplPlanner {
   std::function<unsigned long()> milestones;
   std::function<void(const MilestoneFn&, const LinkFn&)> visit;
 };
-using MakePlanner = OmplPlanner (*)(const ob::SpaceInformationPtr&,
-                                    const ob::ProblemDefinitionPtr&, const core::RoadmapConfig&);
+using MakePlanner = OmplPlanner (*)(const ob::SpaceInformationPtr&, const ob::ProblemDefinitionPtr&,
+                                    const core::RoadmapConfig&);
 
 template <class Prm>
 OmplPlanner prmPlanner(std::shared_ptr<Prm> p, const ob::ProblemDefinitionPtr& pdef) {
@@ -210,8 +210,8 @@ class OmplRoadmapBuilder final : public RoadmapBuilder {
   // The exported roadmap with start and goal; empty but for them when stopped.
   RoadmapQuery queryRoadmap(const OmplPlanner& planner, const geometry::ObstacleSet& obstacles,
                             const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
-                            const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                            bool stopped, Roadmap& out) const;
+                            const Eigen::Vector3d& start, const Eigen::Vector3d& goal, bool stopped,
+                            Roadmap& out) const;
 
   MakePlanner make_;
   bool lazy_;
@@ -236,7 +236,8 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
                                          const core::WorkspaceConfig& workspace,
                                          const core::RoadmapConfig& cfg,
                                          const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                                         std::uint32_t seed, Roadmap& out, const StopRequest& stop) {
+                                         std::uint32_t seed, Roadmap& out,
+                                         const StopRequest& stop) {
   const auto t0 = std::chrono::steady_clock::now();
   auto space = std::make_shared<ob::RealVectorStateSpace>(3);
   ob::RealVectorBounds bounds(3);
@@ -260,9 +261,11 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
 
   // The budget (roadmap.max_time_s, or the caller's stop), checked by OMPL between samples.
   bool stopped = false;
-  const ob::PlannerTerminationCondition time_up = ob::timedPlannerTerminationCondition(cfg.max_time_s);
+  const ob::PlannerTerminationCondition time_up =
+      ob::timedPlannerTerminationCondition(cfg.max_time_s);
   const ob::PlannerTerminationCondition budget = ob::plannerOrTerminationCondition(
-      time_up, ob::PlannerTerminationCondition([&] { return stopped = stopped || (stop && stop()); }));
+      time_up,
+      ob::PlannerTerminationCondition([&] { return stopped = stopped || (stop && stop()); }));
   // Rounds check connectivity on plain lengths; clearance and squeeze weights are computed once,
   // at the end.
   core::RoadmapConfig unweighted = cfg;
@@ -285,7 +288,8 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
     target = std::min(cap, target + std::max(1ul, target / 2));
   }
   if (cfg.clearance_weight > 0 || cfg.squeeze_weight > 0) {
-    const RoadmapQuery weighted = queryRoadmap(planner, obstacles, workspace, cfg, start, goal, stopped, out);
+    const RoadmapQuery weighted =
+        queryRoadmap(planner, obstacles, workspace, cfg, start, goal, stopped, out);
     q.connected = weighted.connected;
   }
   q.start_component = out.componentSize(q.start);
@@ -294,13 +298,10 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
   return q;
 }
 
-RoadmapQuery OmplRoadmapBuilder::queryRoadmap(const OmplPlanner& planner,
-                                              const geometry::ObstacleSet& obstacles,
-                                              const core::WorkspaceConfig& workspace,
-                                              const core::RoadmapConfig& cfg,
-                                              const Eigen::Vector3d& start,
-                                              const Eigen::Vector3d& goal, bool stopped,
-                                              Roadmap& out) const {
+RoadmapQuery OmplRoadmapBuilder::queryRoadmap(
+    const OmplPlanner& planner, const geometry::ObstacleSet& obstacles,
+    const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
+    const Eigen::Vector3d& start, const Eigen::Vector3d& goal, bool stopped, Roadmap& out) const {
   out = Roadmap();
   // Stopped: exporting could take long (and the run ends anyway); keep the query.
   if (!stopped) exportRoadmap(planner, obstacles, workspace, cfg, out);

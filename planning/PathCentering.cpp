@@ -10,7 +10,8 @@ namespace {
 // Distance to the obstacles averaged into a gradient over a stencil of half-width h: central
 // differences with a step as wide as the path spacing see both sides of an opening, so the
 // gradient vanishes on its axis instead of flipping there.
-Eigen::Vector3d smoothedGradient(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& p, double h) {
+Eigen::Vector3d smoothedGradient(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& p,
+                                 double h) {
   Eigen::Vector3d g;
   for (int a = 0; a < 3; ++a) {
     Eigen::Vector3d e = Eigen::Vector3d::Zero();
@@ -30,8 +31,8 @@ bool segmentFree(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& 
   return !obstacles.segmentCollides(a, b);
 }
 
-CenteredPath centerPath(const std::vector<Eigen::Vector3d>& path, const geometry::ObstacleSet& obstacles,
-                        const CenteringParams& params) {
+CenteredPath centerPath(const std::vector<Eigen::Vector3d>& path,
+                        const geometry::ObstacleSet& obstacles, const CenteringParams& params) {
   CenteredPath out;
   if (path.empty()) return out;
   out.points.push_back(path.front());
@@ -71,9 +72,11 @@ CenteredPath centerPath(const std::vector<Eigen::Vector3d>& path, const geometry
       if (len < 1e-9) continue;
       const Eigen::Vector3d q = p[j] + move;
       // A move shorter than the clearance stays in the free ball around p[j]: no inside test.
-      const double dq = move.norm() < dist[j] ? obstacles.surfaceDistance(q) : obstacles.clearance(q);
+      const double dq =
+          move.norm() < dist[j] ? obstacles.surfaceDistance(q) : obstacles.clearance(q);
       if (dq <= 0) continue;
-      if (!segmentFree(obstacles, p[j - 1], dist[j - 1], q, dq) || !segmentFree(obstacles, q, dq, p[j + 1], dist[j + 1]))
+      if (!segmentFree(obstacles, p[j - 1], dist[j - 1], q, dq) ||
+          !segmentFree(obstacles, q, dq, p[j + 1], dist[j + 1]))
         continue;
       p[j] = q;
       dist[j] = dq;

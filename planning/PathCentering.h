@@ -36,7 +36,7 @@ bool segmentFree(const geometry::ObstacleSet& obstacles, const Eigen::Vector3d& 
                  const Eigen::Vector3d& b, double db);
 
 // The first and last points (the robot's position and the goal) do not move.
-CenteredPath centerPath(const std::vector<Eigen::Vector3d>& path, const geometry::ObstacleSet& obstacles,
-                        const CenteringParams& params);
+CenteredPath centerPath(const std::vector<Eigen::Vector3d>& path,
+                        const geometry::ObstacleSet& obstacles, const CenteringParams& params);
 
 }  // namespace softpath::planning

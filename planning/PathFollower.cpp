@@ -9,7 +9,8 @@ PathFollower::PathFollower(std::vector<Eigen::Vector3d> points, double lookahead
     : points_(std::move(points)), lookahead_(lookahead), reach_(reach) {
   if (points_.empty()) throw std::invalid_argument("PathFollower: empty path");
   arc_.assign(points_.size(), 0.0);
-  for (std::size_t k = 1; k < points_.size(); ++k) arc_[k] = arc_[k - 1] + (points_[k] - points_[k - 1]).norm();
+  for (std::size_t k = 1; k < points_.size(); ++k)
+    arc_[k] = arc_[k - 1] + (points_[k] - points_[k - 1]).norm();
   carrot_ = points_.front();
 }
 
@@ -22,8 +23,10 @@ Eigen::Vector3d PathFollower::update(const Eigen::Vector3d& c) {
     const Eigen::Vector3d ab = b - a;
     const double len2 = ab.squaredNorm();
     const double t = len2 > 0 ? (c - a).dot(ab) / len2 : 1.0;
-    if ((c - b).norm() <= reach_ || (t >= 1.0 && segment_ + 1 < last)) ++segment_;
-    else break;
+    if ((c - b).norm() <= reach_ || (t >= 1.0 && segment_ + 1 < last))
+      ++segment_;
+    else
+      break;
   }
   // Projection onto the current segment, then the carrot lookahead further along the polyline.
   double s = arc_[segment_];
@@ -50,8 +53,8 @@ Eigen::Vector3d PathFollower::update(const Eigen::Vector3d& c) {
   return carrot_;
 }
 
-Eigen::Vector3d PathFollower::acceleration(const Eigen::Vector3d& c, const Eigen::Vector3d& v_c, double kp,
-                                           double kd) const {
+Eigen::Vector3d PathFollower::acceleration(const Eigen::Vector3d& c, const Eigen::Vector3d& v_c,
+                                           double kp, double kd) const {
   Eigen::Vector3d e = carrot_ - c;
   const double n = e.norm();
   if (n > lookahead_) e *= lookahead_ / n;

@@ -19,7 +19,8 @@ class PathFollower {
   // Updates the current segment from the centroid c; returns the carrot.
   Eigen::Vector3d update(const Eigen::Vector3d& c);
   // Acceleration for every node.
-  Eigen::Vector3d acceleration(const Eigen::Vector3d& c, const Eigen::Vector3d& v_c, double kp, double kd) const;
+  Eigen::Vector3d acceleration(const Eigen::Vector3d& c, const Eigen::Vector3d& v_c, double kp,
+                               double kd) const;
 
   // Index of the last polyline vertex reached (0 at the start) and of the one being approached.
   int lastReached() const { return segment_; }

@@ -16,12 +16,18 @@ namespace softpath::planning {
 
 std::string toString(QueryStop stop) {
   switch (stop) {
-    case QueryStop::Goal: return "goal";
-    case QueryStop::NoPath: return "no_path";
-    case QueryStop::MaxSteps: return "max_steps";
-    case QueryStop::Diverged: return "diverged";
-    case QueryStop::Interrupted: return "interrupted";
-    case QueryStop::MaxWall: return "max_wall";
+    case QueryStop::Goal:
+      return "goal";
+    case QueryStop::NoPath:
+      return "no_path";
+    case QueryStop::MaxSteps:
+      return "max_steps";
+    case QueryStop::Diverged:
+      return "diverged";
+    case QueryStop::Interrupted:
+      return "interrupted";
+    case QueryStop::MaxWall:
+      return "max_wall";
   }
   return "no_path";
 }
@@ -48,7 +54,8 @@ class PathQuery::Run {
         net_(q.dynamics_.network()),
         observer_(observer),
         policy_(q.params_.gentle_retries, q.params_.max_replans),
-        drive_(q.params_.path_gain, q.params_.path_damping, q.params_.stall_time, q.params_.drive) {}
+        drive_(q.params_.path_gain, q.params_.path_damping, q.params_.stall_time, q.params_.drive) {
+  }
 
   PathQueryOutcome go(Eigen::VectorXd X, Eigen::VectorXd V, const std::atomic<bool>* interrupt);
 
@@ -74,7 +81,7 @@ class PathQuery::Run {
   // and for each polyline point the index k of the link (ids_[k], ids_[k + 1]) it lies on.
   std::vector<int> ids_, seg_of_;
   PathFollower follower_;
-  int reached_ = 0;  // links of ids_ completed
+  int reached_ = 0;                               // links of ids_ completed
   std::vector<std::pair<int, int>> area_pruned_;  // links pruned only for passing near a failure
   double best_progress_ = -std::numeric_limits<double>::infinity(), progress_time_ = 0;
 };
@@ -84,7 +91,8 @@ std::vector<int> PathQuery::Run::plan(int from) {
   const auto t0 = Clock::now();
   std::vector<int> ids = q_.roadmap_.shortestPath(from, q_.query_.goal, q_.validate_link_);
   if (q_.params_.shortcut && q_.validate_link_)
-    ids = shortcutPath(q_.roadmap_, ids, {q_.validate_link_, q_.link_clearance_, q_.params_.lookahead});
+    ids = shortcutPath(q_.roadmap_, ids,
+                       {q_.validate_link_, q_.link_clearance_, q_.params_.lookahead});
   path_time_ += secondsSince(t0);
   if (observer_ && !ids.empty()) observer_->onPath(ids);
   return ids;
@@ -103,11 +111,13 @@ void PathQuery::Run::follow(std::vector<int> ids, const Eigen::Vector3d& from) {
     path_time_ += secondsSince(t0);
   } else {
     path.points = pts;
-    for (std::size_t k = 0; k < pts.size(); ++k) path.segment.push_back(k == 0 ? 0 : static_cast<int>(k) - 1);
+    for (std::size_t k = 0; k < pts.size(); ++k)
+      path.segment.push_back(k == 0 ? 0 : static_cast<int>(k) - 1);
   }
   ids_ = std::move(ids);
   seg_of_ = path.segment;
-  follower_ = PathFollower(std::move(path.points), q_.params_.lookahead, 0.5 * q_.params_.lookahead);
+  follower_ =
+      PathFollower(std::move(path.points), q_.params_.lookahead, 0.5 * q_.params_.lookahead);
   reached_ = 0;
   best_progress_ = -std::numeric_limits<double>::infinity();
   progress_time_ = t_;
@@ -149,7 +159,8 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
     return true;
   }
   if (a != b && q_.roadmap_.prune(a, b)) {
-    out_.prune_reasons.push_back(std::to_string(a) + "-" + std::to_string(b) + ": " + failure.reason);
+    out_.prune_reasons.push_back(std::to_string(a) + "-" + std::to_string(b) + ": " +
+                                 failure.reason);
     if (observer_) observer_->onPrune(a, b, failure.reason);
   }
   // Links through the place where the robot failed would fail there too: prune them with it,
@@ -163,11 +174,13 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
     q_.roadmap_.unprune(area_pruned_);
     area.clear();
     area_pruned_.clear();
-    std::erase_if(out_.prune_reasons,
-                  [](const std::string& r) { return r.find(": " + std::string(kPassesWhere)) != std::string::npos; });
+    std::erase_if(out_.prune_reasons, [](const std::string& r) {
+      return r.find(": " + std::string(kPassesWhere)) != std::string::npos;
+    });
     ids = plan(a);
   }
-  const std::string why = kPassesWhere + std::to_string(a) + "-" + std::to_string(b) + " failed (" + failure.reason + ")";
+  const std::string why = kPassesWhere + std::to_string(a) + "-" + std::to_string(b) + " failed (" +
+                          failure.reason + ")";
   for (const auto& [u, v] : area) {
     out_.prune_reasons.push_back(std::to_string(u) + "-" + std::to_string(v) + ": " + why);
     if (observer_) observer_->onPrune(u, v, why);
@@ -184,7 +197,8 @@ void PathQuery::Run::record(int step, const StepResult& r, const Eigen::VectorXd
   out_.max_volume_error = std::max(out_.max_volume_error, volume_error);
   out_.max_strain = std::max(out_.max_strain, r.limits.max_strain);
   out_.max_pressure_change = std::max(out_.max_pressure_change, r.limits.pressure_change);
-  out_.max_penetration = std::max({out_.max_penetration, r.contact.node_penetration, r.contact.feature_penetration});
+  out_.max_penetration =
+      std::max({out_.max_penetration, r.contact.node_penetration, r.contact.feature_penetration});
   if (!observer_) return;
   StepRecord rec;
   rec.step = step;
@@ -200,7 +214,8 @@ void PathQuery::Run::record(int step, const StepResult& r, const Eigen::VectorXd
   observer_->onStep(rec, X);
 }
 
-PathQueryOutcome PathQuery::Run::finish(QueryStop why, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
+PathQueryOutcome PathQuery::Run::finish(QueryStop why, const Eigen::VectorXd& X,
+                                        const Eigen::VectorXd& V) {
   out_.stopped = why;
   out_.replans = policy_.replans();
   out_.gentle_retries = policy_.gentleRetries();
@@ -215,13 +230,15 @@ PathQueryOutcome PathQuery::Run::finish(QueryStop why, const Eigen::VectorXd& X,
     out_.factorizations = counters_->factorizations;
     out_.solver_iterations = counters_->solver_iterations;
   }
-  out_.final_goal_distance = (net_.centroid(X) - q_.roadmap_.milestone(q_.query_.goal).position).norm();
+  out_.final_goal_distance =
+      (net_.centroid(X) - q_.roadmap_.milestone(q_.query_.goal).position).norm();
   out_.X = X;
   out_.V = V;
   return out_;
 }
 
-PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V, const std::atomic<bool>* interrupt) {
+PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
+                                    const std::atomic<bool>* interrupt) {
   const PathQueryParams& p = q_.params_;
   const Eigen::Vector3d goal = q_.roadmap_.milestone(q_.query_.goal).position;
   out_.followed.push_back(q_.query_.start);
@@ -263,14 +280,18 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V, const 
       progress_time_ = t_;
     }
     std::optional<LinkFailure> failure;
-    if (r.status == StepStatus::LimitBroken) failure = LinkFailure{LinkFailureKind::Limit, r.detail};
-    else if (r.status == StepStatus::VolumeFailed) failure = LinkFailure{LinkFailureKind::Volume, r.detail};
-    else if (t_ - progress_time_ > p.stall_time) failure = LinkFailure{LinkFailureKind::Stall, "stalled"};
+    if (r.status == StepStatus::LimitBroken)
+      failure = LinkFailure{LinkFailureKind::Limit, r.detail};
+    else if (r.status == StepStatus::VolumeFailed)
+      failure = LinkFailure{LinkFailureKind::Volume, r.detail};
+    else if (t_ - progress_time_ > p.stall_time)
+      failure = LinkFailure{LinkFailureKind::Stall, "stalled"};
     if (failure) {
       if (!recover(*failure, X, V)) return finish(QueryStop::NoPath, X, V);
       continue;
     }
-    drive_.observe(r.limits, p.limits, std::max(r.contact.node_penetration, r.contact.feature_penetration),
+    drive_.observe(r.limits, p.limits,
+                   std::max(r.contact.node_penetration, r.contact.feature_penetration),
                    t_ - progress_time_, p.dt);
     record(step, r, X);
     if ((net_.centroid(X) - goal).norm() <= p.goal_tolerance) {
@@ -282,8 +303,8 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V, const 
 }
 
 PathQuery::PathQuery(Roadmap& roadmap, RoadmapQuery query, solvers::RobotDynamics& dynamics,
-                     solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
-                     std::function<bool(int, int)> validate_link)
+                     solvers::Integrator& integrator, solvers::ContactResolver& contact,
+                     PathQueryParams params, std::function<bool(int, int)> validate_link)
     : roadmap_(roadmap),
       query_(query),
       dynamics_(dynamics),

@@ -34,7 +34,8 @@ struct PathQueryParams {
   double path_gain = 600, path_damping = 49, lookahead = 1;
   double stall_time = core::SimulationConfig{}.stall_time;
   double stall_distance = 0.02;  // progress that counts, as a length
-  double max_wall_s = core::SimulationConfig{}.max_wall_s;  // what is left of the run's budget when it starts
+  double max_wall_s =
+      core::SimulationConfig{}.max_wall_s;  // what is left of the run's budget when it starts
   // Links pruned before the query gives up: the paper's scenarios replan at most a few times
   // (none at all in docs/results.md), so only a roadmap that leads nowhere reaches this.
   int max_replans = 100;
@@ -50,7 +51,8 @@ struct PathQueryParams {
   // at the contact (0: projection alone).
   double contact_penalty = 0;
   AdaptiveDriveParams drive;
-  int gentle_retries = 2;  // retries of a link that broke a limit, each with half the drive, before it is pruned
+  int gentle_retries =
+      2;  // retries of a link that broke a limit, each with half the drive, before it is pruned
   // A pruned link takes with it every link that passes within this distance of the robot's
   // centroid where it failed (Roadmap::pruneNear); 0: the failing link alone (the paper's).
   double prune_radius = 0;
@@ -78,15 +80,15 @@ struct PathQueryOutcome {
   double simulated_time = 0;
   std::vector<int> followed;  // roadmap ids of the milestones reached, start to the last one
   int replans = 0;
-  int gentle_retries = 0;  // links retried with a gentler drive after a limit broke
-  int restores = 0;        // times the state recorded at a milestone was restored
+  int gentle_retries = 0;                  // links retried with a gentler drive after a limit broke
+  int restores = 0;                        // times the state recorded at a milestone was restored
   std::vector<std::string> prune_reasons;  // one per pruned link: "a-b: reason"
   double path_estimation_s = 0;            // Dijkstra (and lazy link checks) time
   double simulation_s = 0;                 // wall time of the stepping loop
   double integrator_s = 0, contact_s = 0, volume_s = 0;  // parts of simulation_s
-  long volume_iterations = 0;              // optimiser iterations of a global volume method
-  int factorizations = 0;                  // numeric factorisations of the implicit system
-  long solver_iterations = 0;              // iterations of iterative solves (CG, reuse)
+  long volume_iterations = 0;  // optimiser iterations of a global volume method
+  int factorizations = 0;      // numeric factorisations of the implicit system
+  long solver_iterations = 0;  // iterations of iterative solves (CG, reuse)
   double max_volume_error = 0, max_strain = 0, max_penetration = 0, max_pressure_change = 0;
   double final_goal_distance = 0;
   Eigen::VectorXd X, V;  // the last good state
@@ -106,8 +108,8 @@ class PathQuery {
  public:
   // `dynamics` carries the contact planes of each step (PathQueryParams::contact_penalty).
   PathQuery(Roadmap& roadmap, RoadmapQuery query, solvers::RobotDynamics& dynamics,
-            solvers::Integrator& integrator, solvers::ContactResolver& contact, PathQueryParams params,
-            std::function<bool(int, int)> validate_link = {});
+            solvers::Integrator& integrator, solvers::ContactResolver& contact,
+            PathQueryParams params, std::function<bool(int, int)> validate_link = {});
   // validate_link(a, b): the straight segment between milestones a and b is free (exact test);
   // used for lazy links and for shortcuts.
 
@@ -115,7 +117,9 @@ class PathQuery {
   void setVolumeMethod(solvers::VolumeMethod* method) { volume_ = method; }
   // Smallest obstacle distance along the segment between two milestones, for shortcuts that keep
   // their distance (none: shortcuts only need to be free).
-  void setLinkClearance(std::function<double(int, int)> clearance) { link_clearance_ = std::move(clearance); }
+  void setLinkClearance(std::function<double(int, int)> clearance) {
+    link_clearance_ = std::move(clearance);
+  }
 
   // The obstacles, for centring the path estimates (none: the roadmap's polyline is followed).
   void setObstacles(const geometry::ObstacleSet* obstacles) { obstacles_ = obstacles; }

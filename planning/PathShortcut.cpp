@@ -5,15 +5,18 @@
 
 namespace softpath::planning {
 
-std::vector<int> shortcutPath(Roadmap& roadmap, const std::vector<int>& path, const ShortcutTests& tests) {
+std::vector<int> shortcutPath(Roadmap& roadmap, const std::vector<int>& path,
+                              const ShortcutTests& tests) {
   if (path.size() < 3) return path;
   // Clearance of each link of the original path, and the smallest over a stretch of it.
   std::vector<double> link_clearance(path.size() - 1, std::numeric_limits<double>::infinity());
   if (tests.segment_clearance)
-    for (std::size_t k = 0; k + 1 < path.size(); ++k) link_clearance[k] = tests.segment_clearance(path[k], path[k + 1]);
+    for (std::size_t k = 0; k + 1 < path.size(); ++k)
+      link_clearance[k] = tests.segment_clearance(path[k], path[k + 1]);
   auto keepsDistance = [&](std::size_t i, std::size_t j) {
     if (!tests.segment_clearance) return true;
-    const double replaced = *std::min_element(link_clearance.begin() + i, link_clearance.begin() + j);
+    const double replaced =
+        *std::min_element(link_clearance.begin() + i, link_clearance.begin() + j);
     return tests.segment_clearance(path[i], path[j]) >= std::min(replaced, tests.safe_clearance);
   };
 
@@ -26,7 +29,9 @@ std::vector<int> shortcutPath(Roadmap& roadmap, const std::vector<int>& path, co
       const bool linked = roadmap.findLink(a, b) >= 0;
       if (!linked && (roadmap.everRemoved(a, b) || !tests.segment_free(a, b))) continue;
       if (!keepsDistance(i, j)) continue;
-      if (!linked) roadmap.addLink(a, b, (roadmap.milestone(a).position - roadmap.milestone(b).position).norm());
+      if (!linked)
+        roadmap.addLink(a, b,
+                        (roadmap.milestone(a).position - roadmap.milestone(b).position).norm());
       next = j;
       break;
     }

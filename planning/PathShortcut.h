@@ -15,11 +15,13 @@
 namespace softpath::planning {
 
 struct ShortcutTests {
-  std::function<bool(int, int)> segment_free;          // exact: the segment a-b misses every obstacle
-  std::function<double(int, int)> segment_clearance;   // smallest obstacle distance along a-b; empty: not checked
+  std::function<bool(int, int)> segment_free;  // exact: the segment a-b misses every obstacle
+  std::function<double(int, int)>
+      segment_clearance;  // smallest obstacle distance along a-b; empty: not checked
   double safe_clearance = 0;
 };
 
-std::vector<int> shortcutPath(Roadmap& roadmap, const std::vector<int>& path, const ShortcutTests& tests);
+std::vector<int> shortcutPath(Roadmap& roadmap, const std::vector<int>& path,
+                              const ShortcutTests& tests);
 
 }  // namespace softpath::planning

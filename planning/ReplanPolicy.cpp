@@ -4,7 +4,8 @@
 
 namespace softpath::planning {
 
-void ReplanPolicy::recordArrival(int id, const Eigen::VectorXd& X, const Eigen::VectorXd& V, double t) {
+void ReplanPolicy::recordArrival(int id, const Eigen::VectorXd& X, const Eigen::VectorXd& V,
+                                 double t) {
   arrivals_[id] = {X, V, t};
 }
 

@@ -26,7 +26,8 @@ class ReplanPolicy {
  public:
   enum class Decision { RetryGentler, Prune, GiveUp };
 
-  ReplanPolicy(int gentle_retries, int max_replans) : gentle_retries_(gentle_retries), max_replans_(max_replans) {}
+  ReplanPolicy(int gentle_retries, int max_replans)
+      : gentle_retries_(gentle_retries), max_replans_(max_replans) {}
 
   // The robot's state when it reached milestone `id` (the start's: the initial state).
   void recordArrival(int id, const Eigen::VectorXd& X, const Eigen::VectorXd& V, double t);

@@ -33,8 +33,8 @@ int Roadmap::addMilestone(const Eigen::Vector3d& p, double clearance) {
 
 int Roadmap::addLink(int a, int b, double weight, bool checked) {
   if (a < 0 || b < 0 || a >= numMilestones() || b >= numMilestones() || a == b)
-    throw std::invalid_argument("Roadmap::addLink: bad milestone pair " + std::to_string(a) +
-                                ", " + std::to_string(b));
+    throw std::invalid_argument("Roadmap::addLink: bad milestone pair " + std::to_string(a) + ", " +
+                                std::to_string(b));
   Link l;
   l.a = a;
   l.b = b;
@@ -102,7 +102,8 @@ bool Roadmap::prune(int a, int b) {
   return any;
 }
 
-std::vector<std::pair<int, int>> Roadmap::pruneNear(const Eigen::Vector3d& p, double radius, int origin) {
+std::vector<std::pair<int, int>> Roadmap::pruneNear(const Eigen::Vector3d& p, double radius,
+                                                    int origin) {
   std::vector<std::pair<int, int>> pruned;
   for (Link& l : links_) {
     if (l.pruned || l.invalid) continue;

@@ -54,20 +54,21 @@ void checkQueryPoint(const geometry::ObstacleSet& obstacles, const core::Workspa
   const std::string tail = hint.empty() ? "" : "; " + hint;
   if (!p.allFinite() || (p.array() < workspace.min.array()).any() ||
       (p.array() > workspace.max.array()).any())
-    throw core::InputError(key + ": " + format(p) + " is outside the workspace " + format(workspace.min) +
-                           " - " + format(workspace.max) + tail);
-  if (obstacles.isInside(p)) throw core::InputError(key + ": " + format(p) + " is inside an obstacle" + tail);
+    throw core::InputError(key + ": " + format(p) + " is outside the workspace " +
+                           format(workspace.min) + " - " + format(workspace.max) + tail);
+  if (obstacles.isInside(p))
+    throw core::InputError(key + ": " + format(p) + " is inside an obstacle" + tail);
 }
 
 RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
                                    const core::WorkspaceConfig& workspace,
                                    const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
-                                   const Eigen::Vector3d& goal, std::uint32_t seed,
-                                   Roadmap& out, const StopRequest& stop) {
+                                   const Eigen::Vector3d& goal, std::uint32_t seed, Roadmap& out,
+                                   const StopRequest& stop) {
   if (!workspace.min.allFinite() || !workspace.max.allFinite() ||
       (workspace.min.array() >= workspace.max.array()).any())
-    throw core::InputError("workspace: min " + format(workspace.min) +
-                           " must be below max " + format(workspace.max) + " on every axis");
+    throw core::InputError("workspace: min " + format(workspace.min) + " must be below max " +
+                           format(workspace.max) + " on every axis");
   core::checkFields(cfg, roadmapFields());  // the bounds the config loader applies
   if (cfg.max_milestones < cfg.milestones)
     throw core::InputError("roadmap.max_milestones: must be >= roadmap.milestones (" +
@@ -80,7 +81,9 @@ RoadmapQuery RoadmapBuilder::build(const geometry::ObstacleSet& obstacles,
   return doBuild(obstacles, workspace, cfg, start, goal, seed, out, stop);
 }
 
-std::unique_ptr<RoadmapBuilder> RoadmapBuilder::create(const std::string& name) { return registry().find(name)(); }
+std::unique_ptr<RoadmapBuilder> RoadmapBuilder::create(const std::string& name) {
+  return registry().find(name)();
+}
 
 std::vector<std::string> RoadmapBuilder::names() { return registry().names(); }
 

@@ -17,11 +17,12 @@ namespace softpath::planning {
 struct RoadmapQuery {
   int start = -1, goal = -1;  // milestone ids of the start and goal in the roadmap
   bool connected = false;     // a path exists between them (for lazy planners: before lazy checks)
-  bool stopped = false;       // `stop` ended the growth early: the roadmap is what was sampled by then
+  bool stopped = false;  // `stop` ended the growth early: the roadmap is what was sampled by then
   // roadmap.max_time_s ran out before start and goal connected; the roadmap is what was grown.
   bool budget_exhausted = false;
-  double seconds = 0;                         // wall time of the build
-  int start_component = 0, goal_component = 0;  // milestones joined to start / goal, themselves included
+  double seconds = 0;  // wall time of the build
+  int start_component = 0,
+      goal_component = 0;  // milestones joined to start / goal, themselves included
 };
 
 // Asked between samples whether to stop growing (an interrupt, or the run's wall-clock budget).
@@ -31,7 +32,8 @@ using StopRequest = std::function<bool()>;
 // throws core::InputError "KEY: (x, y, z) is outside the workspace ..." or "... is inside an
 // obstacle", followed by "; HINT" when a hint is given.
 void checkQueryPoint(const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
-                     const Eigen::Vector3d& p, const std::string& key, const std::string& hint = "");
+                     const Eigen::Vector3d& p, const std::string& key,
+                     const std::string& hint = "");
 
 class RoadmapBuilder {
  public:
@@ -56,9 +58,10 @@ class RoadmapBuilder {
 
  protected:
   virtual RoadmapQuery doBuild(const geometry::ObstacleSet& obstacles,
-                               const core::WorkspaceConfig& workspace, const core::RoadmapConfig& cfg,
-                               const Eigen::Vector3d& start, const Eigen::Vector3d& goal,
-                               std::uint32_t seed, Roadmap& out, const StopRequest& stop) = 0;
+                               const core::WorkspaceConfig& workspace,
+                               const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
+                               const Eigen::Vector3d& goal, std::uint32_t seed, Roadmap& out,
+                               const StopRequest& stop) = 0;
 
   // Steps shared by implementations.
   // Milestone::clearance for a new milestone at p: the obstacle distance when

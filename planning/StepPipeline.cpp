@@ -16,7 +16,8 @@ constexpr double kDivergedStrainFactor = 10;
 }  // namespace
 
 StepPipeline::StepPipeline(solvers::RobotDynamics& dynamics, solvers::Integrator& integrator,
-                           solvers::ContactResolver& contact, solvers::VolumeMethod* volume, StepPipelineParams params)
+                           solvers::ContactResolver& contact, solvers::VolumeMethod* volume,
+                           StepPipelineParams params)
     : dynamics_(dynamics),
       integrator_(integrator),
       contact_(contact),
@@ -35,13 +36,14 @@ void StepPipeline::setContactPlanes() {
   const double penalty = params_.contact_penalty / (params_.dt * params_.dt);
   std::vector<solvers::ContactPlane> planes;
   for (const solvers::NodeContact& k : contact_.nearby())
-    planes.push_back(solvers::ContactPlane::node(k.node, k.point, k.normal, penalty * masses[k.node]));
+    planes.push_back(
+        solvers::ContactPlane::node(k.node, k.point, k.normal, penalty * masses[k.node]));
   // The feature must stay outside the robot: the face point on the feature's side of it.
   for (const solvers::FaceContact& f : contact_.nearbyFeatures()) {
     double m = 0;
     for (int k = 0; k < 3; ++k) m += f.bary[k] * masses[f.nodes[k]];
-    planes.push_back(
-        solvers::ContactPlane::face(f.nodes, {f.bary[0], f.bary[1], f.bary[2]}, f.point, -f.normal, penalty * m));
+    planes.push_back(solvers::ContactPlane::face(f.nodes, {f.bary[0], f.bary[1], f.bary[2]},
+                                                 f.point, -f.normal, penalty * m));
   }
   dynamics_.setContactPlanes(std::move(planes));
 }
@@ -60,23 +62,27 @@ std::string StepPipeline::divergence(const Eigen::VectorXd& X, const Eigen::Vect
   for (int i = 0; i < net.numNodes(); ++i) {
     const double out = params_.workspace.exteriorDistance(Eigen::Vector3d(X.segment<3>(3 * i)));
     if (out > diagonal)
-      return "node " + std::to_string(i) + " is " + std::to_string(out) + " outside the workspace (diagonal " +
-             std::to_string(diagonal) + ")";
+      return "node " + std::to_string(i) + " is " + std::to_string(out) +
+             " outside the workspace (diagonal " + std::to_string(diagonal) + ")";
   }
   double kinetic = 0;
-  for (int i = 0; i < net.numNodes(); ++i) kinetic += 0.5 * net.masses()[i] * V.segment<3>(3 * i).squaredNorm();
+  for (int i = 0; i < net.numNodes(); ++i)
+    kinetic += 0.5 * net.masses()[i] * V.segment<3>(3 * i).squaredNorm();
   const double energy = kinetic + dynamics_.potentialEnergy(X);
   const double ceiling = 0.5 * net.totalMass() * (diagonal / params_.dt) * (diagonal / params_.dt);
   if (!(energy <= ceiling))
     return "energy " + std::to_string(energy) + " beyond the bound " + std::to_string(ceiling) +
            " of the robot crossing the workspace in one step";
   if (check.max_strain > kDivergedStrainFactor * params_.limits.max_strain)
-    return "strain " + std::to_string(check.max_strain) + " beyond 10 times robot.limits.max_strain";
-  if (free_flight && !check.ok()) return "limit " + core::toString(check.violation) + " broken in free flight";
+    return "strain " + std::to_string(check.max_strain) +
+           " beyond 10 times robot.limits.max_strain";
+  if (free_flight && !check.ok())
+    return "limit " + core::toString(check.violation) + " broken in free flight";
   return "";
 }
 
-StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eigen::VectorXd& X, Eigen::VectorXd& V) {
+StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eigen::VectorXd& X,
+                              Eigen::VectorXd& V) {
   const core::SpringNetwork& net = dynamics_.network();
   StepResult r;
   external_.resize(X.size());
@@ -99,8 +105,9 @@ StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eige
   counters_.factorizations += ss.refactored;
   counters_.solver_iterations += ss.solver_iterations;
   if (!ss.ok || !X.allFinite() || !V.allFinite())
-    return diverged(X.allFinite() && V.allFinite() ? "the integrator's solve failed"
-                                                   : "non-finite node position or velocity after the integration");
+    return diverged(X.allFinite() && V.allFinite()
+                        ? "the integrator's solve failed"
+                        : "non-finite node position or velocity after the integration");
 
   const auto t_contact = Clock::now();
   r.contact = contact_.resolve(X_prev_, X, V);

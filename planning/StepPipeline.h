@@ -47,8 +47,9 @@ struct StepCounters {
 
 class StepPipeline {
  public:
-  StepPipeline(solvers::RobotDynamics& dynamics, solvers::Integrator& integrator, solvers::ContactResolver& contact,
-               solvers::VolumeMethod* volume, StepPipelineParams params);
+  StepPipeline(solvers::RobotDynamics& dynamics, solvers::Integrator& integrator,
+               solvers::ContactResolver& contact, solvers::VolumeMethod* volume,
+               StepPipelineParams params);
   ~StepPipeline();  // leaves the dynamics without contact planes
   StepPipeline(const StepPipeline&) = delete;
   StepPipeline& operator=(const StepPipeline&) = delete;
@@ -56,14 +57,15 @@ class StepPipeline {
   // Advances (X, V) by one step under the acceleration `accel` of every node. On Diverged the
   // state is left as it was before the step; otherwise it is the stepped state, limits broken
   // or not (the caller decides whether to keep it).
-  StepResult step(const Eigen::Vector3d& accel, int step_index, Eigen::VectorXd& X, Eigen::VectorXd& V);
+  StepResult step(const Eigen::Vector3d& accel, int step_index, Eigen::VectorXd& X,
+                  Eigen::VectorXd& V);
 
   const StepCounters& counters() const { return counters_; }
 
  private:
   void setContactPlanes();
-  std::string divergence(const Eigen::VectorXd& X, const Eigen::VectorXd& V, const core::LimitCheck& check,
-                         bool free_flight) const;
+  std::string divergence(const Eigen::VectorXd& X, const Eigen::VectorXd& V,
+                         const core::LimitCheck& check, bool free_flight) const;
 
   solvers::RobotDynamics& dynamics_;
   solvers::Integrator& integrator_;

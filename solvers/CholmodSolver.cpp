@@ -24,7 +24,9 @@ class CholmodSolver final : public LinearSolver {
     common_.final_ll = 1;
     // auto lets CHOLMOD choose by the flops per non-zero of the factor (supernodal for all but
     // the smallest robots here); the others force one method, for ablations.
-    common_.supernodal = mode == "supernodal" ? CHOLMOD_SUPERNODAL : mode == "simplicial" ? CHOLMOD_SIMPLICIAL : CHOLMOD_AUTO;
+    common_.supernodal = mode == "supernodal"   ? CHOLMOD_SUPERNODAL
+                         : mode == "simplicial" ? CHOLMOD_SIMPLICIAL
+                                                : CHOLMOD_AUTO;
     // Try AMD and METIS and keep the ordering with the smaller factor. CHOLMOD's default
     // (nmethods = 0) tries METIS only when AMD's flops per factor entry reach 500; on the robots'
     // surface meshes they stay below (429 at 10242 nodes), so it kept AMD, whose factor there has
@@ -48,13 +50,20 @@ class CholmodSolver final : public LinearSolver {
   std::string name() const override { return "cholmod"; }
   std::string ordering() const override {
     switch (ordering_) {
-      case CHOLMOD_NATURAL: return "natural";
-      case CHOLMOD_GIVEN: return "given";
-      case CHOLMOD_AMD: return "amd";
-      case CHOLMOD_METIS: return "metis";
-      case CHOLMOD_NESDIS: return "nesdis";
-      case CHOLMOD_COLAMD: return "colamd";
-      default: return {};
+      case CHOLMOD_NATURAL:
+        return "natural";
+      case CHOLMOD_GIVEN:
+        return "given";
+      case CHOLMOD_AMD:
+        return "amd";
+      case CHOLMOD_METIS:
+        return "metis";
+      case CHOLMOD_NESDIS:
+        return "nesdis";
+      case CHOLMOD_COLAMD:
+        return "colamd";
+      default:
+        return {};
     }
   }
   LinearSolverCaps caps() const override { return {true, true}; }
@@ -86,7 +95,8 @@ class CholmodSolver final : public LinearSolver {
     B.xtype = CHOLMOD_REAL;
     B.dtype = CHOLMOD_DOUBLE;
     // solve2 keeps its workspace (Y_, E_) and result (X_) across calls: no allocation per step.
-    if (!cholmod_solve2(CHOLMOD_A, factor_, &B, nullptr, &X_, nullptr, &Y_, &E_, &common_)) return false;
+    if (!cholmod_solve2(CHOLMOD_A, factor_, &B, nullptr, &X_, nullptr, &Y_, &E_, &common_))
+      return false;
     x = Eigen::Map<const Eigen::VectorXd>(static_cast<const double*>(X_->x), b.size());
     return x.allFinite();
   }

@@ -56,7 +56,8 @@ struct ContactResolver::Impl {
   // Robot topology: faces incident to each node (CSR).
   std::vector<int> node_face_begin, node_faces;
   // Per-step scratch.
-  std::vector<int> near_nodes, feature_stamp, candidate_features, pushed_features, moved_nodes, node_stamp;
+  std::vector<int> near_nodes, feature_stamp, candidate_features, pushed_features, moved_nodes,
+      node_stamp;
   std::vector<std::vector<int>> feature_nodes;
   int stamp = 0;
   std::vector<NodeContact> contacts, nearby;
@@ -66,7 +67,8 @@ struct ContactResolver::Impl {
   mutable std::vector<std::pair<int, Eigen::Vector3d>> ties;
   mutable int face_round = 0;
 
-  Impl(const geometry::ObstacleSet& o, const core::SpringNetwork& r, double tol) : obstacles(o), robot(r) {
+  Impl(const geometry::ObstacleSet& o, const core::SpringNetwork& r, double tol)
+      : obstacles(o), robot(r) {
     cell = r.longestRestEdge();
     inv_cell = 1.0 / cell;
     push = kPushFraction * tol;
@@ -105,7 +107,8 @@ struct ContactResolver::Impl {
   // faces, or concave ones, are left out.
   void buildConvexEdges(const std::vector<std::pair<int, int>>& edges) {
     const auto& mesh = obstacles.merged();
-    std::unordered_map<std::int64_t, std::vector<int>> faces_at;  // faces by the cell of each vertex
+    std::unordered_map<std::int64_t, std::vector<int>>
+        faces_at;  // faces by the cell of each vertex
     const double inv = inv_cell;
     for (int f = 0; f < mesh.numFaces(); ++f)
       for (int k = 0; k < 3; ++k) {
@@ -122,13 +125,15 @@ struct ContactResolver::Impl {
           const Eigen::Vector3d v = mesh.vertex(mesh.F(f, k));
           if ((v - pa).norm() <= eps || (v - pb).norm() <= eps) ++hits;
         }
-        if (hits == 2 && std::find(incident.begin(), incident.end(), f) == incident.end()) incident.push_back(f);
+        if (hits == 2 && std::find(incident.begin(), incident.end(), f) == incident.end())
+          incident.push_back(f);
       }
       if (incident.size() != 2) continue;
       Eigen::Vector3d n[2], far[2];
       for (int s = 0; s < 2; ++s) {
         const int f = incident[s];
-        const Eigen::Vector3d v0 = mesh.vertex(mesh.F(f, 0)), v1 = mesh.vertex(mesh.F(f, 1)), v2 = mesh.vertex(mesh.F(f, 2));
+        const Eigen::Vector3d v0 = mesh.vertex(mesh.F(f, 0)), v1 = mesh.vertex(mesh.F(f, 1)),
+                              v2 = mesh.vertex(mesh.F(f, 2));
         n[s] = (v1 - v0).cross(v2 - v0).normalized();
         far[s] = (v0 + v1 + v2) / 3.0;
       }
@@ -143,7 +148,8 @@ struct ContactResolver::Impl {
       const double spacing = 0.5 * cell;
       const int pieces = std::max(1, static_cast<int>(std::ceil((pb - pa).norm() / spacing)));
       std::vector<std::int64_t> keys;
-      for (int k = 0; k <= pieces; ++k) keys.push_back(CellKey::of(pa + (pb - pa) * (double(k) / pieces), inv));
+      for (int k = 0; k <= pieces; ++k)
+        keys.push_back(CellKey::of(pa + (pb - pa) * (double(k) / pieces), inv));
       std::sort(keys.begin(), keys.end());
       keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
       for (auto key : keys) edge_grid[key].push_back(id);
@@ -175,11 +181,15 @@ struct ContactResolver::Impl {
             const double d = (c - (e.p0 + t * ab)).norm();
             if (d >= best) continue;
             Eigen::Vector3d other;
-            if (n.dot(e.n0) > 0.999) other = e.n1;
-            else if (n.dot(e.n1) > 0.999) other = e.n0;
-            else continue;
+            if (n.dot(e.n0) > 0.999)
+              other = e.n1;
+            else if (n.dot(e.n1) > 0.999)
+              other = e.n0;
+            else
+              continue;
             const Eigen::Vector3d tangent = (other - other.dot(n) * n).normalized();
-            const double phi = 0.5 * std::acos(std::clamp(n.dot(other), -1.0, 1.0)) * (1.0 - d / fillet);
+            const double phi =
+                0.5 * std::acos(std::clamp(n.dot(other), -1.0, 1.0)) * (1.0 - d / fillet);
             best = d;
             out = std::cos(phi) * n + std::sin(phi) * tangent;
           }
@@ -211,7 +221,8 @@ struct ContactResolver::Impl {
     const auto& F = robot.faces();
     double omega = 0;
     for (int f = 0; f < F.rows(); ++f)
-      omega += geometry::solidAngle(q, X.segment<3>(3 * F(f, 0)), X.segment<3>(3 * F(f, 1)), X.segment<3>(3 * F(f, 2)));
+      omega += geometry::solidAngle(q, X.segment<3>(3 * F(f, 0)), X.segment<3>(3 * F(f, 1)),
+                                    X.segment<3>(3 * F(f, 2)));
     return omega > 2.0 * std::numbers::pi;
   }
 
@@ -222,7 +233,8 @@ struct ContactResolver::Impl {
     double distance = kInf;
     double signed_distance = kInf;  // < 0: q is behind the surface (inside the robot)
   };
-  FaceHit closestFace(const Eigen::VectorXd& X, const Eigen::Vector3d& q, const std::vector<int>& nodes) const {
+  FaceHit closestFace(const Eigen::VectorXd& X, const Eigen::Vector3d& q,
+                      const std::vector<int>& nodes) const {
     const auto& F = robot.faces();
     FaceHit best;
     ++face_round;
@@ -232,7 +244,8 @@ struct ContactResolver::Impl {
         const int f = node_faces[k];
         if (face_stamp[f] == face_round) continue;  // faces are shared by up to three nodes
         face_stamp[f] = face_round;
-        const Eigen::Vector3d a = X.segment<3>(3 * F(f, 0)), b = X.segment<3>(3 * F(f, 1)), c = X.segment<3>(3 * F(f, 2));
+        const Eigen::Vector3d a = X.segment<3>(3 * F(f, 0)), b = X.segment<3>(3 * F(f, 1)),
+                              c = X.segment<3>(3 * F(f, 2));
         Eigen::Vector3d bary;
         const Eigen::Vector3d cp = geometry::closestPointOnTriangle(q, a, b, c, &bary);
         const double d = (q - cp).norm();
@@ -247,13 +260,16 @@ struct ContactResolver::Impl {
     // angle-weighted normals (Baerentzen and Aanaes' pseudo-normal) decide the side.
     Eigen::Vector3d pseudo = Eigen::Vector3d::Zero();
     for (const auto& [f, bary] : ties) {
-      const Eigen::Vector3d a = X.segment<3>(3 * F(f, 0)), b = X.segment<3>(3 * F(f, 1)), c = X.segment<3>(3 * F(f, 2));
+      const Eigen::Vector3d a = X.segment<3>(3 * F(f, 0)), b = X.segment<3>(3 * F(f, 1)),
+                            c = X.segment<3>(3 * F(f, 2));
       double weight = 1.0;
       for (int v = 0; v < 3; ++v)
         if (bary[v] == 1.0) {
-          const Eigen::Vector3d p0 = X.segment<3>(3 * F(f, v)), p1 = X.segment<3>(3 * F(f, (v + 1) % 3)),
+          const Eigen::Vector3d p0 = X.segment<3>(3 * F(f, v)),
+                                p1 = X.segment<3>(3 * F(f, (v + 1) % 3)),
                                 p2 = X.segment<3>(3 * F(f, (v + 2) % 3));
-          weight = std::acos(std::clamp((p1 - p0).normalized().dot((p2 - p0).normalized()), -1.0, 1.0));
+          weight =
+              std::acos(std::clamp((p1 - p0).normalized().dot((p2 - p0).normalized()), -1.0, 1.0));
         }
       pseudo += weight * (b - a).cross(c - a).normalized();
     }
@@ -291,9 +307,11 @@ struct ContactResolver::Impl {
       auto& nodes = feature_nodes[fp];
       if (nodes.size() <= kNearestNodes) continue;
       const Eigen::Vector3d& q = features[fp];
-      std::partial_sort(nodes.begin(), nodes.begin() + kNearestNodes, nodes.end(), [&](int a, int b) {
-        return (X.segment<3>(3 * a) - q).squaredNorm() < (X.segment<3>(3 * b) - q).squaredNorm();
-      });
+      std::partial_sort(nodes.begin(), nodes.begin() + kNearestNodes, nodes.end(),
+                        [&](int a, int b) {
+                          return (X.segment<3>(3 * a) - q).squaredNorm() <
+                                 (X.segment<3>(3 * b) - q).squaredNorm();
+                        });
       nodes.resize(kNearestNodes);
     }
   }
@@ -349,20 +367,23 @@ struct ContactResolver::Impl {
   }
 };
 
-ContactResolver::ContactResolver(const geometry::ObstacleSet& obstacles, const core::SpringNetwork& robot,
-                                 double tolerance)
+ContactResolver::ContactResolver(const geometry::ObstacleSet& obstacles,
+                                 const core::SpringNetwork& robot, double tolerance)
     : impl_(std::make_unique<Impl>(obstacles, robot, tolerance)), tolerance_(tolerance) {}
 
 ContactResolver::~ContactResolver() = default;
 
 const std::vector<NodeContact>& ContactResolver::contacts() const { return impl_->contacts; }
 const std::vector<NodeContact>& ContactResolver::nearby() const { return impl_->nearby; }
-const std::vector<FaceContact>& ContactResolver::nearbyFeatures() const { return impl_->nearby_features; }
+const std::vector<FaceContact>& ContactResolver::nearbyFeatures() const {
+  return impl_->nearby_features;
+}
 void ContactResolver::setReportNearby(bool report) { impl_->report_nearby = report; }
 
 int ContactResolver::numFeaturePoints() const { return static_cast<int>(impl_->features.size()); }
 
-ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V) {
+ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X,
+                                      Eigen::VectorXd& V) {
   Impl& m = *impl_;
   ContactStats stats;
   stats.min_clearance = kInf;
@@ -416,7 +437,8 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
       x = prox->point + m.push * prox->normal;
       m.removeInwardVelocity(V.segment<3>(3 * i), prox->normal);
       const auto again = m.obstacles.proximity(x, m.margin);
-      if (again && again->inside) stats.node_penetration = std::max(stats.node_penetration, again->distance);
+      if (again && again->inside)
+        stats.node_penetration = std::max(stats.node_penetration, again->distance);
     }
   }
   // Features that could not be pushed out (e.g. a spike deeper than a face) are measured.
@@ -428,7 +450,8 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
     for (int fp : m.candidate_features) {
       const Impl::FaceHit hit = m.closestFace(X, m.features[fp], m.feature_nodes[fp]);
       if (hit.face < 0 || hit.signed_distance > m.cell) continue;
-      m.nearby_features.push_back({{F(hit.face, 0), F(hit.face, 1), F(hit.face, 2)}, hit.bary, m.features[fp], hit.normal});
+      m.nearby_features.push_back(
+          {{F(hit.face, 0), F(hit.face, 1), F(hit.face, 2)}, hit.bary, m.features[fp], hit.normal});
     }
   }
   return stats;
@@ -448,7 +471,8 @@ double ContactResolver::featurePenetration(const Eigen::VectorXd& X) const {
   // Every node that is near an obstacle gathers the features around it.
   m.near_nodes.clear();
   for (int i = 0; i < m.robot.numNodes(); ++i)
-    if (const auto prox = m.obstacles.proximity(X.segment<3>(3 * i), m.cell)) m.near_nodes.push_back(i);
+    if (const auto prox = m.obstacles.proximity(X.segment<3>(3 * i), m.cell))
+      m.near_nodes.push_back(i);
   return m.deepestFeature(X);
 }
 

@@ -35,10 +35,10 @@ struct FaceContact {
 };
 
 struct ContactStats {
-  int nodes_in_contact = 0;   // inside or within tolerance after the step
-  int swept_entries = 0;      // nodes stopped by the continuous test
-  int projections = 0;        // nodes projected out
-  int feature_pushes = 0;     // obstacle feature points pushed out of the robot
+  int nodes_in_contact = 0;        // inside or within tolerance after the step
+  int swept_entries = 0;           // nodes stopped by the continuous test
+  int projections = 0;             // nodes projected out
+  int feature_pushes = 0;          // obstacle feature points pushed out of the robot
   double node_penetration = 0;     // deepest node inside an obstacle after resolution
   double feature_penetration = 0;  // deepest obstacle feature inside the robot after resolution
   double min_clearance = 0;        // smallest node distance to an obstacle (inf: none near)
@@ -46,7 +46,8 @@ struct ContactStats {
 
 class ContactResolver {
  public:
-  ContactResolver(const geometry::ObstacleSet& obstacles, const core::SpringNetwork& robot, double tolerance);
+  ContactResolver(const geometry::ObstacleSet& obstacles, const core::SpringNetwork& robot,
+                  double tolerance);
   ~ContactResolver();
 
   double tolerance() const { return tolerance_; }

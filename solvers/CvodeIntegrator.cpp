@@ -56,7 +56,9 @@ using LinearSolverPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, 
 using CvodePtr = std::unique_ptr<void, FreeCvode>;
 
 void check(int flag, const char* what) {
-  if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + what + " failed (flag " + std::to_string(flag) + ")");
+  if (flag < 0)
+    throw std::runtime_error(std::string("CVODE: ") + what + " failed (flag " +
+                             std::to_string(flag) + ")");
 }
 
 // Failures reach the caller as StepStats::ok = false; CVODE's messages would only clutter the
@@ -66,13 +68,18 @@ void silentErrors(int, const char*, const char*, char*, void*) {}
 class CvodeIntegrator final : public Integrator {
  public:
   explicit CvodeIntegrator(const IntegratorOptions& o)
-      : linear_solver_(o.linear_solver), solver_options_(o.solver), klu_(o.linear_solver == "klu"), rtol_(o.rtol),
+      : linear_solver_(o.linear_solver),
+        solver_options_(o.solver),
+        klu_(o.linear_solver == "klu"),
+        rtol_(o.rtol),
         atol_(o.atol) {
     // The simulation table's bounds (planning/ConfigFields.cpp), for options built by hand; atol
     // arrives resolved, never auto.
     core::checkNumber("simulation.rtol", rtol_, core::Bound::OpenUnit);
     core::checkNumber("simulation.atol", atol_, core::Bound::Positive);
-    if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_, solver_options_);  // unknown names fail here
+    if (!klu_)
+      newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_,
+                                                      solver_options_);  // unknown names fail here
   }
   // SUNDIALS holds pointers to this object (user data, the linear solver's content).
   CvodeIntegrator(const CvodeIntegrator&) = delete;
@@ -81,16 +88,18 @@ class CvodeIntegrator final : public Integrator {
   IntegratorCaps caps() const override { return {true, true}; }
 
  protected:
-  StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
-                   Eigen::VectorXd& X, Eigen::VectorXd& V) override {
-    if (!system_ || &system_->dynamics() != &dyn || system_->size() != 2 * dyn.numDofs()) build(dyn, X, V);
+  StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external,
+                   double h, Eigen::VectorXd& X, Eigen::VectorXd& V) override {
+    if (!system_ || &system_->dynamics() != &dyn || system_->size() != 2 * dyn.numDofs())
+      build(dyn, X, V);
     void* mem = cvode_.get();
     const int n = dyn.numDofs();
     double* y = N_VGetArrayPointer(y_.get());
     // Nothing changed the state since the last step (no contact, no volume correction): CVODE
     // goes on with its order, step size and Newton matrix instead of restarting. Only the
     // external force is new, held constant over the step like every force here.
-    const bool resume = resumable_ && h == tolerance_h_ && Eigen::Map<const Eigen::VectorXd>(y, n) == X &&
+    const bool resume = resumable_ && h == tolerance_h_ &&
+                        Eigen::Map<const Eigen::VectorXd>(y, n) == X &&
                         Eigen::Map<const Eigen::VectorXd>(y + n, n) == V;
     resumable_ = false;
     if (h != tolerance_h_) {
@@ -123,7 +132,8 @@ class CvodeIntegrator final : public Integrator {
     long iterations = 0, setups = 0;
     CVodeGetNumNonlinSolvIters(mem, &iterations);
     CVodeGetNumLinSolvSetups(mem, &setups);
-    stats.solver_iterations = static_cast<int>(iterations - counted_iterations_);  // = linear solves
+    stats.solver_iterations =
+        static_cast<int>(iterations - counted_iterations_);  // = linear solves
     stats.refactored = setups > counted_setups_;
     counted_iterations_ = iterations;
     counted_setups_ = setups;
@@ -152,7 +162,9 @@ class CvodeIntegrator final : public Integrator {
     abstol_.reset();
     y_.reset();
     context_.reset();
-    if (!klu_) newton_ = std::make_unique<ReducedNewtonSolver>(linear_solver_, solver_options_);  // a fresh symbolic analysis
+    if (!klu_)
+      newton_ = std::make_unique<ReducedNewtonSolver>(
+          linear_solver_, solver_options_);  // a fresh symbolic analysis
     system_ = std::make_unique<FirstOrderSystem>(dyn);
     tolerance_h_ = std::numeric_limits<double>::quiet_NaN();
     resumable_ = false;
@@ -193,7 +205,8 @@ class CvodeIntegrator final : public Integrator {
     } else {
       ls_.reset(makeReducedSolver(context));
       check(CVodeSetLinearSolver(mem, ls_.get(), nullptr), "CVodeSetLinearSolver");
-      check(CVodeSetPreconditioner(mem, &CvodeIntegrator::setupFn, nullptr), "CVodeSetPreconditioner");
+      check(CVodeSetPreconditioner(mem, &CvodeIntegrator::setupFn, nullptr),
+            "CVodeSetPreconditioner");
     }
   }
 
@@ -217,14 +230,17 @@ class CvodeIntegrator final : public Integrator {
   }
 
   // klu route: J = df/dy into CVODE's sparse matrix (CVODE zeroes its structure before each call).
-  static int jacobianFn(sunrealtype, N_Vector y, N_Vector, SUNMatrix Jac, void* self, N_Vector, N_Vector, N_Vector) {
+  static int jacobianFn(sunrealtype, N_Vector y, N_Vector, SUNMatrix Jac, void* self, N_Vector,
+                        N_Vector, N_Vector) {
     auto* me = static_cast<CvodeIntegrator*>(self);
     return me->guarded(-1, [&] {
       me->system_->linearize(N_VGetArrayPointer(y));
       const SparseMatrix& J = me->system_->sparseJacobian();
       if (SUNSparseMatrix_NNZ(Jac) < J.nonZeros()) return -1;
-      std::copy(me->jacobian_outer_.begin(), me->jacobian_outer_.end(), SUNSparseMatrix_IndexPointers(Jac));
-      std::copy(me->jacobian_inner_.begin(), me->jacobian_inner_.end(), SUNSparseMatrix_IndexValues(Jac));
+      std::copy(me->jacobian_outer_.begin(), me->jacobian_outer_.end(),
+                SUNSparseMatrix_IndexPointers(Jac));
+      std::copy(me->jacobian_inner_.begin(), me->jacobian_inner_.end(),
+                SUNSparseMatrix_IndexValues(Jac));
       std::copy(J.valuePtr(), J.valuePtr() + J.nonZeros(), SUNSparseMatrix_Data(Jac));
       return Eigen::Map<const Eigen::VectorXd>(J.valuePtr(), J.nonZeros()).allFinite() ? 0 : 1;
     });
@@ -232,8 +248,8 @@ class CvodeIntegrator final : public Integrator {
 
   // cholmod route, CVODE's preconditioner-setup callback: re-linearise unless CVODE says the
   // last linearisation is still good, then factorise for this gamma.
-  static int setupFn(sunrealtype, N_Vector y, N_Vector, sunbooleantype jok, sunbooleantype* jcur, sunrealtype gamma,
-                     void* self) {
+  static int setupFn(sunrealtype, N_Vector y, N_Vector, sunbooleantype jok, sunbooleantype* jcur,
+                     sunrealtype gamma, void* self) {
     auto* me = static_cast<CvodeIntegrator*>(self);
     return me->guarded(-1, [&] {
       *jcur = !jok;
@@ -269,7 +285,9 @@ class CvodeIntegrator final : public Integrator {
       auto* c = static_cast<ReducedSolverContent*>(s->content);
       if (!c->setup) return int{SUNLS_PSET_FAIL_UNREC};
       const int r = c->setup(c->setup_data);
-      return r == 0 ? int{SUNLS_SUCCESS} : r > 0 ? int{SUNLS_PSET_FAIL_REC} : int{SUNLS_PSET_FAIL_UNREC};
+      return r == 0  ? int{SUNLS_SUCCESS}
+             : r > 0 ? int{SUNLS_PSET_FAIL_REC}
+                     : int{SUNLS_PSET_FAIL_UNREC};
     };
     s->ops->solve = [](SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sunrealtype) {
       CvodeIntegrator* me = static_cast<ReducedSolverContent*>(s->content)->owner;
@@ -292,9 +310,10 @@ class CvodeIntegrator final : public Integrator {
   LinearSolverOptions solver_options_;
   bool klu_;
   double rtol_, atol_;
-  double tolerance_h_ = std::numeric_limits<double>::quiet_NaN();  // h the abstol vector was set for
-  double t_ = 0;                          // CVODE's time at the end of the current planner step
-  bool resumable_ = false;                // y_ holds the state the last step returned
+  double tolerance_h_ =
+      std::numeric_limits<double>::quiet_NaN();  // h the abstol vector was set for
+  double t_ = 0;            // CVODE's time at the end of the current planner step
+  bool resumable_ = false;  // y_ holds the state the last step returned
   long counted_iterations_ = 0, counted_setups_ = 0;  // CVODE's counters at the last step's end
   std::unique_ptr<FirstOrderSystem> system_;
   std::unique_ptr<ReducedNewtonSolver> newton_;
@@ -311,6 +330,8 @@ class CvodeIntegrator final : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> makeCvode(const IntegratorOptions& options) { return std::make_unique<CvodeIntegrator>(options); }
+std::unique_ptr<Integrator> makeCvode(const IntegratorOptions& options) {
+  return std::make_unique<CvodeIntegrator>(options);
+}
 
 }  // namespace softpath::solvers

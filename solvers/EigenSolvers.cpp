@@ -57,14 +57,18 @@ class ConjugateGradientSolver final : public LinearSolver {
   int lastIterations() const override { return iterations_; }
 
  private:
-  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg_;
+  Eigen::ConjugateGradient<Matrix, Eigen::Lower | Eigen::Upper,
+                           Eigen::DiagonalPreconditioner<double>>
+      cg_;
   Eigen::VectorXd last_;
   int iterations_ = 0;
 };
 
 }  // namespace
 
-std::unique_ptr<LinearSolver> makeLdltSolver(const LinearSolverOptions&) { return std::make_unique<LdltSolver>(); }
+std::unique_ptr<LinearSolver> makeLdltSolver(const LinearSolverOptions&) {
+  return std::make_unique<LdltSolver>();
+}
 std::unique_ptr<LinearSolver> makeConjugateGradientSolver(const LinearSolverOptions& options) {
   return std::make_unique<ConjugateGradientSolver>(options.cg_tolerance);
 }

@@ -7,7 +7,8 @@
 
 namespace softpath::solvers {
 
-FirstOrderSystem::FirstOrderSystem(const RobotDynamics& dynamics) : dyn_(dynamics), n_(dynamics.numDofs()) {}
+FirstOrderSystem::FirstOrderSystem(const RobotDynamics& dynamics)
+    : dyn_(dynamics), n_(dynamics.numDofs()) {}
 
 bool FirstOrderSystem::rhs(const double* y, double* ydot) {
   const Eigen::Map<const Eigen::VectorXd> x(y, n_), v(y + n_, n_);
@@ -26,7 +27,8 @@ void FirstOrderSystem::linearize(const double* y) {
 }
 
 const SparseMatrix& FirstOrderSystem::sparseJacobian() {
-  if (K_.rows() != n_) throw std::logic_error("FirstOrderSystem: sparseJacobian() before linearize()");
+  if (K_.rows() != n_)
+    throw std::logic_error("FirstOrderSystem: sparseJacobian() before linearize()");
   const int* Ko = K_.outerIndexPtr();
   const int* Ki = K_.innerIndexPtr();
   if (J_.rows() != 2 * n_) {
@@ -69,11 +71,13 @@ Eigen::VectorXd FirstOrderSystem::applyJacobian(const Eigen::VectorXd& d) const 
   const auto dx = d.head(n_), dv = d.tail(n_);
   Eigen::VectorXd out(2 * n_);
   out.head(n_) = dv;
-  out.tail(n_) = -(K_ * dx + (kappa_ * g_.dot(dx)) * g_).cwiseQuotient(dyn_.massDiagonal()) - dyn_.damping() * dv;
+  out.tail(n_) = -(K_ * dx + (kappa_ * g_.dot(dx)) * g_).cwiseQuotient(dyn_.massDiagonal()) -
+                 dyn_.damping() * dv;
   return out;
 }
 
-ReducedNewtonSolver::ReducedNewtonSolver(const std::string& linear_solver, const LinearSolverOptions& options)
+ReducedNewtonSolver::ReducedNewtonSolver(const std::string& linear_solver,
+                                         const LinearSolverOptions& options)
     : solver_(LinearSolver::create(linear_solver, options)) {}
 
 bool ReducedNewtonSolver::factorize(const FirstOrderSystem& system, double gamma) {
@@ -82,7 +86,8 @@ bool ReducedNewtonSolver::factorize(const FirstOrderSystem& system, double gamma
   gamma_ = gamma;
   // A state gone non-finite fails here, the same way for every linear solver.
   const SparseMatrix& A = A_.matrix();
-  if (!Eigen::Map<const Eigen::VectorXd>(A.valuePtr(), A.nonZeros()).allFinite() || !solver_->factorize(A))
+  if (!Eigen::Map<const Eigen::VectorXd>(A.valuePtr(), A.nonZeros()).allFinite() ||
+      !solver_->factorize(A))
     return false;
   const double c = gamma * gamma * system.gasStiffness();
   gas_ = c > 0;
@@ -96,7 +101,8 @@ bool ReducedNewtonSolver::solve(const FirstOrderSystem& system, const double* r,
   const Eigen::Map<const Eigen::VectorXd> rx(r, n), rv(r + n, n);
   const Eigen::VectorXd& g = system.volumeGradient();
   const RobotDynamics& dyn = system.dynamics();
-  b_ = dyn.massDiagonal().cwiseProduct(rv) - gamma_ * (K * rx + (system.gasStiffness() * g.dot(rx)) * g);
+  b_ = dyn.massDiagonal().cwiseProduct(rv) -
+       gamma_ * (K * rx + (system.gasStiffness() * g.dot(rx)) * g);
   if (!solver_->solve(b_, y_)) return false;
   if (gas_) applyShermanMorrison(y_, g, w_);
   // r_x is read before z_x is written, element by element, so r and z may alias.

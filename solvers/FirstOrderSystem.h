@@ -60,11 +60,13 @@ class FirstOrderSystem {
 //   (M + gamma C + gamma^2 K) z_v = M r_v - gamma K r_x,   z_x = r_x + gamma z_v.
 // With K = K_springs + kappa g g^T the matrix is A + c g g^T, A = M + gamma C + gamma^2 K_springs
 // sparse SPD and c = gamma^2 kappa; as in ImplicitEuler the rank-one term is applied with
-// Sherman-Morrison (ShermanMorrison.h), w = A^-1 (c g) computed once per factorisation. The symbolic analysis of A is done once.
+// Sherman-Morrison (ShermanMorrison.h), w = A^-1 (c g) computed once per factorisation. The
+// symbolic analysis of A is done once.
 class ReducedNewtonSolver {
  public:
   // Any LinearSolver name (cholmod, ldlt, cg); throws core::InputError for an unknown one.
-  explicit ReducedNewtonSolver(const std::string& linear_solver, const LinearSolverOptions& options = {});
+  explicit ReducedNewtonSolver(const std::string& linear_solver,
+                               const LinearSolverOptions& options = {});
 
   // Factorises for the last linearize() of `system` and gamma; false if that fails (the matrix
   // is not numerically positive definite, or not finite).

@@ -16,9 +16,9 @@
 namespace softpath::solvers {
 
 // ------------------------------------------------------------------------------------- problem
-ProjectionProblem::ProjectionProblem(const core::SpringNetwork& net, const Eigen::VectorXd& mass3, double h,
-                                     const Eigen::VectorXd& X_tilde, const std::vector<NodeContact>& contacts,
-                                     double eps)
+ProjectionProblem::ProjectionProblem(const core::SpringNetwork& net, const Eigen::VectorXd& mass3,
+                                     double h, const Eigen::VectorXd& X_tilde,
+                                     const std::vector<NodeContact>& contacts, double eps)
     : net_(net),
       X_tilde_(X_tilde),
       contacts_(contacts),
@@ -54,7 +54,8 @@ double ProjectionProblem::objective(const Eigen::Ref<const Eigen::VectorXd>& X,
 }
 
 void ProjectionProblem::volumeConstraints(const Eigen::Ref<const Eigen::VectorXd>& X,
-                                          Eigen::Ref<Eigen::VectorXd> values, Eigen::Ref<Jacobian> jacobian) const {
+                                          Eigen::Ref<Eigen::VectorXd> values,
+                                          Eigen::Ref<Jacobian> jacobian) const {
   const bool want_jacobian = jacobian.size() > 0;
   const double V = want_jacobian ? core::prismVolumeAndGradient(X, net_.faces(), volume_gradient_)
                                  : core::prismVolume(X, net_.faces());
@@ -67,7 +68,8 @@ void ProjectionProblem::volumeConstraints(const Eigen::Ref<const Eigen::VectorXd
 }
 
 void ProjectionProblem::contactConstraints(const Eigen::Ref<const Eigen::VectorXd>& X,
-                                           Eigen::Ref<Eigen::VectorXd> values, Eigen::Ref<Jacobian> jacobian) const {
+                                           Eigen::Ref<Eigen::VectorXd> values,
+                                           Eigen::Ref<Jacobian> jacobian) const {
   const bool want_jacobian = jacobian.size() > 0;
   if (want_jacobian) jacobian.setZero();
   for (int c = 0; c < numContacts(); ++c) {
@@ -83,7 +85,8 @@ double ProjectionProblem::relativeVolumeError(const Eigen::Ref<const Eigen::Vect
 
 double ProjectionProblem::contactViolation(const Eigen::Ref<const Eigen::VectorXd>& X) const {
   double worst = 0;
-  for (const NodeContact& k : contacts_) worst = std::max(worst, k.normal.dot(k.point - X.segment<3>(3 * k.node)));
+  for (const NodeContact& k : contacts_)
+    worst = std::max(worst, k.normal.dot(k.point - X.segment<3>(3 * k.node)));
   return worst;
 }
 
@@ -119,16 +122,20 @@ double objectiveCallback(unsigned n, const double* x, double* grad, void* data) 
   return p.objective(Eigen::Map<const Eigen::VectorXd>(x, n), g);
 }
 
-void volumeCallback(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+void volumeCallback(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                    void* data) {
   const auto& p = *static_cast<const ProjectionProblem*>(data);
   Eigen::Map<ProjectionProblem::Jacobian> J(grad, grad ? m : 0, grad ? n : 0);
-  p.volumeConstraints(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<Eigen::VectorXd>(result, m), J);
+  p.volumeConstraints(Eigen::Map<const Eigen::VectorXd>(x, n),
+                      Eigen::Map<Eigen::VectorXd>(result, m), J);
 }
 
-void contactCallback(unsigned m, double* result, unsigned n, const double* x, double* grad, void* data) {
+void contactCallback(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                     void* data) {
   const auto& p = *static_cast<const ProjectionProblem*>(data);
   Eigen::Map<ProjectionProblem::Jacobian> J(grad, grad ? m : 0, grad ? n : 0);
-  p.contactConstraints(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<Eigen::VectorXd>(result, m), J);
+  p.contactConstraints(Eigen::Map<const Eigen::VectorXd>(x, n),
+                       Eigen::Map<Eigen::VectorXd>(result, m), J);
 }
 
 std::string format(const char* fmt, double a, double b) {
@@ -148,13 +155,15 @@ class GlobalNlopt final : public VolumeMethod {
 
   std::string name() const override { return "global_nlopt"; }
 
-  VolumeStepResult apply(const RobotDynamics& dynamics, const std::vector<NodeContact>& contacts, double h,
-                         const Eigen::VectorXd&, Eigen::VectorXd& X, Eigen::VectorXd& V) override {
+  VolumeStepResult apply(const RobotDynamics& dynamics, const std::vector<NodeContact>& contacts,
+                         double h, const Eigen::VectorXd&, Eigen::VectorXd& X,
+                         Eigen::VectorXd& V) override {
     const core::SpringNetwork& net = dynamics.network();
     const double R = net.characteristicRadius();
     ProjectionProblem problem(net, dynamics.massDiagonal(), h, X, contacts, kBandFraction * eps_);
     // Most steps (free flight, light contact) already satisfy everything: no solve.
-    if (problem.relativeVolumeError(X) <= eps_ && problem.contactViolation(X) <= kContactAccept * R) return {};
+    if (problem.relativeVolumeError(X) <= eps_ && problem.contactViolation(X) <= kContactAccept * R)
+      return {};
 
     const unsigned n = static_cast<unsigned>(X.size());
     nlopt::opt opt(algorithm_, n);
@@ -173,7 +182,8 @@ class GlobalNlopt final : public VolumeMethod {
       opt.add_inequality_mconstraint(contactCallback, &problem,
                                      std::vector<double>(contacts.size(), kContactSlack));
     std::vector<double> x(X.data(), X.data() + n), lower(n), upper(n);
-    for (unsigned i = 0; i < n; ++i) lower[i] = X[i] - kTrustRadius * R, upper[i] = X[i] + kTrustRadius * R;
+    for (unsigned i = 0; i < n; ++i)
+      lower[i] = X[i] - kTrustRadius * R, upper[i] = X[i] + kTrustRadius * R;
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
     // xtol_rel on world coordinates alone would never be met by a coordinate near zero; the
@@ -195,14 +205,17 @@ class GlobalNlopt final : public VolumeMethod {
     out.iterations = opt.get_numevals();
     const Eigen::Map<const Eigen::VectorXd> Xn(x.data(), n);
     if (failure.empty()) {
-      const double error = problem.relativeVolumeError(Xn), violation = problem.contactViolation(Xn);
+      const double error = problem.relativeVolumeError(Xn),
+                   violation = problem.contactViolation(Xn);
       if (error > eps_)
         failure = format("volume error %.4g above the tolerance %.4g", error, eps_);
       else if (violation > kContactAccept * R)
-        failure = format("contact violated by %.3g (accepted: %.3g)", violation, kContactAccept * R);
+        failure =
+            format("contact violated by %.3g (accepted: %.3g)", violation, kContactAccept * R);
       if (!failure.empty())
-        failure += " after " + std::to_string(out.iterations) + " evaluations of NLopt " + algorithm_name_ +
-                   " (result code " + std::to_string(static_cast<int>(opt.last_optimize_result())) + ")";
+        failure += " after " + std::to_string(out.iterations) + " evaluations of NLopt " +
+                   algorithm_name_ + " (result code " +
+                   std::to_string(static_cast<int>(opt.last_optimize_result())) + ")";
     }
     if (!failure.empty()) {
       out.ok = false;
@@ -235,7 +248,8 @@ std::unique_ptr<VolumeMethod> makeGlobalNlopt(const core::VolumeConfig& config) 
     if (config.algorithm == a.name) return std::make_unique<GlobalNlopt>(a, config);
   std::string known;
   for (const auto& a : kAlgorithms) known += (known.empty() ? "" : ", ") + std::string(a.name);
-  throw core::InputError("volume.algorithm: unknown algorithm '" + config.algorithm + "' (known: " + known + ")");
+  throw core::InputError("volume.algorithm: unknown algorithm '" + config.algorithm +
+                         "' (known: " + known + ")");
 }
 
 }  // namespace softpath::solvers

@@ -26,7 +26,8 @@ class ProjectionProblem {
  public:
   // mass3: the 3N diagonal of M; X_tilde: the prediction; eps: the band actually imposed.
   ProjectionProblem(const core::SpringNetwork& net, const Eigen::VectorXd& mass3, double h,
-                    const Eigen::VectorXd& X_tilde, const std::vector<NodeContact>& contacts, double eps);
+                    const Eigen::VectorXd& X_tilde, const std::vector<NodeContact>& contacts,
+                    double eps);
 
   int numVariables() const { return static_cast<int>(X_tilde_.size()); }
   int numContacts() const { return static_cast<int>(contacts_.size()); }
@@ -36,17 +37,18 @@ class ProjectionProblem {
   using Jacobian = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
   // The objective at X (3N); `gradient` (3N) receives its gradient unless it is empty.
-  double objective(const Eigen::Ref<const Eigen::VectorXd>& X, Eigen::Ref<Eigen::VectorXd> gradient) const;
+  double objective(const Eigen::Ref<const Eigen::VectorXd>& X,
+                   Eigen::Ref<Eigen::VectorXd> gradient) const;
   // Two rows: V/V0 - (1 + eps) and (1 - eps) - V/V0; `jacobian` (2 x 3N) unless it is empty.
-  void volumeConstraints(const Eigen::Ref<const Eigen::VectorXd>& X, Eigen::Ref<Eigen::VectorXd> values,
-                         Eigen::Ref<Jacobian> jacobian) const;
+  void volumeConstraints(const Eigen::Ref<const Eigen::VectorXd>& X,
+                         Eigen::Ref<Eigen::VectorXd> values, Eigen::Ref<Jacobian> jacobian) const;
   // One row per contact: -n . (x_i - p) / R; `jacobian` (numContacts() x 3N) unless it is empty.
-  void contactConstraints(const Eigen::Ref<const Eigen::VectorXd>& X, Eigen::Ref<Eigen::VectorXd> values,
-                          Eigen::Ref<Jacobian> jacobian) const;
+  void contactConstraints(const Eigen::Ref<const Eigen::VectorXd>& X,
+                          Eigen::Ref<Eigen::VectorXd> values, Eigen::Ref<Jacobian> jacobian) const;
 
   // Measurements in physical units, for the acceptance test after the solve.
   double relativeVolumeError(const Eigen::Ref<const Eigen::VectorXd>& X) const;  // |V - V0| / V0
-  double contactViolation(const Eigen::Ref<const Eigen::VectorXd>& X) const;     // max n.(p - x), >= 0
+  double contactViolation(const Eigen::Ref<const Eigen::VectorXd>& X) const;  // max n.(p - x), >= 0
 
  private:
   const core::SpringNetwork& net_;

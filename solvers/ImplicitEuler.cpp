@@ -26,15 +26,17 @@ class ImplicitEuler final : public Integrator {
         reuse_(o.refactor == "when_needed" && solver_->caps().direct),
         constant_(o.refactor == "never") {
     if (constant_ && !solver_->caps().direct)
-      throw core::InputError("simulation.refactor: 'never' needs a direct solver (cholmod or ldlt): it factorises one "
-                             "constant matrix; '" + o.linear_solver + "' factorises nothing");
+      throw core::InputError(
+          "simulation.refactor: 'never' needs a direct solver (cholmod or ldlt): it factorises one "
+          "constant matrix; '" +
+          o.linear_solver + "' factorises nothing");
   }
   std::string name() const override { return "implicit_euler"; }
   IntegratorCaps caps() const override { return {true, true}; }
 
  protected:
-  StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
-                   Eigen::VectorXd& X, Eigen::VectorXd& V) override {
+  StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external,
+                   double h, Eigen::VectorXd& X, Eigen::VectorXd& V) override {
     if (constant_) return chordStep(dyn, external, h, X, V);
     StepStats stats;
     dyn.evaluate(X, V, external, eval_);
@@ -83,7 +85,8 @@ class ImplicitEuler final : public Integrator {
   // refactor: never. Factorises (M + h C + h^2 L) once per robot and h (N x N).
   bool prepareConstant(const RobotDynamics& dyn, double h) {
     const int n = dyn.network().numNodes();
-    if (constant_ready_ && constant_for_ == &dyn && constant_h_ == h && An_.rows() == n) return true;
+    if (constant_ready_ && constant_for_ == &dyn && constant_h_ == h && An_.rows() == n)
+      return true;
     constant_ready_ = false;
     An_ = (h * h) * dyn.springLaplacian();
     const double diag_scale = 1.0 + h * dyn.damping();
@@ -112,16 +115,18 @@ class ImplicitEuler final : public Integrator {
   // The step's incremental potential as a function of the new velocity W (backward Euler is its
   // minimiser: its gradient is -r, r the residual below):
   //   Psi(W) = (1 + h d)/2 |W - V / (1 + h d)|_M^2 + E(X + h W) - h F_ext . W,  d = damping.
-  double incrementalPotential(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
-                              const Eigen::VectorXd& X, const Eigen::VectorXd& V, const Eigen::VectorXd& W) {
+  double incrementalPotential(const RobotDynamics& dyn,
+                              const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                              const Eigen::VectorXd& X, const Eigen::VectorXd& V,
+                              const Eigen::VectorXd& W) {
     const double s = 1.0 + h * dyn.damping();
     const double kinetic = 0.5 * s * (W - V / s).cwiseAbs2().dot(dyn.massDiagonal());
     const double work = external.size() == W.size() ? h * external.dot(W) : 0.0;
     return kinetic + dyn.potentialEnergy(X + h * W) - work;
   }
 
-  StepStats chordStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
-                      Eigen::VectorXd& X, Eigen::VectorXd& V) {
+  StepStats chordStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external,
+                      double h, Eigen::VectorXd& X, Eigen::VectorXd& V) {
     StepStats stats;
     if (!constant_ready_ || constant_for_ != &dyn || constant_h_ != h) {
       stats.refactored = true;
@@ -175,7 +180,8 @@ class ImplicitEuler final : public Integrator {
       if (have_direction) beta = std::max(0.0, pz_.dot(rhs_ - rhs_previous_) / rz_previous);
       if (beta > 0) {
         direction_ = pz_ + beta * direction_;
-        if (!(direction_.dot(rhs_) > 0)) direction_ = pz_, beta = 0;  // not a descent direction: restart
+        if (!(direction_.dot(rhs_) > 0))
+          direction_ = pz_, beta = 0;  // not a descent direction: restart
       } else {
         direction_ = pz_;
       }
@@ -183,7 +189,8 @@ class ImplicitEuler final : public Integrator {
       rhs_previous_ = rhs_;
       trial_ = v_next_ + direction_;
       dyn.evaluate(X + h * trial_, trial_, external, eval_);
-      const double curvature = direction_.dot(rhs_ - (h * eval_.force - m.cwiseProduct(trial_ - V)));
+      const double curvature =
+          direction_.dot(rhs_ - (h * eval_.force - m.cwiseProduct(trial_ - V)));
       const double alpha = curvature > 0 ? direction_.dot(rhs_) / curvature : 1.0;
       delta_ = alpha * direction_;
       // Where the constant matrix bounds the stiffness the chord step decreases Psi; the gas's
@@ -219,7 +226,9 @@ class ImplicitEuler final : public Integrator {
   // Preconditioned CG on (A + c g g^T) dv = rhs with the last factorisation as preconditioner.
   // Returns false (and leaves the state alone) when it does not converge quickly.
   bool reuseFactor(const Eigen::VectorXd& g, double c, StepStats& stats) {
-    auto apply = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd { return A_.matrix() * x + (c * g.dot(x)) * g; };
+    auto apply = [&](const Eigen::VectorXd& x) -> Eigen::VectorXd {
+      return A_.matrix() * x + (c * g.dot(x)) * g;
+    };
     const double target = kReuseTolerance * rhs_.norm();
     if (!solver_->solve(rhs_, dv_)) return false;
     r_ = rhs_ - apply(dv_);

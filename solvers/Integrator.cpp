@@ -23,8 +23,9 @@ const core::Registry<Factory>& registry() {
 }
 }  // namespace
 
-StepStats Integrator::step(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& external,
-                           double h, Eigen::VectorXd& X, Eigen::VectorXd& V) {
+StepStats Integrator::step(const RobotDynamics& dynamics,
+                           const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                           Eigen::VectorXd& X, Eigen::VectorXd& V) {
   const int n = dynamics.numDofs();
   if (X.size() != n || V.size() != n || (external.size() != 0 && external.size() != n))
     throw std::invalid_argument("Integrator::step: state sizes do not match the robot");
@@ -34,7 +35,8 @@ StepStats Integrator::step(const RobotDynamics& dynamics, const Eigen::Ref<const
   return s;
 }
 
-std::unique_ptr<Integrator> Integrator::create(const std::string& name, const IntegratorOptions& options) {
+std::unique_ptr<Integrator> Integrator::create(const std::string& name,
+                                               const IntegratorOptions& options) {
   const std::vector<std::string> policies = refactorPolicies();
   if (std::find(policies.begin(), policies.end(), options.refactor) == policies.end())
     throw core::InputError("simulation.refactor: unknown policy '" + options.refactor +
@@ -42,7 +44,9 @@ std::unique_ptr<Integrator> Integrator::create(const std::string& name, const In
   return registry().find(name)(options);
 }
 
-std::vector<std::string> Integrator::refactorPolicies() { return {"every_step", "when_needed", "never"}; }
+std::vector<std::string> Integrator::refactorPolicies() {
+  return {"every_step", "when_needed", "never"};
+}
 
 std::vector<std::string> Integrator::names() { return registry().names(); }
 

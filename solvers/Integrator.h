@@ -18,7 +18,7 @@ struct IntegratorCaps {
 };
 
 struct StepStats {
-  bool ok = true;            // false: the state is not finite or the linear solve failed
+  bool ok = true;  // false: the state is not finite or the linear solve failed
   int solver_iterations = 0;
   bool refactored = false;
 };
@@ -27,8 +27,8 @@ struct IntegratorOptions {
   std::string linear_solver = "cholmod";  // simulation.linear_solver
   std::string refactor = "when_needed";   // simulation.refactor: every_step | when_needed | never
   double rtol = 1e-4;                     // simulation.rtol (cvode)
-  double atol = 1e-4;                     // simulation.atol (cvode): positions [L]; velocities atol / h
-  LinearSolverOptions solver = {};        // simulation.cholmod, simulation.cg_tolerance
+  double atol = 1e-4;               // simulation.atol (cvode): positions [L]; velocities atol / h
+  LinearSolverOptions solver = {};  // simulation.cholmod, simulation.cg_tolerance
 };
 
 class Integrator {
@@ -37,17 +37,20 @@ class Integrator {
   virtual std::string name() const = 0;
   virtual IntegratorCaps caps() const = 0;
 
-  StepStats step(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
-                 Eigen::VectorXd& X, Eigen::VectorXd& V);
+  StepStats step(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& external,
+                 double h, Eigen::VectorXd& X, Eigen::VectorXd& V);
 
-  static std::unique_ptr<Integrator> create(const std::string& name, const IntegratorOptions& options = {});
+  static std::unique_ptr<Integrator> create(const std::string& name,
+                                            const IntegratorOptions& options = {});
   static std::vector<std::string> names();
-  // The values of simulation.refactor (IntegratorOptions::refactor), in the order messages list them.
+  // The values of simulation.refactor (IntegratorOptions::refactor), in the order messages list
+  // them.
   static std::vector<std::string> refactorPolicies();
 
  protected:
-  virtual StepStats doStep(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& external,
-                           double h, Eigen::VectorXd& X, Eigen::VectorXd& V) = 0;
+  virtual StepStats doStep(const RobotDynamics& dynamics,
+                           const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                           Eigen::VectorXd& X, Eigen::VectorXd& V) = 0;
 };
 
 // Factories, one per file.

@@ -38,14 +38,16 @@ class LinearSolver {
   // solvers that factorise nothing.
   virtual std::string ordering() const { return {}; }
 
-  static std::unique_ptr<LinearSolver> create(const std::string& name, const LinearSolverOptions& options = {});
+  static std::unique_ptr<LinearSolver> create(const std::string& name,
+                                              const LinearSolverOptions& options = {});
   // throws InputError for an unknown name or option
   static std::vector<std::string> names();
   // The values of simulation.cholmod (LinearSolverOptions::cholmod).
   static std::vector<std::string> cholmodModes();
 };
 
-using LinearSolverFactory = std::function<std::unique_ptr<LinearSolver>(const LinearSolverOptions&)>;
+using LinearSolverFactory =
+    std::function<std::unique_ptr<LinearSolver>(const LinearSolverOptions&)>;
 
 // Factories, one per file (CholmodSolver.cpp, EigenSolvers.cpp).
 std::unique_ptr<LinearSolver> makeCholmodSolver(const LinearSolverOptions& options);

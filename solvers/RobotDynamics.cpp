@@ -7,14 +7,17 @@
 
 namespace softpath::solvers {
 
-RobotDynamics::RobotDynamics(const core::SpringNetwork& net, const core::PressureModel& gas, double damping)
+RobotDynamics::RobotDynamics(const core::SpringNetwork& net, const core::PressureModel& gas,
+                             double damping)
     : net_(net), gas_(gas), damping_(damping) {
   mass3_.resize(net.numDofs());
   for (int i = 0; i < net.numNodes(); ++i) mass3_.segment<3>(3 * i).setConstant(net.masses()[i]);
 }
 
-void RobotDynamics::evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::Ref<const Eigen::VectorXd>& V,
-                             const Eigen::Ref<const Eigen::VectorXd>& external, ForceEvaluation& out) const {
+void RobotDynamics::evaluate(const Eigen::Ref<const Eigen::VectorXd>& X,
+                             const Eigen::Ref<const Eigen::VectorXd>& V,
+                             const Eigen::Ref<const Eigen::VectorXd>& external,
+                             ForceEvaluation& out) const {
   const int n = numDofs();
   out.force.resize(n);
   out.volume_gradient.resize(n);
@@ -28,7 +31,8 @@ void RobotDynamics::evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const E
     const double gap = p.gap(X);
     if (gap >= 0) continue;
     for (int k = 0; k < 3; ++k)
-      if (p.nodes[k] >= 0) out.force.segment<3>(3 * p.nodes[k]) -= p.stiffness * gap * p.weights[k] * p.normal;
+      if (p.nodes[k] >= 0)
+        out.force.segment<3>(3 * p.nodes[k]) -= p.stiffness * gap * p.weights[k] * p.normal;
   }
 }
 
@@ -51,7 +55,8 @@ SparseMatrix RobotDynamics::stiffnessPattern() const {
   return K;
 }
 
-void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, SparseMatrix& K) const {
+void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::VectorXd>& X,
+                                            SparseMatrix& K) const {
   if (K.rows() != numDofs() || K.nonZeros() == 0) K = stiffnessPattern();
   if (!slots_ready_ || slots_for_ != K.valuePtr()) {
     // Offsets of each (row, col) in the compressed value array, found once per pattern.
@@ -66,7 +71,8 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
       const int blocks[4][2] = {{s.i, s.i}, {s.j, s.j}, {s.i, s.j}, {s.j, s.i}};
       for (int b = 0; b < 4; ++b)
         for (int c = 0; c < 3; ++c)
-          for (int r = 0; r < 3; ++r) spring_slots_[k][9 * b + 3 * c + r] = slot(3 * blocks[b][0] + r, 3 * blocks[b][1] + c);
+          for (int r = 0; r < 3; ++r)
+            spring_slots_[k][9 * b + 3 * c + r] = slot(3 * blocks[b][0] + r, 3 * blocks[b][1] + c);
     }
     slots_ready_ = true;
     slots_for_ = K.valuePtr();
@@ -75,8 +81,8 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
   std::fill(values, values + K.nonZeros(), 0.0);
   for (std::size_t k = 0; k < net_.springs().size(); ++k) {
     const core::Spring& s = net_.springs()[k];
-    const Eigen::Matrix3d H = core::springHessian(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length,
-                                                  s.stiffness, /*projectSpd=*/true);
+    const Eigen::Matrix3d H = core::springHessian(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j),
+                                                  s.rest_length, s.stiffness, /*projectSpd=*/true);
     const auto& slots = spring_slots_[k];
     for (int c = 0; c < 3; ++c)
       for (int r = 0; r < 3; ++r) {
@@ -118,7 +124,8 @@ SparseMatrix RobotDynamics::springLaplacian() const {
   const int n = net_.numNodes();
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(n + 4 * net_.springs().size());
-  for (int i = 0; i < n; ++i) t.emplace_back(i, i, 0.0);  // the whole diagonal, also of isolated nodes
+  for (int i = 0; i < n; ++i)
+    t.emplace_back(i, i, 0.0);  // the whole diagonal, also of isolated nodes
   for (const core::Spring& s : net_.springs()) {
     t.emplace_back(s.i, s.i, s.stiffness);
     t.emplace_back(s.j, s.j, s.stiffness);

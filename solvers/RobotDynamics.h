@@ -35,11 +35,13 @@ struct ContactPlane {
   Eigen::Vector3d point, normal;
   double stiffness = 0;
 
-  static ContactPlane node(int i, const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness) {
+  static ContactPlane node(int i, const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                           double stiffness) {
     return {{i, -1, -1}, {1, 0, 0}, point, normal, stiffness};
   }
   static ContactPlane face(const std::array<int, 3>& nodes, const std::array<double, 3>& weights,
-                           const Eigen::Vector3d& point, const Eigen::Vector3d& normal, double stiffness) {
+                           const Eigen::Vector3d& point, const Eigen::Vector3d& normal,
+                           double stiffness) {
     return {nodes, weights, point, normal, stiffness};
   }
   // normal . (p - point) at the nodes' positions X.
@@ -67,7 +69,8 @@ class RobotDynamics {
   const std::vector<ContactPlane>& contactPlanes() const { return planes_; }
 
   // F(X, V) + external; external may be empty (zero).
-  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& X, const Eigen::Ref<const Eigen::VectorXd>& V,
+  void evaluate(const Eigen::Ref<const Eigen::VectorXd>& X,
+                const Eigen::Ref<const Eigen::VectorXd>& V,
                 const Eigen::Ref<const Eigen::VectorXd>& external, ForceEvaluation& out) const;
 
   // Spring stiffness, plus n n^T stiffness of each contact plane the node is behind, into `K`
@@ -76,9 +79,9 @@ class RobotDynamics {
   // Builds the fixed pattern: 3x3 diagonal blocks and one block pair per spring.
   SparseMatrix stiffnessPattern() const;
 
-  // The springs' weighted graph Laplacian, N x N (both triangles): L = sum_s k_s (e_i - e_j)(e_i - e_j)^T.
-  // L (x) I_3 bounds every spring's Hessian from above, at any state (a spring's Hessian
-  // k (d d^T + (1 - L0/l)(I - d d^T)) has eigenvalues at most k), which makes it the constant
+  // The springs' weighted graph Laplacian, N x N (both triangles): L = sum_s k_s (e_i - e_j)(e_i -
+  // e_j)^T. L (x) I_3 bounds every spring's Hessian from above, at any state (a spring's Hessian k
+  // (d d^T + (1 - L0/l)(I - d d^T)) has eigenvalues at most k), which makes it the constant
   // stiffness of refactor: never (Liu et al. 2013).
   SparseMatrix springLaplacian() const;
 

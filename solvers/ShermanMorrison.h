@@ -9,12 +9,14 @@
 namespace softpath::solvers {
 
 // y <- y - w (g.y) / (1 + g_dot_w), with g_dot_w = g.w computed once per factorisation.
-inline void applyShermanMorrison(Eigen::Ref<Eigen::VectorXd> y, const Eigen::Ref<const Eigen::VectorXd>& g,
+inline void applyShermanMorrison(Eigen::Ref<Eigen::VectorXd> y,
+                                 const Eigen::Ref<const Eigen::VectorXd>& g,
                                  const Eigen::Ref<const Eigen::VectorXd>& w, double g_dot_w) {
   y -= w * (g.dot(y) / (1.0 + g_dot_w));
 }
 
-inline void applyShermanMorrison(Eigen::Ref<Eigen::VectorXd> y, const Eigen::Ref<const Eigen::VectorXd>& g,
+inline void applyShermanMorrison(Eigen::Ref<Eigen::VectorXd> y,
+                                 const Eigen::Ref<const Eigen::VectorXd>& g,
                                  const Eigen::Ref<const Eigen::VectorXd>& w) {
   applyShermanMorrison(y, g, w, g.dot(w));
 }

@@ -13,8 +13,8 @@ class SymplecticEuler final : public Integrator {
   IntegratorCaps caps() const override { return {false, false}; }
 
  protected:
-  StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external, double h,
-                   Eigen::VectorXd& X, Eigen::VectorXd& V) override {
+  StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external,
+                   double h, Eigen::VectorXd& X, Eigen::VectorXd& V) override {
     dyn.evaluate(X, V, external, eval_);
     V += h * eval_.force.cwiseQuotient(dyn.massDiagonal());
     X += h * V;
@@ -27,6 +27,8 @@ class SymplecticEuler final : public Integrator {
 
 }  // namespace
 
-std::unique_ptr<Integrator> makeSymplecticEuler(const IntegratorOptions&) { return std::make_unique<SymplecticEuler>(); }
+std::unique_ptr<Integrator> makeSymplecticEuler(const IntegratorOptions&) {
+  return std::make_unique<SymplecticEuler>();
+}
 
 }  // namespace softpath::solvers

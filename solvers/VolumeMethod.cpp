@@ -13,8 +13,8 @@ namespace {
 class LocalPressure final : public VolumeMethod {
  public:
   std::string name() const override { return "local_pressure"; }
-  VolumeStepResult apply(const RobotDynamics&, const std::vector<NodeContact>&, double, const Eigen::VectorXd&,
-                         Eigen::VectorXd&, Eigen::VectorXd&) override {
+  VolumeStepResult apply(const RobotDynamics&, const std::vector<NodeContact>&, double,
+                         const Eigen::VectorXd&, Eigen::VectorXd&, Eigen::VectorXd&) override {
     return {};
   }
 };
@@ -31,7 +31,9 @@ const core::Registry<Factory>& registry() {
 
 }  // namespace
 
-std::unique_ptr<VolumeMethod> makeLocalPressure(const core::VolumeConfig&) { return std::make_unique<LocalPressure>(); }
+std::unique_ptr<VolumeMethod> makeLocalPressure(const core::VolumeConfig&) {
+  return std::make_unique<LocalPressure>();
+}
 
 std::unique_ptr<VolumeMethod> VolumeMethod::create(const core::VolumeConfig& config) {
   return registry().find(config.method)(config);

@@ -19,9 +19,9 @@
 namespace softpath::solvers {
 
 struct VolumeStepResult {
-  bool ok = true;           // false: the constraint could not be met (the link is pruned)
-  int iterations = 0;       // optimiser iterations (0 for local methods)
-  std::string message;      // why it failed, for prune_reasons
+  bool ok = true;       // false: the constraint could not be met (the link is pruned)
+  int iterations = 0;   // optimiser iterations (0 for local methods)
+  std::string message;  // why it failed, for prune_reasons
 };
 
 class VolumeMethod {
@@ -30,10 +30,13 @@ class VolumeMethod {
   virtual std::string name() const = 0;
   // X_prev: positions at the start of the step; X, V: after integration and contact resolution,
   // corrected in place (V consistently with X); contacts: the resolver's contacts of this step.
-  virtual VolumeStepResult apply(const RobotDynamics& dynamics, const std::vector<NodeContact>& contacts, double h,
-                                 const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V) = 0;
+  virtual VolumeStepResult apply(const RobotDynamics& dynamics,
+                                 const std::vector<NodeContact>& contacts, double h,
+                                 const Eigen::VectorXd& X_prev, Eigen::VectorXd& X,
+                                 Eigen::VectorXd& V) = 0;
 
-  static std::unique_ptr<VolumeMethod> create(const core::VolumeConfig& config);  // throws InputError
+  static std::unique_ptr<VolumeMethod> create(
+      const core::VolumeConfig& config);  // throws InputError
   static std::vector<std::string> names();
 };
 

@@ -19,8 +19,8 @@ struct Setup {
   Eigen::VectorXd X;  // nodes of the ball pressed into the rim: centred in the rim, squashed
   std::shared_ptr<fcl::BVHModel<fcl::OBBRSSd>> cup;
   Setup() {
-    e = experiments::prepareExperiment(
-        experiments::loadConfig(std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml"));
+    e = experiments::prepareExperiment(experiments::loadConfig(std::string(SOFTPATH_SOURCE_DIR) +
+                                                               "/experiments/ball_in_cup.yaml"));
     X = e.robot->restPositions();
     const Eigen::Vector3d c = e.robot->centroid(X);
     for (int i = 0; i < e.robot->numNodes(); ++i) {
@@ -46,7 +46,8 @@ void BM_GridProximityPerNode(benchmark::State& state) {
   Setup& s = setup();
   const double margin = s.e.resolved.contact_tolerance;
   for (auto _ : state)
-    for (int i = 0; i < s.e.robot->numNodes(); ++i) benchmark::DoNotOptimize(s.e.obstacles.proximity(s.X.segment<3>(3 * i), margin));
+    for (int i = 0; i < s.e.robot->numNodes(); ++i)
+      benchmark::DoNotOptimize(s.e.obstacles.proximity(s.X.segment<3>(3 * i), margin));
 }
 
 void BM_FclSphereCollidePerNode(benchmark::State& state) {
@@ -55,7 +56,8 @@ void BM_FclSphereCollidePerNode(benchmark::State& state) {
   fcl::CollisionObjectd cup(s.cup);
   for (auto _ : state)
     for (int i = 0; i < s.e.robot->numNodes(); ++i) {
-      fcl::CollisionObjectd node(sphere, fcl::Transform3d(Eigen::Translation3d(s.X.segment<3>(3 * i))));
+      fcl::CollisionObjectd node(sphere,
+                                 fcl::Transform3d(Eigen::Translation3d(s.X.segment<3>(3 * i))));
       fcl::CollisionRequestd request;
       fcl::CollisionResultd result;
       benchmark::DoNotOptimize(fcl::collide(&node, &cup, request, result));
@@ -68,7 +70,8 @@ void BM_FclDistancePerNode(benchmark::State& state) {
   fcl::CollisionObjectd cup(s.cup);
   for (auto _ : state)
     for (int i = 0; i < s.e.robot->numNodes(); ++i) {
-      fcl::CollisionObjectd node(sphere, fcl::Transform3d(Eigen::Translation3d(s.X.segment<3>(3 * i))));
+      fcl::CollisionObjectd node(sphere,
+                                 fcl::Transform3d(Eigen::Translation3d(s.X.segment<3>(3 * i))));
       fcl::DistanceRequestd request(true);
       fcl::DistanceResultd result;
       benchmark::DoNotOptimize(fcl::distance(&node, &cup, request, result));

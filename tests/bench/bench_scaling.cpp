@@ -59,7 +59,8 @@ solvers::IntegratorOptions options(const char* solver, const char* refactor) {
 // Stable at dt: over max(20 steps, 0.2 s) of the damped free oscillation every step succeeds, the
 // energy never exceeds 1.5 times the initial one and ends below it, the strain stays below 0.5
 // and the volume within 10% of rest.
-bool stableAt(Ball& b, const char* integrator, const char* solver, const char* refactor, double dt) {
+bool stableAt(Ball& b, const char* integrator, const char* solver, const char* refactor,
+              double dt) {
   auto integ = solvers::Integrator::create(integrator, options(solver, refactor));
   const solvers::RobotDynamics& dyn = b.robot.dyn;
   Eigen::VectorXd X = b.X0, V = Eigen::VectorXd::Zero(X.size());
@@ -71,23 +72,27 @@ bool stableAt(Ball& b, const char* integrator, const char* solver, const char* r
     if (!(E <= 1.5 * E0)) return false;
   }
   const double volume = core::prismVolume(X, b.robot.net.faces()) / b.robot.net.restVolume();
-  return test_support::totalEnergy(dyn, X, V) < E0 && b.robot.net.maxEdgeStrain(X) < 0.5 && std::abs(volume - 1) < 0.1;
+  return test_support::totalEnergy(dyn, X, V) < E0 && b.robot.net.maxEdgeStrain(X) < 0.5 &&
+         std::abs(volume - 1) < 0.1;
 }
 
 // On the grid kMaxDt 2^(-j/4), j = 0, 1, ...: the first (largest) stable dt, 0 if none is.
-double largestStableDt(int subdivisions, double k, const char* integrator, const char* solver, const char* refactor) {
+double largestStableDt(int subdivisions, double k, const char* integrator, const char* solver,
+                       const char* refactor) {
   static std::map<std::tuple<int, double, std::string>, double> found;
-  const auto key = std::make_tuple(subdivisions, k, std::string(integrator) + "/" + solver + "/" + refactor);
+  const auto key =
+      std::make_tuple(subdivisions, k, std::string(integrator) + "/" + solver + "/" + refactor);
   if (auto it = found.find(key); it != found.end()) return it->second;
   double dt = 0;
   for (int j = 0; j <= 60 && dt == 0; ++j)
-    if (const double h = kMaxDt * std::pow(2.0, -j / 4.0); stableAt(ball(subdivisions, k), integrator, solver, refactor, h))
+    if (const double h = kMaxDt * std::pow(2.0, -j / 4.0);
+        stableAt(ball(subdivisions, k), integrator, solver, refactor, h))
       dt = h;
   return found[key] = dt;
 }
 
-void runSteps(benchmark::State& state, Ball& b, const char* integrator, const char* solver, const char* refactor,
-              double dt) {
+void runSteps(benchmark::State& state, Ball& b, const char* integrator, const char* solver,
+              const char* refactor, double dt) {
   auto integ = solvers::Integrator::create(integrator, options(solver, refactor));
   Eigen::VectorXd X = b.X0, V = Eigen::VectorXd::Zero(X.size());
   long refactored = 0, iterations = 0, steps = 0;
@@ -107,22 +112,24 @@ void runSteps(benchmark::State& state, Ball& b, const char* integrator, const ch
   state.counters["refactor_fraction"] = double(refactored) / std::max(steps, 1L);
   state.counters["iterations_per_step"] = double(iterations) / std::max(steps, 1L);
   // Simulated seconds per wall second; wall time per simulated second is 1 / sim_per_wall.
-  state.counters["sim_per_wall"] = benchmark::Counter(dt * static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["sim_per_wall"] =
+      benchmark::Counter(dt * static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 
-void BM_Step(benchmark::State& state, const char* integrator, const char* solver, const char* refactor, double dt) {
+void BM_Step(benchmark::State& state, const char* integrator, const char* solver,
+             const char* refactor, double dt) {
   runSteps(state, ball(static_cast<int>(state.range(0)), 1000.0), integrator, solver, refactor, dt);
 }
 
 // range(0): subdivisions, range(1): k per edge.
-void BM_SimulatedSecond(benchmark::State& state, const char* integrator, const char* solver, const char* refactor) {
+void BM_SimulatedSecond(benchmark::State& state, const char* integrator, const char* solver,
+                        const char* refactor) {
   const int s = static_cast<int>(state.range(0));
   const double k = static_cast<double>(state.range(1));
   const double dt = largestStableDt(s, k, integrator, solver, refactor);
   if (dt == 0) {
     state.SkipWithError("no stable dt on the grid");
-    for (auto _ : state) {
-    }
+    for (auto _ : state) {}
     return;
   }
   runSteps(state, ball(s, k), integrator, solver, refactor, dt);
@@ -146,14 +153,14 @@ void BM_StepAccuracy(benchmark::State& state, const char* refactor) {
     auto every = solvers::Integrator::create("implicit_euler", options("cholmod", "every_step"));
     start.X = b.X0;
     start.V = Eigen::VectorXd::Zero(start.X.size());
-    for (int k = 0; k < static_cast<int>(std::ceil(0.05 / dt)); ++k) every->step(dyn, Eigen::VectorXd(), dt, start.X, start.V);
+    for (int k = 0; k < static_cast<int>(std::ceil(0.05 / dt)); ++k)
+      every->step(dyn, Eigen::VectorXd(), dt, start.X, start.V);
     // 1e-10 of the first residual: round-off in the 3N forces floors it near there at 10242 nodes.
     const test_support::ConvergedStep ref =
         test_support::convergedBackwardEuler(dyn, Eigen::VectorXd(), dt, start.X, start.V, 1e-10);
     if (!ref.ok) {
       state.SkipWithError("the reference step did not converge");
-      for (auto _ : state) {
-      }
+      for (auto _ : state) {}
       return;
     }
     start.W = ref.W;
@@ -199,26 +206,52 @@ void sizesAndStiffness(benchmark::internal::Benchmark* b) {
 // Explicit at dt = 1e-4 is stable at every size here (its limit shrinks with the edge length, to
 // about 1.3e-4 at 10242 nodes); the implicit rows run at 1/240. cvode's refactor is not used.
 BENCHMARK_CAPTURE(BM_Step, explicit, "explicit", "cholmod", "every_step", 1e-4)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, implicit_cholmod_every_step, "implicit_euler", "cholmod", "every_step", 1.0 / 240)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, implicit_cholmod_when_needed, "implicit_euler", "cholmod", "when_needed", 1.0 / 240)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, implicit_cholmod_never, "implicit_euler", "cholmod", "never", 1.0 / 240)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, implicit_ldlt_every_step, "implicit_euler", "ldlt", "every_step", 1.0 / 240)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, implicit_ldlt_when_needed, "implicit_euler", "ldlt", "when_needed", 1.0 / 240)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, implicit_ldlt_never, "implicit_euler", "ldlt", "never", 1.0 / 240)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, implicit_cg, "implicit_euler", "cg", "every_step", 1.0 / 240)->Apply(sizes);
-BENCHMARK_CAPTURE(BM_Step, cvode_cholmod, "cvode", "cholmod", "when_needed", 1.0 / 240)->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, implicit_cholmod_every_step, "implicit_euler", "cholmod", "every_step",
+                  1.0 / 240)
+    ->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, implicit_cholmod_when_needed, "implicit_euler", "cholmod", "when_needed",
+                  1.0 / 240)
+    ->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, implicit_cholmod_never, "implicit_euler", "cholmod", "never", 1.0 / 240)
+    ->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, implicit_ldlt_every_step, "implicit_euler", "ldlt", "every_step",
+                  1.0 / 240)
+    ->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, implicit_ldlt_when_needed, "implicit_euler", "ldlt", "when_needed",
+                  1.0 / 240)
+    ->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, implicit_ldlt_never, "implicit_euler", "ldlt", "never", 1.0 / 240)
+    ->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, implicit_cg, "implicit_euler", "cg", "every_step", 1.0 / 240)
+    ->Apply(sizes);
+BENCHMARK_CAPTURE(BM_Step, cvode_cholmod, "cvode", "cholmod", "when_needed", 1.0 / 240)
+    ->Apply(sizes);
 BENCHMARK_CAPTURE(BM_Step, cvode_klu, "cvode", "klu", "when_needed", 1.0 / 240)->Apply(sizes);
 
 BENCHMARK_CAPTURE(BM_StepAccuracy, every_step, "every_step")->Apply(accuracyCases);
 BENCHMARK_CAPTURE(BM_StepAccuracy, never, "never")->Apply(accuracyCases);
 
-BENCHMARK_CAPTURE(BM_SimulatedSecond, explicit, "explicit", "cholmod", "every_step")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cholmod_every_step, "implicit_euler", "cholmod", "every_step")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cholmod_when_needed, "implicit_euler", "cholmod", "when_needed")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cholmod_never, "implicit_euler", "cholmod", "never")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_ldlt_every_step, "implicit_euler", "ldlt", "every_step")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_ldlt_when_needed, "implicit_euler", "ldlt", "when_needed")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_ldlt_never, "implicit_euler", "ldlt", "never")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cg, "implicit_euler", "cg", "every_step")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, cvode_cholmod, "cvode", "cholmod", "when_needed")->Apply(sizesAndStiffness);
-BENCHMARK_CAPTURE(BM_SimulatedSecond, cvode_klu, "cvode", "klu", "when_needed")->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, explicit, "explicit", "cholmod", "every_step")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cholmod_every_step, "implicit_euler", "cholmod",
+                  "every_step")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cholmod_when_needed, "implicit_euler", "cholmod",
+                  "when_needed")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cholmod_never, "implicit_euler", "cholmod", "never")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_ldlt_every_step, "implicit_euler", "ldlt",
+                  "every_step")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_ldlt_when_needed, "implicit_euler", "ldlt",
+                  "when_needed")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_ldlt_never, "implicit_euler", "ldlt", "never")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, implicit_cg, "implicit_euler", "cg", "every_step")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, cvode_cholmod, "cvode", "cholmod", "when_needed")
+    ->Apply(sizesAndStiffness);
+BENCHMARK_CAPTURE(BM_SimulatedSecond, cvode_klu, "cvode", "klu", "when_needed")
+    ->Apply(sizesAndStiffness);

@@ -22,10 +22,12 @@ struct SqueezedBall {
   Eigen::VectorXd X, V, external;
 
   explicit SqueezedBall(const std::vector<std::string>& sets = {}) {
-    e = experiments::prepareExperiment(
-        experiments::loadConfig(std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml", sets));
-    dyn = std::make_unique<solvers::RobotDynamics>(*e.robot, *e.gas, e.config.robot.springs.damping);
-    contact = std::make_unique<solvers::ContactResolver>(e.obstacles, *e.robot, e.resolved.contact_tolerance);
+    e = experiments::prepareExperiment(experiments::loadConfig(
+        std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml", sets));
+    dyn =
+        std::make_unique<solvers::RobotDynamics>(*e.robot, *e.gas, e.config.robot.springs.damping);
+    contact = std::make_unique<solvers::ContactResolver>(e.obstacles, *e.robot,
+                                                         e.resolved.contact_tolerance);
     // Drive the ball straight down into the rim: 120 steps of 0.0025 s put it in the squeeze.
     X = e.robot->restPositions();
     V = Eigen::VectorXd::Zero(X.size());
@@ -35,11 +37,13 @@ struct SqueezedBall {
     for (int k = 0; k < 120; ++k) {
       const Eigen::Vector3d c = e.robot->centroid(X);
       Eigen::Vector3d vc = Eigen::Vector3d::Zero();
-      for (int i = 0; i < e.robot->numNodes(); ++i) vc += e.robot->masses()[i] * V.segment<3>(3 * i);
+      for (int i = 0; i < e.robot->numNodes(); ++i)
+        vc += e.robot->masses()[i] * V.segment<3>(3 * i);
       Eigen::Vector3d err = e.config.robot.goal - c;
       if (err.norm() > e.resolved.lookahead) err *= e.resolved.lookahead / err.norm();
       const Eigen::Vector3d a = kp * err - kd * vc / e.robot->totalMass();
-      for (int i = 0; i < e.robot->numNodes(); ++i) external.segment<3>(3 * i) = e.robot->masses()[i] * a;
+      for (int i = 0; i < e.robot->numNodes(); ++i)
+        external.segment<3>(3 * i) = e.robot->masses()[i] * a;
       const Eigen::VectorXd Xp = X;
       integ->step(*dyn, external, e.config.simulation.dt, X, V);
       contact->resolve(Xp, X, V);
@@ -52,9 +56,11 @@ SqueezedBall& ball() {
   return b;
 }
 
-void BM_IntegratorStep(benchmark::State& state, const char* integrator, const char* solver, const char* refactor) {
+void BM_IntegratorStep(benchmark::State& state, const char* integrator, const char* solver,
+                       const char* refactor) {
   SqueezedBall& b = ball();
-  auto integ = solvers::Integrator::create(integrator, {.linear_solver = solver, .refactor = refactor});
+  auto integ =
+      solvers::Integrator::create(integrator, {.linear_solver = solver, .refactor = refactor});
   Eigen::VectorXd X = b.X, V = b.V;
   int factorisations = 0, steps = 0;
   for (auto _ : state) {
@@ -82,7 +88,8 @@ void BM_ProximityAllNodes(benchmark::State& state) {
   SqueezedBall& b = ball();
   const double margin = 2 * b.e.robot->longestRestEdge();
   for (auto _ : state)
-    for (int i = 0; i < b.e.robot->numNodes(); ++i) benchmark::DoNotOptimize(b.e.obstacles.proximity(b.X.segment<3>(3 * i), margin));
+    for (int i = 0; i < b.e.robot->numNodes(); ++i)
+      benchmark::DoNotOptimize(b.e.obstacles.proximity(b.X.segment<3>(3 * i), margin));
 }
 
 void BM_SweptTestAllNodes(benchmark::State& state) {
@@ -90,7 +97,8 @@ void BM_SweptTestAllNodes(benchmark::State& state) {
   const Eigen::VectorXd Xn = b.X + b.e.config.simulation.dt * b.V;
   for (auto _ : state)
     for (int i = 0; i < b.e.robot->numNodes(); ++i)
-      benchmark::DoNotOptimize(b.e.obstacles.firstEntry(b.X.segment<3>(3 * i), Xn.segment<3>(3 * i)));
+      benchmark::DoNotOptimize(
+          b.e.obstacles.firstEntry(b.X.segment<3>(3 * i), Xn.segment<3>(3 * i)));
 }
 
 void BM_ForceEvaluation(benchmark::State& state) {
@@ -103,8 +111,8 @@ void BM_ForceEvaluation(benchmark::State& state) {
 // counters are the runner's own per-step mean and step count.
 void BM_BallInCupRun(benchmark::State& state, std::vector<std::string> sets) {
   sets.push_back("output.frames_every=0");
-  experiments::PreparedExperiment e = experiments::prepareExperiment(
-      experiments::loadConfig(std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml", sets));
+  experiments::PreparedExperiment e = experiments::prepareExperiment(experiments::loadConfig(
+      std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml", sets));
   experiments::RunOptions opt;
   opt.out_dir = (std::filesystem::temp_directory_path() / "softpath_bench_run").string();
   double mean_step = 0, steps = 0;
@@ -112,7 +120,8 @@ void BM_BallInCupRun(benchmark::State& state, std::vector<std::string> sets) {
     const auto summary = experiments::runExperiment(e, opt);
     mean_step = summary.result["timing"]["mean_step_s"];
     steps = summary.result["timing"]["steps"];
-    if (!summary.result["success"].get<bool>()) state.SkipWithError("Ball in Cup did not reach the goal");
+    if (!summary.result["success"].get<bool>())
+      state.SkipWithError("Ball in Cup did not reach the goal");
   }
   state.counters["mean_step_ms"] = 1e3 * mean_step;
   state.counters["steps"] = steps;
@@ -121,21 +130,28 @@ void BM_BallInCupRun(benchmark::State& state, std::vector<std::string> sets) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_BallInCupRun, default, std::vector<std::string>{})->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BallInCupRun, every_step, std::vector<std::string>{"simulation.refactor=every_step"})
+BENCHMARK_CAPTURE(BM_BallInCupRun, default, std::vector<std::string>{})
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BallInCupRun, every_step,
+                  std::vector<std::string>{"simulation.refactor=every_step"})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BallInCupRun, never, std::vector<std::string>{"simulation.refactor=never"})
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_BallInCupRun, cg, std::vector<std::string>{"simulation.linear_solver=cg"})->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_BallInCupRun, cg, std::vector<std::string>{"simulation.linear_solver=cg"})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_BallInCupRun, explicit_dt_0_001,
                   std::vector<std::string>{"simulation.integrator=explicit", "simulation.dt=0.001"})
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_IntegratorStep, explicit, "explicit", "cholmod", "every_step");
-BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_every_step, "implicit_euler", "cholmod", "every_step");
-BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_when_needed, "implicit_euler", "cholmod", "when_needed");
+BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_every_step, "implicit_euler", "cholmod",
+                  "every_step");
+BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_when_needed, "implicit_euler", "cholmod",
+                  "when_needed");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cholmod_never, "implicit_euler", "cholmod", "never");
-BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_ldlt_every_step, "implicit_euler", "ldlt", "every_step");
-BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_ldlt_when_needed, "implicit_euler", "ldlt", "when_needed");
+BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_ldlt_every_step, "implicit_euler", "ldlt",
+                  "every_step");
+BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_ldlt_when_needed, "implicit_euler", "ldlt",
+                  "when_needed");
 BENCHMARK_CAPTURE(BM_IntegratorStep, implicit_cg, "implicit_euler", "cg", "every_step");
 BENCHMARK(BM_ContactResolve);
 BENCHMARK(BM_ProximityAllNodes);

@@ -42,20 +42,24 @@ struct SqueezedBallRun {
     e = experiments::prepareExperiment(
         experiments::loadConfig(std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml",
                                 {"volume.method=" + method, "volume.tolerance=0.01"}));
-    dyn = std::make_unique<solvers::RobotDynamics>(*e.robot, *e.gas, e.config.robot.springs.damping);
-    contact = std::make_unique<solvers::ContactResolver>(e.obstacles, *e.robot, e.resolved.contact_tolerance);
+    dyn =
+        std::make_unique<solvers::RobotDynamics>(*e.robot, *e.gas, e.config.robot.springs.damping);
+    contact = std::make_unique<solvers::ContactResolver>(e.obstacles, *e.robot,
+                                                         e.resolved.contact_tolerance);
     integ = solvers::Integrator::create("implicit_euler");
     auto volume = solvers::VolumeMethod::create(e.config.volume);
     const core::SpringNetwork& net = *e.robot;
     const double h = e.config.simulation.dt;
-    Eigen::VectorXd X = net.restPositions(), V = Eigen::VectorXd::Zero(X.size()), external(X.size());
+    Eigen::VectorXd X = net.restPositions(), V = Eigen::VectorXd::Zero(X.size()),
+                    external(X.size());
     for (int k = 0; k < 160; ++k) {
       const Eigen::Vector3d c = net.centroid(X);
       Eigen::Vector3d vc = Eigen::Vector3d::Zero();
       for (int i = 0; i < net.numNodes(); ++i) vc += net.masses()[i] * V.segment<3>(3 * i);
       Eigen::Vector3d err = e.config.robot.goal - c;
       if (err.norm() > e.resolved.lookahead) err *= e.resolved.lookahead / err.norm();
-      const Eigen::Vector3d a = e.config.simulation.path_gain * err - e.resolved.path_damping * vc / net.totalMass();
+      const Eigen::Vector3d a =
+          e.config.simulation.path_gain * err - e.resolved.path_damping * vc / net.totalMass();
       for (int i = 0; i < net.numNodes(); ++i) external.segment<3>(3 * i) = net.masses()[i] * a;
       StepInput s{X, V, external, X, V, {}};
       integ->step(*dyn, external, h, s.X_pred, s.V_pred);
@@ -76,7 +80,8 @@ SqueezedBallRun& run(const std::string& method) {
 }
 
 void perStep(benchmark::State& state, double steps) {
-  state.counters["per_step"] = benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["per_step"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 // The local method's whole step over its squeeze.
@@ -99,7 +104,8 @@ void BM_VolumeLocalWholeStep(benchmark::State& state) {
 
 // The global method's volume phase alone, on the steps of `from`'s squeeze (at most
 // `max_steps` of them: SLSQP takes seconds each).
-void BM_VolumePhase(benchmark::State& state, const char* from, const char* algorithm, int max_steps) {
+void BM_VolumePhase(benchmark::State& state, const char* from, const char* algorithm,
+                    int max_steps) {
   SqueezedBallRun& b = run(from);
   core::VolumeConfig cfg = b.e.config.volume;
   cfg.method = "global_nlopt";
@@ -129,11 +135,13 @@ void BM_VolumePhase(benchmark::State& state, const char* from, const char* algor
 BENCHMARK(BM_VolumeLocalWholeStep)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_VolumePhase, squeeze_auglag_lbfgs, "global_nlopt", "auglag_lbfgs", 1000)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_VolumePhase, squeeze_ccsaq, "global_nlopt", "ccsaq", 1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_VolumePhase, squeeze_ccsaq, "global_nlopt", "ccsaq", 1000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_VolumePhase, squeeze_slsqp_3_steps, "global_nlopt", "slsqp", 3)
     ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_VolumePhase, large_correction_auglag_lbfgs, "local_pressure", "auglag_lbfgs", 1000)
+BENCHMARK_CAPTURE(BM_VolumePhase, large_correction_auglag_lbfgs, "local_pressure", "auglag_lbfgs",
+                  1000)
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_VolumePhase, large_correction_ccsaq, "local_pressure", "ccsaq", 1000)
     ->Unit(benchmark::kMillisecond);

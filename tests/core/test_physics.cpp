@@ -93,7 +93,8 @@ TEST(SpringNetwork, ElasticGradientMatchesFiniteDifferences) {
   const Eigen::VectorXd X = perturbed(net.restPositions(), 0.2, 3);
   Eigen::VectorXd g = Eigen::VectorXd::Zero(X.size());
   net.addElasticGradient(X, g);
-  const Eigen::VectorXd fd = finiteDifferenceGradient([&](const Eigen::VectorXd& Y) { return net.elasticEnergy(Y); }, X);
+  const Eigen::VectorXd fd =
+      finiteDifferenceGradient([&](const Eigen::VectorXd& Y) { return net.elasticEnergy(Y); }, X);
   EXPECT_LT((g - fd).norm(), 1e-6 * (1 + fd.norm()));
   EXPECT_NEAR(net.elasticEnergy(net.restPositions()), 0.0, 1e-20);
 }
@@ -111,12 +112,14 @@ TEST(Volume, GradientMatchesFiniteDifferencesAndFaceAreaNormals) {
   const TriangleMesh m = octahedron(1.0);
   const Eigen::VectorXd X = perturbed(stackPositions(m), 0.25, 11);
   const Eigen::VectorXd g = prismVolumeGradient(X, m.F);
-  const Eigen::VectorXd fd = finiteDifferenceGradient([&](const Eigen::VectorXd& Y) { return prismVolume(Y, m.F); }, X);
+  const Eigen::VectorXd fd =
+      finiteDifferenceGradient([&](const Eigen::VectorXd& Y) { return prismVolume(Y, m.F); }, X);
   EXPECT_LT((g - fd).norm(), 1e-8);
   // On a closed surface dV/dx_i equals the sum of A_f n_f / 3 over the faces of i.
   Eigen::VectorXd an = Eigen::VectorXd::Zero(X.size());
   for (int f = 0; f < m.F.rows(); ++f) {
-    const Eigen::Vector3d a = X.segment<3>(3 * m.F(f, 0)), b = X.segment<3>(3 * m.F(f, 1)), c = X.segment<3>(3 * m.F(f, 2));
+    const Eigen::Vector3d a = X.segment<3>(3 * m.F(f, 0)), b = X.segment<3>(3 * m.F(f, 1)),
+                          c = X.segment<3>(3 * m.F(f, 2));
     for (int k = 0; k < 3; ++k) an.segment<3>(3 * m.F(f, k)) += (b - a).cross(c - a) / 6.0;
   }
   EXPECT_LT((g - an).norm(), 1e-12);
@@ -135,8 +138,8 @@ TEST(PressureModel, ForcesAreMinusPotentialGradientAndRestIsEquilibrium) {
   f.setZero();
   const double V = gas.addForces(X, m.F, f, g);
   EXPECT_NEAR(V, prismVolume(X, m.F), 1e-12);
-  const Eigen::VectorXd fd =
-      finiteDifferenceGradient([&](const Eigen::VectorXd& Y) { return gas.potential(prismVolume(Y, m.F)); }, X);
+  const Eigen::VectorXd fd = finiteDifferenceGradient(
+      [&](const Eigen::VectorXd& Y) { return gas.potential(prismVolume(Y, m.F)); }, X);
   EXPECT_LT((f + fd).norm(), 1e-6 * (1 + fd.norm()));
   // Compressed gas pushes outward: the gauge pressure has the sign of V0 - V.
   EXPECT_GT(gas.gaugePressure(0.9 * V0), 0);
@@ -162,5 +165,6 @@ TEST(Limits, ReportsWhichLimitBroke) {
   // Uniform scaling by 0.93: strain 0.07 but volume 0.80 of rest: pressure change 0.25.
   const LimitCheck squeezed = checkLimits(net, gas, 0.93 * net.restPositions(), limits);
   EXPECT_EQ(squeezed.violation, LimitViolation::Pressure);
-  EXPECT_EQ(checkLimits(net, gas, -1.0 * net.restPositions(), limits).violation, LimitViolation::Inverted);
+  EXPECT_EQ(checkLimits(net, gas, -1.0 * net.restPositions(), limits).violation,
+            LimitViolation::Inverted);
 }

@@ -48,14 +48,15 @@ std::string with(const std::string& line_prefix, const std::string& replacement)
   return s.replace(at, end - at, replacement);
 }
 
-const char* const kTetraObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+const char* const kTetraObj =
+    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
 
 struct Case {
   std::string name;
   // files to write: name -> content (the config is "config.yaml" unless the command says otherwise)
   std::vector<std::pair<std::string, std::string>> files;
-  std::string command;                  // after the binary; {dir} is the case folder
-  std::vector<std::string> expect;      // substrings of stderr: file, key or line, what to do
+  std::string command;              // after the binary; {dir} is the case folder
+  std::vector<std::string> expect;  // substrings of stderr: file, key or line, what to do
 };
 
 std::string robotMeshConfig(const std::string& mesh) {
@@ -66,111 +67,194 @@ std::vector<Case> cases() {
   const std::string run = "run {dir}/config.yaml --out {dir}/out --quiet";
   return {
       {"MissingConfigFile", {}, "run {dir}/absent.yaml --quiet", {"absent.yaml", "not found"}},
-      {"MissingRobotMeshFile", {{"config.yaml", robotMeshConfig("robot.obj")}}, run,
+      {"MissingRobotMeshFile",
+       {{"config.yaml", robotMeshConfig("robot.obj")}},
+       run,
        {"config.yaml:8", "robot.shape.mesh", "robot.obj", "not found"}},
       {"MissingObstacleMeshFile",
-       {{"config.yaml", with("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}", "  - mesh: walls.stl")}}, run,
+       {{"config.yaml",
+         with("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}", "  - mesh: walls.stl")}},
+       run,
        {"config.yaml:5", "obstacles[0].mesh", "walls.stl", "not found"}},
-      {"MalformedYamlUnclosedList", {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 0, 3")}}, run,
+      {"MalformedYamlUnclosedList",
+       {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 0, 3")}},
+       run,
        {"config.yaml:", "YAML"}},
-      {"MalformedYamlBadIndentation", {{"config.yaml", with("  max_steps: 50", "    max_steps: 50")}}, run,
+      {"MalformedYamlBadIndentation",
+       {{"config.yaml", with("  max_steps: 50", "    max_steps: 50")}},
+       run,
        {"config.yaml:", "YAML"}},
       // yaml-cpp alone would loop forever here, allocating (tests/fuzz/regressions/config/).
-      {"MalformedYamlStrayComma", {{"config.yaml", "# a list, not a config\n- a\n,\n"}}, run,
+      {"MalformedYamlStrayComma",
+       {{"config.yaml", "# a list, not a config\n- a\n,\n"}},
+       run,
        {"config.yaml:3", "malformed YAML", "','", "inside [...] or {...}"}},
-      {"UnknownKeyWithSuggestion", {{"config.yaml", with("  dt: 0.0025", "  dtt: 0.0025")}}, run,
+      {"UnknownKeyWithSuggestion",
+       {{"config.yaml", with("  dt: 0.0025", "  dtt: 0.0025")}},
+       run,
        {"config.yaml:14", "simulation.dtt", "did you mean", "dt"}},
-      {"UnknownSectionWithSuggestion", {{"config.yaml", with("output: {frames_every: 0}", "ouptut: {frames_every: 0}")}},
-       run, {"config.yaml:16", "ouptut", "did you mean", "output"}},
-      {"UnknownKeyOnTheCommandLine", {{"config.yaml", kBase}}, run + " --set simulation.integrater=explicit",
+      {"UnknownSectionWithSuggestion",
+       {{"config.yaml", with("output: {frames_every: 0}", "ouptut: {frames_every: 0}")}},
+       run,
+       {"config.yaml:16", "ouptut", "did you mean", "output"}},
+      {"UnknownKeyOnTheCommandLine",
+       {{"config.yaml", kBase}},
+       run + " --set simulation.integrater=explicit",
        {"--set simulation.integrater", "did you mean", "simulation.integrator"}},
-      {"DuplicateKey", {{"config.yaml", with("  max_steps: 50", "  max_steps: 50\n  max_steps: 60")}}, run,
+      {"DuplicateKey",
+       {{"config.yaml", with("  max_steps: 50", "  max_steps: 50\n  max_steps: 60")}},
+       run,
        {"config.yaml:16", "simulation.max_steps", "duplicate"}},
-      {"WrongTypeStringForNumber", {{"config.yaml", with("  dt: 0.0025", "  dt: fast")}}, run,
+      {"WrongTypeStringForNumber",
+       {{"config.yaml", with("  dt: 0.0025", "  dt: fast")}},
+       run,
        {"config.yaml:14", "simulation.dt", "number", "fast"}},
-      {"WrongTypeVectorLength", {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 3]")}}, run,
+      {"WrongTypeVectorLength",
+       {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 3]")}},
+       run,
        {"config.yaml:9", "robot.start", "3"}},
-      {"WrongTypeFractionalInteger", {{"config.yaml", with("  max_steps: 50", "  max_steps: 50.5")}}, run,
+      {"WrongTypeFractionalInteger",
+       {{"config.yaml", with("  max_steps: 50", "  max_steps: 50.5")}},
+       run,
        {"config.yaml:15", "simulation.max_steps", "integer"}},
-      {"NanMass", {{"config.yaml", with("  mass: 1.0", "  mass: .nan")}}, run, {"config.yaml:11", "robot.mass", "finite"}},
-      {"InfiniteStiffness", {{"config.yaml", with("  springs:", "  springs: {stiffness: .inf, damping: 2.0}")}}, run,
+      {"NanMass",
+       {{"config.yaml", with("  mass: 1.0", "  mass: .nan")}},
+       run,
+       {"config.yaml:11", "robot.mass", "finite"}},
+      {"InfiniteStiffness",
+       {{"config.yaml", with("  springs:", "  springs: {stiffness: .inf, damping: 2.0}")}},
+       run,
        {"config.yaml:12", "robot.springs.stiffness", "finite"}},
-      {"NegativeMass", {{"config.yaml", with("  mass: 1.0", "  mass: -1")}}, run,
+      {"NegativeMass",
+       {{"config.yaml", with("  mass: 1.0", "  mass: -1")}},
+       run,
        {"config.yaml:11", "robot.mass", "positive", "-1"}},
-      {"ZeroMass", {{"config.yaml", with("  mass: 1.0", "  mass: 0")}}, run, {"config.yaml:11", "robot.mass", "positive"}},
-      {"NegativeStiffness", {{"config.yaml", with("  springs:", "  springs: {stiffness: -200, damping: 2.0}")}}, run,
+      {"ZeroMass",
+       {{"config.yaml", with("  mass: 1.0", "  mass: 0")}},
+       run,
+       {"config.yaml:11", "robot.mass", "positive"}},
+      {"NegativeStiffness",
+       {{"config.yaml", with("  springs:", "  springs: {stiffness: -200, damping: 2.0}")}},
+       run,
        {"config.yaml:12", "robot.springs.stiffness", "positive"}},
-      {"ZeroStiffness", {{"config.yaml", with("  springs:", "  springs: {stiffness: 0, damping: 2.0}")}}, run,
+      {"ZeroStiffness",
+       {{"config.yaml", with("  springs:", "  springs: {stiffness: 0, damping: 2.0}")}},
+       run,
        {"config.yaml:12", "robot.springs.stiffness", "positive"}},
-      {"ZeroDt", {{"config.yaml", with("  dt: 0.0025", "  dt: 0")}}, run, {"config.yaml:14", "simulation.dt", "positive"}},
-      {"NegativeDt", {{"config.yaml", with("  dt: 0.0025", "  dt: -0.001")}}, run,
+      {"ZeroDt",
+       {{"config.yaml", with("  dt: 0.0025", "  dt: 0")}},
+       run,
        {"config.yaml:14", "simulation.dt", "positive"}},
-      {"InfiniteDt", {{"config.yaml", with("  dt: 0.0025", "  dt: .inf")}}, run, {"config.yaml:14", "simulation.dt", "finite"}},
-      {"ZeroRobotRadius", {{"config.yaml", with("    icosphere:", "    icosphere: {radius: 0, subdivisions: 1}")}}, run,
+      {"NegativeDt",
+       {{"config.yaml", with("  dt: 0.0025", "  dt: -0.001")}},
+       run,
+       {"config.yaml:14", "simulation.dt", "positive"}},
+      {"InfiniteDt",
+       {{"config.yaml", with("  dt: 0.0025", "  dt: .inf")}},
+       run,
+       {"config.yaml:14", "simulation.dt", "finite"}},
+      {"ZeroRobotRadius",
+       {{"config.yaml", with("    icosphere:", "    icosphere: {radius: 0, subdivisions: 1}")}},
+       run,
        {"config.yaml:8", "robot.shape.icosphere.radius", "positive"}},
       {"NegativeCylinderRadius",
-       {{"config.yaml", with("    icosphere:", "    cylinder: {radius: -0.5, length: 2}")}}, run,
+       {{"config.yaml", with("    icosphere:", "    cylinder: {radius: -0.5, length: 2}")}},
+       run,
        {"config.yaml:8", "robot.shape.cylinder.radius", "positive"}},
       {"NanObstacleRadius",
-       {{"config.yaml", with("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}", "  - sphere: {radius: .nan}")}}, run,
+       {{"config.yaml",
+         with("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}", "  - sphere: {radius: .nan}")}},
+       run,
        {"config.yaml:5", "obstacles[0].sphere.radius", "finite"}},
       {"DtBeyondTheExplicitStabilityLimit",
-       {{"config.yaml", with("  dt: 0.0025", "  dt: 0.05\n  integrator: explicit")}}, run,
+       {{"config.yaml", with("  dt: 0.0025", "  dt: 0.05\n  integrator: explicit")}},
+       run,
        {"config.yaml:14", "simulation.dt", "explicit", "stability limit", "implicit_euler"}},
       {"WorkspaceMinEqualsMax",
-       {{"config.yaml", with("workspace:", "workspace: {min: [-4, -4, 6], max: [4, 4, 6]}")}}, run,
+       {{"config.yaml", with("workspace:", "workspace: {min: [-4, -4, 6], max: [4, 4, 6]}")}},
+       run,
        {"config.yaml:3", "workspace", "must be less than"}},
       {"WorkspaceMinAboveMax",
-       {{"config.yaml", with("workspace:", "workspace: {min: [4, -4, -2], max: [-4, 4, 6]}")}}, run,
+       {{"config.yaml", with("workspace:", "workspace: {min: [4, -4, -2], max: [-4, 4, 6]}")}},
+       run,
        {"config.yaml:3", "workspace", "must be less than"}},
-      {"StartOutsideTheWorkspace", {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 0, 30]")}}, run,
+      {"StartOutsideTheWorkspace",
+       {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 0, 30]")}},
+       run,
        {"config.yaml:9", "robot.start", "outside the workspace"}},
-      {"GoalOutsideTheWorkspace", {{"config.yaml", with("  goal: [2, 2, 1]", "  goal: [-9, 2, 1]")}}, run,
+      {"GoalOutsideTheWorkspace",
+       {{"config.yaml", with("  goal: [2, 2, 1]", "  goal: [-9, 2, 1]")}},
+       run,
        {"config.yaml:10", "robot.goal", "outside the workspace"}},
-      {"StartInsideAnObstacle", {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 0, -0.5]")}}, run,
+      {"StartInsideAnObstacle",
+       {{"config.yaml", with("  start: [0, 0, 3]", "  start: [0, 0, -0.5]")}},
+       run,
        {"config.yaml:9", "robot.start", "inside an obstacle", "move the start"}},
-      {"GoalInsideAnObstacle", {{"config.yaml", with("  goal: [2, 2, 1]", "  goal: [0.5, 0.5, -0.5]")}}, run,
+      {"GoalInsideAnObstacle",
+       {{"config.yaml", with("  goal: [2, 2, 1]", "  goal: [0.5, 0.5, -0.5]")}},
+       run,
        {"config.yaml:10", "robot.goal", "inside an obstacle", "move the goal"}},
       {"RobotMeshOpen",
-       {{"config.yaml", robotMeshConfig("open.obj")}, {"open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n"}},
-       run, {"config.yaml:8", "open.obj", "robot.shape.mesh", "closed"}},
+       {{"config.yaml", robotMeshConfig("open.obj")},
+        {"open.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\n"}},
+       run,
+       {"config.yaml:8", "open.obj", "robot.shape.mesh", "closed"}},
       {"RobotMeshNonManifold",
        {{"config.yaml", robotMeshConfig("bowtie.obj")},
         {"bowtie.obj",
          "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nv 3 0 0\nv 4 0 0\nv 3 1 0\n"
          "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\nf 2 3 5\nf 2 5 6\n"}},
-       run, {"config.yaml:8", "bowtie.obj", "robot.shape.mesh", "manifold"}},
+       run,
+       {"config.yaml:8", "bowtie.obj", "robot.shape.mesh", "manifold"}},
       {"RobotMeshSelfIntersecting",
        {{"config.yaml", robotMeshConfig("dent.obj")},
-        // A cube with one corner pushed through the opposite corner: one closed surface crossing itself.
+        // A cube with one corner pushed through the opposite corner: one closed surface crossing
+        // itself.
         {"dent.obj",
          "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv -0.5 -0.5 -0.5\nv 0 1 1\n"
-         "f 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n"}},
-       run, {"config.yaml:8", "dent.obj", "robot.shape.mesh", "self-intersecting"}},
-      {"RobotMeshEmpty", {{"config.yaml", robotMeshConfig("empty.obj")}, {"empty.obj", ""}}, run,
+         "f 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\nf 3 4 8\nf 3 8 "
+         "7\nf 4 1 5\nf 4 5 8\n"}},
+       run,
+       {"config.yaml:8", "dent.obj", "robot.shape.mesh", "self-intersecting"}},
+      {"RobotMeshEmpty",
+       {{"config.yaml", robotMeshConfig("empty.obj")}, {"empty.obj", ""}},
+       run,
        {"config.yaml:8", "empty.obj", "robot.shape.mesh", "empty"}},
       {"RobotMeshNanVertex",
        {{"config.yaml", robotMeshConfig("nan.obj")},
         {"nan.obj", "v 0 0 0\nv 1 0 0\nv nan 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n"}},
-       run, {"config.yaml:8", "nan.obj", "robot.shape.mesh", "non-finite"}},
+       run,
+       {"config.yaml:8", "nan.obj", "robot.shape.mesh", "non-finite"}},
       {"RobotMeshBinaryRenamedObj",
-       {{"config.yaml", robotMeshConfig("model.obj")}, {"model.obj", std::string("\x7f" "ELF\x02\x01\x01\0\0\0\xff\xfe\x10", 13)}},
-       run, {"config.yaml:8", "model.obj", "robot.shape.mesh", "not OBJ text"}},
+       {{"config.yaml", robotMeshConfig("model.obj")},
+        {"model.obj", std::string("\x7f"
+                                  "ELF\x02\x01\x01\0\0\0\xff\xfe\x10",
+                                  13)}},
+       run,
+       {"config.yaml:8", "model.obj", "robot.shape.mesh", "not OBJ text"}},
       {"ObstacleMeshWithoutTriangles",
-       {{"config.yaml", with("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}", "  - mesh: points.off")},
+       {{"config.yaml",
+         with("  - box: {min: [-1, -1, -1], max: [1, 1, 0]}", "  - mesh: points.off")},
         {"points.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"}},
-       run, {"config.yaml:5", "points.off", "obstacles[0].mesh", "no faces"}},
+       run,
+       {"config.yaml:5", "points.off", "obstacles[0].mesh", "no faces"}},
       {"SweepUnknownParameterPath",
        {{"config.yaml", kBase},
-        {"sweep.yaml", "name: s\nbase: config.yaml\nparameters:\n  simulation.dtt: [0.001, 0.002]\n"}},
-       "sweep {dir}/sweep.yaml --out {dir}/out --quiet", {"sweep.yaml:4", "simulation.dtt", "did you mean", "simulation.dt"}},
+        {"sweep.yaml",
+         "name: s\nbase: config.yaml\nparameters:\n  simulation.dtt: [0.001, 0.002]\n"}},
+       "sweep {dir}/sweep.yaml --out {dir}/out --quiet",
+       {"sweep.yaml:4", "simulation.dtt", "did you mean", "simulation.dt"}},
       {"SweepShardBeyondItsCount",
        {{"config.yaml", kBase}, {"sweep.yaml", "name: s\nbase: config.yaml\nseeds: [1, 2]\n"}},
-       "sweep {dir}/sweep.yaml --out {dir}/out --shard 3/2 --quiet", {"--shard '3/2'", "K must not exceed N", "1 <= K <= N"}},
+       "sweep {dir}/sweep.yaml --out {dir}/out --shard 3/2 --quiet",
+       {"--shard '3/2'", "K must not exceed N", "1 <= K <= N"}},
       {"SweepZeroJobs",
        {{"config.yaml", kBase}, {"sweep.yaml", "name: s\nbase: config.yaml\nseeds: [1, 2]\n"}},
-       "sweep {dir}/sweep.yaml --out {dir}/out --jobs 0 --quiet", {"--jobs 0", "at least 1"}},
-      {"ValidateRejectsWhatRunRejects", {{"config.yaml", with("  mass: 1.0", "  mass: -1")}}, "validate {dir}/config.yaml",
+       "sweep {dir}/sweep.yaml --out {dir}/out --jobs 0 --quiet",
+       {"--jobs 0", "at least 1"}},
+      {"ValidateRejectsWhatRunRejects",
+       {{"config.yaml", with("  mass: 1.0", "  mass: -1")}},
+       "validate {dir}/config.yaml",
        {"config.yaml:11", "robot.mass", "positive"}},
   };
 }
@@ -183,8 +267,8 @@ struct Output {
 Output runBinary(const std::string& args, const fs::path& dir) {
   const fs::path err = dir / "stderr.txt";
   // A hang is a failure too: 124 from timeout(1), not 2.
-  const std::string cmd = "timeout -k 5 120 " + std::string(SOFTPATH_BINARY) + " " + args + " > " + (dir / "stdout.txt").string() + " 2> " +
-                          err.string() + " < /dev/null";
+  const std::string cmd = "timeout -k 5 120 " + std::string(SOFTPATH_BINARY) + " " + args + " > " +
+                          (dir / "stdout.txt").string() + " 2> " + err.string() + " < /dev/null";
   const int status = std::system(cmd.c_str());
   Output out;
   out.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -199,23 +283,28 @@ class CliBadInput : public ::testing::TestWithParam<Case> {};
 
 TEST_P(CliBadInput, ExitsWithTwoAndAnActionableMessage) {
   const Case& c = GetParam();
-  const fs::path dir = fs::temp_directory_path() / ("softpath_cli_" + c.name + "_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("softpath_cli_" + c.name + "_" + std::to_string(getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   for (const auto& [name, text] : c.files) std::ofstream(dir / name, std::ios::binary) << text;
   std::string command = c.command;
-  for (std::size_t at; (at = command.find("{dir}")) != std::string::npos;) command.replace(at, 5, dir.string());
+  for (std::size_t at; (at = command.find("{dir}")) != std::string::npos;)
+    command.replace(at, 5, dir.string());
   const Output out = runBinary(command, dir);
   EXPECT_EQ(out.code, 2) << out.err;
   // One message, starting with "error:", no stack trace or internal error.
   EXPECT_EQ(out.err.rfind("error: ", 0), 0u) << out.err;
   EXPECT_EQ(out.err.find("internal error"), std::string::npos) << out.err;
-  for (const std::string& e : c.expect) EXPECT_NE(out.err.find(e), std::string::npos) << "no '" << e << "' in: " << out.err;
+  for (const std::string& e : c.expect)
+    EXPECT_NE(out.err.find(e), std::string::npos) << "no '" << e << "' in: " << out.err;
   EXPECT_FALSE(fs::exists(dir / "out" / "result.json")) << "bad input must run nothing";
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, CliBadInput, ::testing::ValuesIn(cases()),
-                         [](const ::testing::TestParamInfo<Case>& info) { return info.param.name; });
+                         [](const ::testing::TestParamInfo<Case>& info) {
+                           return info.param.name;
+                         });
 
 }  // namespace

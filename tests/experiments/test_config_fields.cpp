@@ -70,7 +70,8 @@ TEST(ConfigFields, EveryRegistryNameIsAcceptedAndDocumented) {
       std::vector<std::string> sets = c.with;
       sets.push_back(c.key + "=" + name);
       EXPECT_NO_THROW(parseConfig(kConfig, "t.yaml", ".", sets)) << c.key << "=" << name;
-      EXPECT_NE(row.find("`" + name + "`"), std::string::npos) << c.key << ": `" << name << "` undocumented";
+      EXPECT_NE(row.find("`" + name + "`"), std::string::npos)
+          << c.key << ": `" << name << "` undocumented";
       ++checked;
     }
   }
@@ -88,15 +89,17 @@ TEST(ConfigFields, ANameNoRegistryHasIsRejected) {
 TEST(ConfigFields, ThePageIsCurrent) {
   std::vector<std::string> stale;
   updateReference(page(), stale);
-  EXPECT_TRUE(stale.empty()) << "docs/config-reference.md is stale in `" << (stale.empty() ? "" : stale[0])
-                             << "`: run build/experiments/softpath config-reference docs/config-reference.md --write";
+  EXPECT_TRUE(stale.empty())
+      << "docs/config-reference.md is stale in `" << (stale.empty() ? "" : stale[0])
+      << "`: run build/experiments/softpath config-reference docs/config-reference.md --write";
 }
 
 TEST(ConfigFields, TheDriftCheckSeesAChangedRow) {
   std::string text = page();
   const std::string row = rowOf(text, "simulation.dt");
   ASSERT_FALSE(row.empty());
-  text.replace(text.find(row), row.size(), "| `simulation.dt` | number > 0 [s] | `0.005` | Time step. |");
+  text.replace(text.find(row), row.size(),
+               "| `simulation.dt` | number > 0 [s] | `0.005` | Time step. |");
   std::vector<std::string> stale;
   const std::string fixed = updateReference(text, stale);
   ASSERT_EQ(stale, std::vector<std::string>{"simulation"});
@@ -107,8 +110,10 @@ TEST(ConfigFields, TheDriftCheckSeesAChangedRow) {
 TEST(ConfigFields, DefaultsAndOutputComeFromTheTables) {
   // The loader writes every table row back, with the struct's default when the file has none.
   const nlohmann::json j = configToJson(parseConfig(kConfig, "t.yaml", "."));
-  for (const auto& f : planning::simulationFields().fields) EXPECT_TRUE(j["simulation"].contains(f.name)) << f.name;
-  for (const auto& f : planning::roadmapFields().fields) EXPECT_TRUE(j["roadmap"].contains(f.name)) << f.name;
+  for (const auto& f : planning::simulationFields().fields)
+    EXPECT_TRUE(j["simulation"].contains(f.name)) << f.name;
+  for (const auto& f : planning::roadmapFields().fields)
+    EXPECT_TRUE(j["roadmap"].contains(f.name)) << f.name;
   EXPECT_EQ(j["simulation"]["dt"].get<double>(), core::SimulationConfig{}.dt);
   EXPECT_EQ(j["contact"]["tolerance"], "auto");
 }
@@ -121,7 +126,8 @@ TEST(ConfigFields, LibraryCallersGetTheLoadersBounds) {
     core::checkFields(cfg, planning::roadmapFields());
     FAIL() << "milestones 0 accepted";
   } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("roadmap.milestones: must be a positive integer, got 0"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("roadmap.milestones: must be a positive integer, got 0"),
+              std::string::npos)
         << e.what();
   }
   core::VolumeConfig vol;

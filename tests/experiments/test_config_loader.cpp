@@ -253,11 +253,16 @@ TEST(ConfigLoader, DefaultsFilledWhenKeysAbsent) {
 TEST(ConfigLoader, RefactorPolicies) {
   EXPECT_EQ(parse(kMinimal).simulation.refactor, "when_needed");
   for (const std::string policy : {"every_step", "when_needed", "never"})
-    EXPECT_EQ(parse(kMinimal + "simulation: {refactor: " + policy + "}\n").simulation.refactor, policy);
-  EXPECT_EQ(parse(kMinimal + "simulation: {refactor: never, linear_solver: ldlt}\n").simulation.refactor, "never");
+    EXPECT_EQ(parse(kMinimal + "simulation: {refactor: " + policy + "}\n").simulation.refactor,
+              policy);
+  EXPECT_EQ(
+      parse(kMinimal + "simulation: {refactor: never, linear_solver: ldlt}\n").simulation.refactor,
+      "never");
   // cvode and explicit do not use the policy, so any value passes with them.
-  EXPECT_EQ(parse(kMinimal + "simulation: {integrator: cvode, refactor: never, linear_solver: cg}\n").simulation.refactor,
-            "never");
+  EXPECT_EQ(
+      parse(kMinimal + "simulation: {integrator: cvode, refactor: never, linear_solver: cg}\n")
+          .simulation.refactor,
+      "never");
 }
 
 TEST(ConfigLoader, CvodeWithItsSolversAndTolerances) {
@@ -266,8 +271,8 @@ TEST(ConfigLoader, CvodeWithItsSolversAndTolerances) {
   EXPECT_EQ(d.simulation.linear_solver, "cholmod");
   EXPECT_EQ(d.simulation.rtol, 1e-4);
   EXPECT_TRUE(isAuto(d.simulation.atol));
-  const ExperimentConfig c =
-      parse(kMinimal + "simulation: {integrator: cvode, linear_solver: klu, rtol: 1e-6, atol: 2e-7}\n");
+  const ExperimentConfig c = parse(
+      kMinimal + "simulation: {integrator: cvode, linear_solver: klu, rtol: 1e-6, atol: 2e-7}\n");
   EXPECT_EQ(c.simulation.linear_solver, "klu");
   EXPECT_EQ(c.simulation.rtol, 1e-6);
   EXPECT_EQ(c.simulation.atol, 2e-7);
@@ -276,7 +281,9 @@ TEST(ConfigLoader, CvodeWithItsSolversAndTolerances) {
   EXPECT_EQ(j["simulation"]["atol"], 2e-7);
   EXPECT_EQ(configToJson(d)["simulation"]["atol"], "auto");
   // ldlt and cg solve CVODE's reduced systems as they do implicit Euler's.
-  EXPECT_EQ(parse(kMinimal + "simulation: {integrator: cvode, linear_solver: cg}\n").simulation.linear_solver, "cg");
+  EXPECT_EQ(parse(kMinimal + "simulation: {integrator: cvode, linear_solver: cg}\n")
+                .simulation.linear_solver,
+            "cg");
 }
 
 TEST(ConfigLoader, EmptySectionsAndNumberSpellings) {
@@ -495,20 +502,24 @@ INSTANTIATE_TEST_SUITE_P(
         Rejection{"KluNeedsCvode",
                   kMinimal + "simulation: {integrator: implicit_euler, linear_solver: klu}\n",
                   {},
-                  {"t.yaml:8: simulation.linear_solver", "'klu' works only with simulation.integrator: cvode",
+                  {"t.yaml:8: simulation.linear_solver",
+                   "'klu' works only with simulation.integrator: cvode",
                    "implicit_euler takes cholmod, ldlt or cg"}},
-        Rejection{"KluNeedsCvodeFromSet",
-                  kMinimal,
-                  {"simulation.linear_solver=klu"},
-                  {"t.yaml: --set simulation.linear_solver=klu: simulation.linear_solver", "cvode"}},
-        Rejection{"RefactorNeverNeedsADirectSolver",
-                  kMinimal + "simulation: {refactor: never, linear_solver: cg}\n",
-                  {},
-                  {"t.yaml:8: simulation.refactor", "'never' needs a direct solver", "cholmod or ldlt"}},
+        Rejection{
+            "KluNeedsCvodeFromSet",
+            kMinimal,
+            {"simulation.linear_solver=klu"},
+            {"t.yaml: --set simulation.linear_solver=klu: simulation.linear_solver", "cvode"}},
+        Rejection{
+            "RefactorNeverNeedsADirectSolver",
+            kMinimal + "simulation: {refactor: never, linear_solver: cg}\n",
+            {},
+            {"t.yaml:8: simulation.refactor", "'never' needs a direct solver", "cholmod or ldlt"}},
         Rejection{"UnknownRefactorPolicy",
                   kMinimal + "simulation: {refactor: sometimes}\n",
                   {},
-                  {"t.yaml:8: simulation.refactor", "unknown value 'sometimes'", "every_step", "when_needed", "never"}},
+                  {"t.yaml:8: simulation.refactor", "unknown value 'sometimes'", "every_step",
+                   "when_needed", "never"}},
         Rejection{"RtolNotBelowOne",
                   kMinimal + "simulation: {integrator: cvode, rtol: 1}\n",
                   {},
@@ -521,10 +532,11 @@ INSTANTIATE_TEST_SUITE_P(
                   kMinimal + "simulation: {linear_solver: lu}\n",
                   {},
                   {"t.yaml:8: simulation.linear_solver", "cholmod, ldlt, cg"}},
-        Rejection{"UnknownVolumeAlgorithm",
-                  kMinimal + "volume: {method: global_nlopt, algorithm: cobyla}\n",
-                  {},
-                  {"t.yaml:8: volume.algorithm", "unknown value 'cobyla'", "slsqp, auglag_lbfgs, ccsaq"}},
+        Rejection{
+            "UnknownVolumeAlgorithm",
+            kMinimal + "volume: {method: global_nlopt, algorithm: cobyla}\n",
+            {},
+            {"t.yaml:8: volume.algorithm", "unknown value 'cobyla'", "slsqp, auglag_lbfgs, ccsaq"}},
         Rejection{"VolumeIterationsPositive",
                   kMinimal + "volume: {max_iterations: 0}\n",
                   {},
@@ -991,9 +1003,10 @@ TEST(ConfigLoader, EveryKnownKeyIsDocumented) {
 }
 
 TEST(ConfigLoader, GlobalVolumeMethodAndItsOptimiser) {
-  const ExperimentConfig c = parse(kMinimal +
-                                   "volume: {method: global_nlopt, tolerance: 0.01, algorithm: slsqp,"
-                                   " xtol_rel: 1e-5, max_iterations: 50}\n");
+  const ExperimentConfig c =
+      parse(kMinimal +
+            "volume: {method: global_nlopt, tolerance: 0.01, algorithm: slsqp,"
+            " xtol_rel: 1e-5, max_iterations: 50}\n");
   EXPECT_EQ(c.volume.method, "global_nlopt");
   EXPECT_EQ(c.volume.tolerance, 0.01);
   EXPECT_EQ(c.volume.algorithm, "slsqp");

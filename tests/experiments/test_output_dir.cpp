@@ -2,8 +2,8 @@
 // a second run into it is refused, two runs never mix their files, a reader sees one run or the
 // other, the user's own files stay; signals at any moment of a run, of view --serve and of figures
 // end it with complete output; a full disk ends a run with exit 1 and no temporary file.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/mount.h>
@@ -36,11 +36,15 @@ struct Scratch : softpath::test_support::ScratchDir {
 const std::string kBallInCup = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/ball_in_cup.yaml";
 // Ball in Cup at a fiftieth of its step, to be cut short; and two short runs whose robots differ
 // in size (162 and 642 nodes), so that a mix of their files shows.
-const std::vector<std::string> kLongRun = {"--set", "simulation.dt=0.00005", "--set", "simulation.max_steps=4000000",
-                                           "--set", "output.frames_every=500", "--quiet"};
+const std::vector<std::string> kLongRun = {
+    "--set", "simulation.dt=0.00005",   "--set",  "simulation.max_steps=4000000",
+    "--set", "output.frames_every=500", "--quiet"};
 std::vector<std::string> shortRun(int subdivisions) {
-  return {"--set", "robot.shape.icosphere.subdivisions=" + std::to_string(subdivisions), "--set", "simulation.dt=0.0005",
-          "--set", "simulation.max_steps=1500", "--set", "output.frames_every=20", "--quiet"};
+  return {"--set",  "robot.shape.icosphere.subdivisions=" + std::to_string(subdivisions),
+          "--set",  "simulation.dt=0.0005",
+          "--set",  "simulation.max_steps=1500",
+          "--set",  "output.frames_every=20",
+          "--quiet"};
 }
 
 pid_t start(const fs::path& out, const std::vector<std::string>& extra, const fs::path& log) {
@@ -78,11 +82,14 @@ void expectOneRun(const fs::path& out) {
     }
   EXPECT_GT(frames, 1);
   const std::string log = readFile(out / "log.csv");
-  EXPECT_EQ(static_cast<int>(std::count(log.begin(), log.end(), '\n')), 2 + r["timing"]["steps"].get<int>());
+  EXPECT_EQ(static_cast<int>(std::count(log.begin(), log.end(), '\n')),
+            2 + r["timing"]["steps"].get<int>());
   close(fd);
 }
 
-int exitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+int exitCode(int status) {
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
 
 }  // namespace
 
@@ -91,7 +98,8 @@ TEST(OutputDir, ASecondRunIntoTheSameDirectoryIsRefused) {
   const fs::path out = s.path / "out";
   const pid_t first = start(out, kLongRun, s.path / "first.log");
   ASSERT_GT(first, 0);
-  ASSERT_TRUE(waitForFile(out / ".softpath-staging" / "log.csv", first)) << readFile(s.path / "first.log");
+  ASSERT_TRUE(waitForFile(out / ".softpath-staging" / "log.csv", first))
+      << readFile(s.path / "first.log");
   const pid_t second = start(out, shortRun(2), s.path / "second.log");
   const int second_status = waitOrKill(second, std::chrono::seconds(120));
   EXPECT_EQ(exitCode(second_status), 2) << readFile(s.path / "second.log");
@@ -99,7 +107,8 @@ TEST(OutputDir, ASecondRunIntoTheSameDirectoryIsRefused) {
   EXPECT_NE(err.find("another softpath run"), std::string::npos) << err;
   EXPECT_NE(err.find(".softpath.lock"), std::string::npos) << err;
   ASSERT_EQ(kill(first, SIGINT), 0);
-  EXPECT_EQ(exitCode(waitOrKill(first, std::chrono::seconds(60))), 1) << readFile(s.path / "first.log");
+  EXPECT_EQ(exitCode(waitOrKill(first, std::chrono::seconds(60))), 1)
+      << readFile(s.path / "first.log");
   expectOneRun(out);
   EXPECT_EQ(nlohmann::json::parse(readFile(out / "result.json"))["stopped"], "interrupted");
 }
@@ -111,7 +120,8 @@ TEST(OutputDir, TwoRunsStartedTogetherNeverMixTheirFiles) {
   const pid_t b = start(out, shortRun(3), s.path / "b.log");
   const int ca = exitCode(waitOrKill(a, std::chrono::seconds(180)));
   const int cb = exitCode(waitOrKill(b, std::chrono::seconds(180)));
-  EXPECT_TRUE(ca <= 2 && cb <= 2) << ca << " " << cb << readFile(s.path / "a.log") << readFile(s.path / "b.log");
+  EXPECT_TRUE(ca <= 2 && cb <= 2) << ca << " " << cb << readFile(s.path / "a.log")
+                                  << readFile(s.path / "b.log");
   EXPECT_TRUE(ca != 2 || cb != 2) << "one of them ran";
   expectOneRun(out);
   EXPECT_FALSE(fs::exists(out / ".softpath-staging"));
@@ -120,7 +130,8 @@ TEST(OutputDir, TwoRunsStartedTogetherNeverMixTheirFiles) {
 TEST(OutputDir, AReaderSeesOneRunOrTheOtherWhileASecondRunWritesAndMovesItsFiles) {
   const Scratch s("reader");
   const fs::path out = s.path / "out";
-  ASSERT_LE(exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))), 1)
+  ASSERT_LE(
+      exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))), 1)
       << readFile(s.path / "a.log");
   const pid_t b = start(out, shortRun(3), s.path / "b.log");
   int looks = 0;
@@ -140,21 +151,26 @@ TEST(OutputDir, TheUsersOwnFilesStayAndOnlyTheRunsFramesAreReplaced) {
   fs::create_directories(out / "frames");
   softpath::test_support::writeFile(out / "notes.txt", "mine\n");
   softpath::test_support::writeFile(out / "frames" / "mine.txt", "mine too\n");
-  softpath::test_support::writeFile(out / "frames" / "frame_1.obj", "v 0 0 0\n");  // not a name a run writes
-  softpath::test_support::writeFile(out / "frames" / "frame_999999.obj", "v 0 0 0\n");  // an earlier run's
-  ASSERT_LE(exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))), 1)
+  softpath::test_support::writeFile(out / "frames" / "frame_1.obj",
+                                    "v 0 0 0\n");  // not a name a run writes
+  softpath::test_support::writeFile(out / "frames" / "frame_999999.obj",
+                                    "v 0 0 0\n");  // an earlier run's
+  ASSERT_LE(
+      exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))), 1)
       << readFile(s.path / "a.log");
   EXPECT_EQ(readFile(out / "notes.txt"), "mine\n");
   EXPECT_EQ(readFile(out / "frames" / "mine.txt"), "mine too\n");
   EXPECT_EQ(readFile(out / "frames" / "frame_1.obj"), "v 0 0 0\n");
-  EXPECT_FALSE(fs::exists(out / "frames" / "frame_999999.obj")) << "a frame of an earlier run would mix";
+  EXPECT_FALSE(fs::exists(out / "frames" / "frame_999999.obj"))
+      << "a frame of an earlier run would mix";
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_000000.obj"));
 }
 
 // A SIGTERM at several moments from the very start: the launcher blocks it before the program's
 // libraries load, so even the first milliseconds end with complete output and exit 1. (Before the
 // process has run its first instruction, which on a busy machine can take a millisecond or two
-// after exec, no program can catch it: a parent that must be sure starts it blocked, as sweep does.)
+// after exec, no program can catch it: a parent that must be sure starts it blocked, as sweep
+// does.)
 class EarlySignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(EarlySignal, SigtermInTheFirstMillisecondsStillLeavesCompleteOutput) {
@@ -176,12 +192,16 @@ TEST_P(EarlySignal, SigtermInTheFirstMillisecondsStillLeavesCompleteOutput) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Moments, EarlySignal, ::testing::Values(5, 10, 20, 50, 100),
-                         [](const ::testing::TestParamInfo<int>& info) { return "After" + std::to_string(info.param) + "ms"; });
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return "After" + std::to_string(info.param) + "ms";
+                         });
 
 TEST(Signals, ViewServeEndsOnSighupAndSigtermAsOnCtrlC) {
   const Scratch s("serve");
   const fs::path out = s.path / "out";
-  ASSERT_LE(exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))), 1);
+  ASSERT_LE(
+      exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))),
+      1);
   for (int sig : {SIGHUP, SIGTERM}) {
     const fs::path log = s.path / ("serve" + std::to_string(sig) + ".log");
     const pid_t pid = spawnSoftpath({"view", out.string(), "--serve", "--port", "0"}, log);
@@ -198,10 +218,13 @@ TEST(Signals, ViewServeEndsOnSighupAndSigtermAsOnCtrlC) {
 }
 
 TEST(Signals, FiguresInterruptedEndsWithExitOneAndACompleteViewer) {
-  if (access("/usr/bin/chromium", X_OK) != 0 && !std::getenv("SOFTPATH_CHROMIUM")) GTEST_SKIP() << "no Chromium";
+  if (access("/usr/bin/chromium", X_OK) != 0 && !std::getenv("SOFTPATH_CHROMIUM"))
+    GTEST_SKIP() << "no Chromium";
   const Scratch s("figures");
   const fs::path out = s.path / "out";
-  ASSERT_LE(exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))), 1);
+  ASSERT_LE(
+      exitCode(waitOrKill(start(out, shortRun(2), s.path / "a.log"), std::chrono::seconds(180))),
+      1);
   const fs::path log = s.path / "figures.log";
   const pid_t pid = spawnSoftpath({"figures", out.string()}, log);
   ASSERT_TRUE(waitForFile(out / "viewer.html", pid)) << readFile(log);
@@ -215,7 +238,8 @@ TEST(Signals, FiguresInterruptedEndsWithExitOneAndACompleteViewer) {
     EXPECT_NE(readFile(log).find("interrupted"), std::string::npos) << readFile(log);
   }
   EXPECT_NE(readFile(out / "viewer.html").find("</html>"), std::string::npos);
-  for (const auto& e : fs::recursive_directory_iterator(out)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  for (const auto& e : fs::recursive_directory_iterator(out))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
 }
 
 // A full disk, as root on a 300 KiB tmpfs (the file size limit of test_hostile_inputs.cpp is
@@ -225,15 +249,18 @@ TEST(FullDisk, ARunOnAFullFilesystemEndsWithExitOneNamingThePathAndLeavesNoTempo
   const Scratch s("full_disk");
   const fs::path mnt = s.path / "mnt";
   fs::create_directories(mnt);
-  if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=300k") != 0) GTEST_SKIP() << "cannot mount a tmpfs here";
+  if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=300k") != 0)
+    GTEST_SKIP() << "cannot mount a tmpfs here";
   const fs::path log = s.path / "run.log";
   const int status = waitOrKill(start(mnt / "out", shortRun(2), log), std::chrono::seconds(180));
   const std::string err = readFile(log);
   EXPECT_EQ(exitCode(status), 1) << err;
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
   EXPECT_NE(err.find((mnt / "out").string()), std::string::npos) << err;
-  for (const auto& e : fs::recursive_directory_iterator(mnt)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
-  EXPECT_FALSE(fs::exists(mnt / "out" / ".softpath-staging")) << "the staged files are removed to free the space";
+  for (const auto& e : fs::recursive_directory_iterator(mnt))
+    EXPECT_NE(e.path().extension(), ".tmp") << e.path();
+  EXPECT_FALSE(fs::exists(mnt / "out" / ".softpath-staging"))
+      << "the staged files are removed to free the space";
   umount(mnt.c_str());
 }
 
@@ -249,22 +276,26 @@ TEST_P(SweepCheckSignal, EndsTheCheckingOfItsRunsWithExitOne) {
     masses += std::to_string(1 + i);
     steps += std::to_string(10 + i);
   }
-  softpath::test_support::writeFile(s.path / "sweep.yaml", "name: big\nbase: " + kBallInCup +
-                                                               "\nparameters:\n  robot.mass: " + masses +
-                                                               "]\n  simulation.max_steps: " + steps + "]\n");
+  softpath::test_support::writeFile(
+      s.path / "sweep.yaml", "name: big\nbase: " + kBallInCup + "\nparameters:\n  robot.mass: " +
+                                 masses + "]\n  simulation.max_steps: " + steps + "]\n");
   const fs::path log = s.path / "sweep.log";
-  const pid_t pid = spawnSoftpath({"sweep", (s.path / "sweep.yaml").string(), "--out", (s.path / "out").string()}, log);
+  const pid_t pid = spawnSoftpath(
+      {"sweep", (s.path / "sweep.yaml").string(), "--out", (s.path / "out").string()}, log);
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   ASSERT_EQ(kill(pid, GetParam()), 0);
   const int status = waitOrKill(pid, std::chrono::seconds(20));
   ASSERT_NE(status, -1) << "the sweep went on checking for 20 s after the signal";
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
-  EXPECT_NE(readFile(log).find("interrupted while checking its runs"), std::string::npos) << readFile(log);
+  EXPECT_NE(readFile(log).find("interrupted while checking its runs"), std::string::npos)
+      << readFile(log);
   EXPECT_FALSE(fs::exists(s.path / "out" / "runs")) << "nothing ran";
 }
 
 INSTANTIATE_TEST_SUITE_P(Signals, SweepCheckSignal, ::testing::Values(SIGTERM, SIGINT, SIGHUP),
                          [](const ::testing::TestParamInfo<int>& info) {
-                           return std::string(info.param == SIGTERM ? "Sigterm" : info.param == SIGINT ? "Sigint" : "Sighup");
+                           return std::string(info.param == SIGTERM  ? "Sigterm"
+                                              : info.param == SIGINT ? "Sigint"
+                                                                     : "Sighup");
                          });

@@ -3,8 +3,8 @@
 // a run ended by SIGINT or SIGTERM, or by its wall-clock budget, at a step boundary with complete
 // output; and a sweep interrupted by SIGTERM in the middle: children stopped cleanly, tables
 // complete, resumed on the rerun.
-#include <gtest/gtest.h>
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -34,13 +34,14 @@ struct Scratch : softpath::test_support::ScratchDir {
   explicit Scratch(const std::string& name) : ScratchDir("softpath_reliab_", name) {}
 };
 
-using softpath::test_support::readFile;
 using softpath::test_support::objVertices;
+using softpath::test_support::readFile;
 using softpath::test_support::spawnSoftpath;
 using softpath::test_support::waitOrKill;
 
 int runSoftpath(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > " + log.string() + " 2>&1 < /dev/null";
+  const std::string cmd =
+      std::string(SOFTPATH_BINARY) + " " + args + " > " + log.string() + " 2>&1 < /dev/null";
   const int status = std::system(cmd.c_str());
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
@@ -55,7 +56,8 @@ std::string withoutTiming(const fs::path& result) {
 // Every file under dir/frames by name.
 std::vector<std::pair<std::string, std::string>> frames(const fs::path& dir) {
   std::vector<std::pair<std::string, std::string>> out;
-  for (const auto& e : fs::directory_iterator(dir / "frames")) out.emplace_back(e.path().filename().string(), readFile(e.path()));
+  for (const auto& e : fs::directory_iterator(dir / "frames"))
+    out.emplace_back(e.path().filename().string(), readFile(e.path()));
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -68,7 +70,8 @@ void expectSameRun(const fs::path& a, const fs::path& b) {
   ASSERT_EQ(fa.size(), fb.size());
   for (std::size_t i = 0; i < fa.size(); ++i) {
     EXPECT_EQ(fa[i].first, fb[i].first);
-    EXPECT_TRUE(fa[i].second == fb[i].second) << fa[i].first << " differs between " << a << " and " << b;
+    EXPECT_TRUE(fa[i].second == fb[i].second)
+        << fa[i].first << " differs between " << a << " and " << b;
   }
 }
 
@@ -87,7 +90,8 @@ nlohmann::json expectCompleteOutput(const fs::path& out, const std::string& stop
   try {
     r = nlohmann::json::parse(readFile(out / "result.json"));
   } catch (const std::exception& e) {
-    ADD_FAILURE() << out / "result.json" << " does not parse: " << e.what();
+    ADD_FAILURE() << out / "result.json"
+                  << " does not parse: " << e.what();
     return r;
   }
   EXPECT_EQ(r["stopped"], stopped);
@@ -97,7 +101,8 @@ nlohmann::json expectCompleteOutput(const fs::path& out, const std::string& stop
   EXPECT_EQ(lineCount(out / "log.csv"), 1 + 1 + steps) << "header, start row and one row per step";
   const std::string log = readFile(out / "log.csv");
   const std::size_t last = log.rfind('\n', log.size() - 2);
-  EXPECT_EQ(log.substr(last + 1, log.find(',', last) - last - 1), std::to_string(steps)) << "the last row is the last step";
+  EXPECT_EQ(log.substr(last + 1, log.find(',', last) - last - 1), std::to_string(steps))
+      << "the last row is the last step";
   EXPECT_NO_THROW(nlohmann::json::parse(readFile(out / "roadmap.json")));
   const int nodes = objVertices(out / "rest.obj");
   EXPECT_EQ(nodes, r["robot_nodes"].get<int>());
@@ -106,20 +111,24 @@ nlohmann::json expectCompleteOutput(const fs::path& out, const std::string& stop
   std::snprintf(last_frame, sizeof last_frame, "frame_%06d.obj", steps);
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_000000.obj"));
   EXPECT_TRUE(fs::exists(out / "frames" / last_frame)) << last_frame;
-  for (const auto& e : fs::directory_iterator(out / "frames")) EXPECT_EQ(objVertices(e.path()), nodes) << e.path();
+  for (const auto& e : fs::directory_iterator(out / "frames"))
+    EXPECT_EQ(objVertices(e.path()), nodes) << e.path();
   return r;
 }
 
 // Ball in Cup at a fiftieth of its step: a simulation of many seconds, to be cut short.
-const std::vector<std::string> kLongRun = {"--set", "simulation.dt=0.00005", "--set", "simulation.max_steps=4000000",
-                                           "--set", "output.frames_every=500", "--quiet"};
+const std::vector<std::string> kLongRun = {
+    "--set", "simulation.dt=0.00005",   "--set",  "simulation.max_steps=4000000",
+    "--set", "output.frames_every=500", "--quiet"};
 
 // Processes whose command line mentions `part` (children a sweep left behind).
 int processesMentioning(const std::string& part) {
   int n = 0;
   for (const auto& e : fs::directory_iterator("/proc")) {
     const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos || name == std::to_string(getpid())) continue;
+    if (name.find_first_not_of("0123456789") != std::string::npos ||
+        name == std::to_string(getpid()))
+      continue;
     std::string cmd = readFile(e.path() / "cmdline");
     std::replace(cmd.begin(), cmd.end(), '\0', ' ');
     if (cmd.find(part) != std::string::npos && cmd.find(SOFTPATH_BINARY) != std::string::npos) ++n;
@@ -131,9 +140,12 @@ int processesMentioning(const std::string& part) {
 
 TEST(Determinism, SameConfigAndSeedGiveTheSameResultAndFrames) {
   const Scratch s("det_run");
-  const std::string args = "run " + kBallInCup + " --seed 4 --set output.frames_every=20 --quiet --out ";
-  ASSERT_EQ(runSoftpath(args + (s.path / "a").string(), s.path / "a.log"), 0) << readFile(s.path / "a.log");
-  ASSERT_EQ(runSoftpath(args + (s.path / "b").string(), s.path / "b.log"), 0) << readFile(s.path / "b.log");
+  const std::string args =
+      "run " + kBallInCup + " --seed 4 --set output.frames_every=20 --quiet --out ";
+  ASSERT_EQ(runSoftpath(args + (s.path / "a").string(), s.path / "a.log"), 0)
+      << readFile(s.path / "a.log");
+  ASSERT_EQ(runSoftpath(args + (s.path / "b").string(), s.path / "b.log"), 0)
+      << readFile(s.path / "b.log");
   expectSameRun(s.path / "a", s.path / "b");
 }
 
@@ -158,9 +170,10 @@ TEST(Determinism, SweepGivesTheSameRunsWithOneJobAndWithTwo) {
 TEST(Interruption, SigtermStopsASweepCleanlyAndTheRerunResumesIt) {
   const Scratch s("sweep_term");
   // Six runs of about a second each (a tenth of Ball in Cup's step), two at a time.
-  std::ofstream(s.path / "sweep.yaml") << "name: term\nbase: " << kBallInCup
-                                       << "\nseeds: [1, 2, 3, 4, 5, 6]\n"
-                                          "set: {output.frames_every: 0, simulation.dt: 0.00025, simulation.max_steps: 40000}\n";
+  std::ofstream(s.path / "sweep.yaml")
+      << "name: term\nbase: " << kBallInCup
+      << "\nseeds: [1, 2, 3, 4, 5, 6]\n"
+         "set: {output.frames_every: 0, simulation.dt: 0.00025, simulation.max_steps: 40000}\n";
   const fs::path out = s.path / "out";
   const std::string sweep = (s.path / "sweep.yaml").string(), out_s = out.string();
   const fs::path log = s.path / "first.log";
@@ -196,12 +209,15 @@ TEST(Interruption, SigtermStopsASweepCleanlyAndTheRerunResumesIt) {
   EXPECT_EQ(csv.rfind("run_id,base,", 0), 0u) << csv;
   int run_dirs = 0;
   for ([[maybe_unused]] const auto& e : fs::directory_iterator(out / "runs")) ++run_dirs;
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), run_dirs + 1) << "a header and one whole row per run:\n" << csv;
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), run_dirs + 1)
+      << "a header and one whole row per run:\n"
+      << csv;
   EXPECT_FALSE(readFile(out / "results.ompl.log").empty());
   int interrupted = 0;
   for (const auto& e : fs::directory_iterator(out / "runs")) {
     if (!fs::exists(e.path() / "result.json")) continue;
-    const nlohmann::json r = nlohmann::json::parse(readFile(e.path() / "result.json"));  // throws if half-written
+    const nlohmann::json r =
+        nlohmann::json::parse(readFile(e.path() / "result.json"));  // throws if half-written
     if (!fs::exists(e.path() / "done")) {
       EXPECT_EQ(r["stopped"], "interrupted") << e.path();
       interrupted += r["stopped"] == "interrupted";
@@ -210,15 +226,19 @@ TEST(Interruption, SigtermStopsASweepCleanlyAndTheRerunResumesIt) {
   EXPECT_GE(interrupted, 1) << "a run in flight ends at a step boundary with what it has";
 
   // The rerun skips the complete runs and does the rest.
-  ASSERT_EQ(runSoftpath("sweep " + sweep + " --out " + out_s + " --jobs 2 --quiet", s.path / "second.log"), 0)
+  ASSERT_EQ(runSoftpath("sweep " + sweep + " --out " + out_s + " --jobs 2 --quiet",
+                        s.path / "second.log"),
+            0)
       << readFile(s.path / "second.log");
   const std::string second = readFile(s.path / "second.log");
-  EXPECT_NE(second.find(std::to_string(6 - done) + " executed, " + std::to_string(done) + " skipped as complete"),
+  EXPECT_NE(second.find(std::to_string(6 - done) + " executed, " + std::to_string(done) +
+                        " skipped as complete"),
             std::string::npos)
       << second;
   EXPECT_EQ(doneRuns(), 6);
   for (const auto& e : fs::directory_iterator(out / "runs"))
-    EXPECT_EQ(nlohmann::json::parse(readFile(e.path() / "result.json"))["stopped"], "goal") << e.path();
+    EXPECT_EQ(nlohmann::json::parse(readFile(e.path() / "result.json"))["stopped"], "goal")
+        << e.path();
 }
 
 class RunSignal : public ::testing::TestWithParam<int> {};
@@ -241,7 +261,8 @@ TEST_P(RunSignal, EndsTheRunAtAStepBoundaryWithCompleteOutput) {
          std::chrono::steady_clock::now() - t0 < std::chrono::seconds(300) &&
          (ended = waitpid(pid, &early, WNOHANG)) == 0)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  ASSERT_EQ(ended, 0) << "the run ended before the signal, status " << early << ": " << readFile(log);
+  ASSERT_EQ(ended, 0) << "the run ended before the signal, status " << early << ": "
+                      << readFile(log);
   ASSERT_EQ(kill(pid, sig), 0) << readFile(log);
   const int status = waitOrKill(pid, std::chrono::seconds(60));
   ASSERT_NE(status, -1) << "the run did not end within 60 s of the signal";
@@ -249,12 +270,15 @@ TEST_P(RunSignal, EndsTheRunAtAStepBoundaryWithCompleteOutput) {
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
   const nlohmann::json r = expectCompleteOutput(out, "interrupted");
   EXPECT_LT(r["timing"]["steps"].get<int>(), 4000000);
-  EXPECT_NE(readFile(log).find("interrupted"), std::string::npos) << "the summary line says how the run ended";
+  EXPECT_NE(readFile(log).find("interrupted"), std::string::npos)
+      << "the summary line says how the run ended";
 }
 
 INSTANTIATE_TEST_SUITE_P(Interruption, RunSignal, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
                          [](const ::testing::TestParamInfo<int>& info) {
-                           return std::string(info.param == SIGINT ? "Sigint" : info.param == SIGTERM ? "Sigterm" : "Sighup");
+                           return std::string(info.param == SIGINT    ? "Sigint"
+                                              : info.param == SIGTERM ? "Sigterm"
+                                                                      : "Sighup");
                          });
 
 // A sweep's SIGTERM can reach a run before it has caught the signal: the run starts with it
@@ -284,7 +308,8 @@ TEST(Interruption, SigtermWhileARunStartsStillEndsItWithAResult) {
 TEST(MaxWall, TheWallClockBudgetEndsARunHonestly) {
   const Scratch s("max_wall");
   const fs::path out = s.path / "out", log = s.path / "run.log";
-  std::vector<std::string> args = {"run", kBallInCup, "--out", out.string(), "--set", "simulation.max_wall_s=1.5"};
+  std::vector<std::string> args = {"run",        kBallInCup, "--out",
+                                   out.string(), "--set",    "simulation.max_wall_s=1.5"};
   args.insert(args.end(), kLongRun.begin(), kLongRun.end());
   const pid_t pid = spawnSoftpath(args, log);
   ASSERT_GT(pid, 0);
@@ -299,14 +324,16 @@ TEST(MaxWall, TheWallClockBudgetEndsARunHonestly) {
   const double run = r["timing"]["total_s"].get<double>();
   EXPECT_GE(run, 1.5);
   EXPECT_LT(run, 1.5 + 5.0) << "stopped at the first step past the budget";
-  EXPECT_NE(readFile(log).find("max_wall"), std::string::npos) << "the summary line says how the run ended";
+  EXPECT_NE(readFile(log).find("max_wall"), std::string::npos)
+      << "the summary line says how the run ended";
 }
 
 // A roadmap far too large to build in the budget: the build itself is cut short.
 const std::vector<std::string> kHugeRoadmap = {"--set", "roadmap.milestones=5000000", "--set",
                                                "roadmap.max_milestones=5000000", "--quiet"};
 
-// An early stop before the first step: result.json says why, with no step taken and no temporary file.
+// An early stop before the first step: result.json says why, with no step taken and no temporary
+// file.
 nlohmann::json expectStoppedBeforeTheSimulation(const fs::path& out, const std::string& stopped) {
   for (const auto& e : fs::recursive_directory_iterator(out))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
@@ -322,7 +349,8 @@ nlohmann::json expectStoppedBeforeTheSimulation(const fs::path& out, const std::
 TEST(MaxWall, TheBudgetAlsoEndsALongRoadmapBuild) {
   const Scratch s("max_wall_roadmap");
   const fs::path out = s.path / "out", log = s.path / "run.log";
-  std::vector<std::string> args = {"run", kBallInCup, "--out", out.string(), "--set", "simulation.max_wall_s=1"};
+  std::vector<std::string> args = {"run",        kBallInCup, "--out",
+                                   out.string(), "--set",    "simulation.max_wall_s=1"};
   args.insert(args.end(), kHugeRoadmap.begin(), kHugeRoadmap.end());
   const pid_t pid = spawnSoftpath(args, log);
   ASSERT_GT(pid, 0);
@@ -332,7 +360,8 @@ TEST(MaxWall, TheBudgetAlsoEndsALongRoadmapBuild) {
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
   const nlohmann::json r = expectStoppedBeforeTheSimulation(out, "max_wall");
   EXPECT_GE(r["timing"]["total_s"].get<double>(), 1.0);
-  EXPECT_LT(r["timing"]["roadmap_s"].get<double>(), 1.0 + 5.0) << "the build checks the budget between samples";
+  EXPECT_LT(r["timing"]["roadmap_s"].get<double>(), 1.0 + 5.0)
+      << "the build checks the budget between samples";
 }
 
 TEST(Interruption, SigintDuringTheRoadmapBuildEndsTheRunWithAResult) {
@@ -344,7 +373,8 @@ TEST(Interruption, SigintDuringTheRoadmapBuildEndsTheRunWithAResult) {
   ASSERT_GT(pid, 0);
   // scene.obj is written (staged) just before the roadmap build starts.
   const auto t0 = std::chrono::steady_clock::now();
-  while (!fs::exists(out / ".softpath-staging" / "scene.obj") && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+  while (!fs::exists(out / ".softpath-staging" / "scene.obj") &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ASSERT_EQ(kill(pid, SIGINT), 0) << readFile(log);
@@ -354,5 +384,6 @@ TEST(Interruption, SigintDuringTheRoadmapBuildEndsTheRunWithAResult) {
   EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
   const nlohmann::json r = expectStoppedBeforeTheSimulation(out, "interrupted");
   EXPECT_GT(r["timing"]["roadmap_s"].get<double>(), 0.2);
-  EXPECT_NE(readFile(log).find("interrupted"), std::string::npos) << "the summary line says how the run ended";
+  EXPECT_NE(readFile(log).find("interrupted"), std::string::npos)
+      << "the summary line says how the run ended";
 }

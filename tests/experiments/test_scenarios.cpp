@@ -33,8 +33,10 @@ void checkBallInCup(const fs::path& out) {
   EXPECT_EQ(r["obstacle_triangles"], 504);
   const double tolerance = r["resolved"]["contact_tolerance"];
   EXPECT_LE(r["physics"]["max_penetration"].get<double>(), tolerance);
-  EXPECT_LE(r["physics"]["max_pressure_change"].get<double>(), r["config"]["robot"]["limits"]["max_pressure_change"].get<double>());
-  EXPECT_LE(r["physics"]["max_strain"].get<double>(), r["config"]["robot"]["limits"]["max_strain"].get<double>());
+  EXPECT_LE(r["physics"]["max_pressure_change"].get<double>(),
+            r["config"]["robot"]["limits"]["max_pressure_change"].get<double>());
+  EXPECT_LE(r["physics"]["max_strain"].get<double>(),
+            r["config"]["robot"]["limits"]["max_strain"].get<double>());
   // The ball deforms at the rim: in free flight its strain is zero to round-off.
   EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
 
@@ -53,14 +55,16 @@ void checkBallInCup(const fs::path& out) {
     const Mesh m = readObj(f);
     ASSERT_EQ(m.v.size(), rest.v.size());
     for (std::size_t i = 0; i < m.v.size(); ++i)
-      ASSERT_LE(penetrationDepth(cup, m.v[i]), tolerance) << f.filename() << " node " << i << " is inside the cup";
+      ASSERT_LE(penetrationDepth(cup, m.v[i]), tolerance)
+          << f.filename() << " node " << i << " is inside the cup";
   }
   // First frame at the start, last one at the goal (vertex centroids: the lumped masses of an
   // icosphere are nearly uniform, so allow a little more than the goal tolerance).
   const auto start = r["config"]["robot"]["start"].get<std::vector<double>>();
   const auto goal = r["config"]["robot"]["goal"].get<std::vector<double>>();
   EXPECT_LT(distance(centroid(readObj(frames.front())), start), 1e-6);
-  EXPECT_LT(distance(centroid(readObj(frames.back())), goal), 1.5 * r["resolved"]["goal_tolerance"].get<double>());
+  EXPECT_LT(distance(centroid(readObj(frames.back())), goal),
+            1.5 * r["resolved"]["goal_tolerance"].get<double>());
 }
 
 }  // namespace
@@ -83,7 +87,8 @@ TEST(Scenario, BallInCupReachesTheGoalWithImplicitEulerOnCholmod) {
 TEST(Scenario, BallInCupReachesTheGoalWithTheExplicitIntegrator) {
   const fs::path out = scratch("bic_explicit");
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
-                        " --set simulation.integrator=explicit --set simulation.dt=0.001 --set output.frames_every=25"),
+                        " --set simulation.integrator=explicit --set simulation.dt=0.001 --set "
+                        "output.frames_every=25"),
             0);
   checkBallInCup(out);
   fs::remove_all(out);
@@ -109,9 +114,10 @@ TEST(Scenario, BallInCupReachesTheGoalFactorisingOnceWithRefactorNever) {
 // and without entering the cup (without the planes it ends as no_path from four times the step).
 TEST(Scenario, BallInCupPassesTheRimAtEightTimesTheStepWithContactPlanes) {
   const fs::path out = scratch("bic_penalty");
-  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
-                        " --set simulation.refactor=never --set simulation.dt=0.02 --set contact.penalty=10"
-                        " --set output.frames_every=2"),
+  ASSERT_EQ(runSoftpath(
+                "run " + kBallInCup + " --out " + out.string() +
+                " --set simulation.refactor=never --set simulation.dt=0.02 --set contact.penalty=10"
+                " --set output.frames_every=2"),
             0);
   checkBallInCup(out);
   const nlohmann::json r = readJson(out / "result.json");
@@ -131,7 +137,8 @@ TEST(Scenario, BallInCupReachesTheGoalWithCvodeOnCholmod) {
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_EQ(r["config"]["simulation"]["integrator"], "cvode");
   EXPECT_EQ(r["config"]["simulation"]["atol"], "auto");
-  EXPECT_NEAR(r["resolved"]["atol"].get<double>(), 1e-4 * r["resolved"]["radius"].get<double>(), 1e-12);
+  EXPECT_NEAR(r["resolved"]["atol"].get<double>(), 1e-4 * r["resolved"]["radius"].get<double>(),
+              1e-12);
   fs::remove_all(out);
 }
 
@@ -152,7 +159,8 @@ TEST(Scenario, BallInCupReachesTheGoalWithGlobalVolumePreservation) {
   // limit is raised to 0.6 here rather than leave the test to chance.
   const fs::path out = scratch("bic_global");
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
-                        " --set volume.method=global_nlopt --set volume.tolerance=0.01 --set robot.limits.max_strain=0.6"),
+                        " --set volume.method=global_nlopt --set volume.tolerance=0.01 --set "
+                        "robot.limits.max_strain=0.6"),
             0);
   checkBallInCup(out);
   const nlohmann::json r = readJson(out / "result.json");
@@ -168,8 +176,12 @@ TEST(Scenario, BallInCupReachesTheGoalWithGlobalVolumePreservation) {
 
 TEST(Scenario, SameSeedGivesTheSameResult) {
   const fs::path a = scratch("det_a"), b = scratch("det_b");
-  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + a.string() + " --set output.frames_every=0"), 0);
-  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + b.string() + " --set output.frames_every=0"), 0);
+  ASSERT_EQ(
+      runSoftpath("run " + kBallInCup + " --out " + a.string() + " --set output.frames_every=0"),
+      0);
+  ASSERT_EQ(
+      runSoftpath("run " + kBallInCup + " --out " + b.string() + " --set output.frames_every=0"),
+      0);
   nlohmann::json ra = readJson(a / "result.json"), rb = readJson(b / "result.json");
   ra.erase("timing"), rb.erase("timing");
   EXPECT_EQ(ra, rb);
@@ -181,25 +193,33 @@ TEST(Scenario, ScaledSceneBehavesTheSame) {
   // The whole scene and the robot three times larger and 27 times heavier, same config
   // otherwise: the auto defaults scale, so the run is the same in units of R.
   const fs::path a = scratch("scale1"), b = scratch("scale3");
-  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + a.string() + " --set output.frames_every=0"), 0);
+  ASSERT_EQ(
+      runSoftpath("run " + kBallInCup + " --out " + a.string() + " --set output.frames_every=0"),
+      0);
   const std::string scaled =
       " --set workspace.min=[-12,-12,-3] --set workspace.max=[12,12,24]"
       " --set obstacles[0].cup.outer_radius=4.35 --set obstacles[0].cup.rim_radius=2.7"
-      " --set obstacles[0].cup.cavity_radius=3.9 --set obstacles[0].cup.height=7.8 --set obstacles[0].cup.wall=0.45"
-      " --set robot.shape.icosphere.radius=3 --set robot.start=[0,0,16.5] --set robot.goal=[0,0,3.6] --set robot.mass=27";
-  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + b.string() + " --set output.frames_every=0" + scaled), 0);
+      " --set obstacles[0].cup.cavity_radius=3.9 --set obstacles[0].cup.height=7.8 --set "
+      "obstacles[0].cup.wall=0.45"
+      " --set robot.shape.icosphere.radius=3 --set robot.start=[0,0,16.5] --set "
+      "robot.goal=[0,0,3.6] --set robot.mass=27";
+  ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + b.string() +
+                        " --set output.frames_every=0" + scaled),
+            0);
   const nlohmann::json ra = readJson(a / "result.json"), rb = readJson(b / "result.json");
   EXPECT_NEAR(rb["timing"]["steps"].get<double>(), ra["timing"]["steps"].get<double>(), 2);
-  EXPECT_NEAR(rb["physics"]["max_strain"].get<double>(), ra["physics"]["max_strain"].get<double>(), 0.01);
-  EXPECT_NEAR(rb["physics"]["max_volume_error"].get<double>(), ra["physics"]["max_volume_error"].get<double>(), 0.005);
+  EXPECT_NEAR(rb["physics"]["max_strain"].get<double>(), ra["physics"]["max_strain"].get<double>(),
+              0.01);
+  EXPECT_NEAR(rb["physics"]["max_volume_error"].get<double>(),
+              ra["physics"]["max_volume_error"].get<double>(), 0.005);
   fs::remove_all(a);
   fs::remove_all(b);
 }
 
 TEST(Scenario, SealedGoalEndsAsNoPathWithExitCodeOne) {
   const fs::path out = scratch("sealed");
-  ASSERT_EQ(runSoftpath("run " + std::string(SOFTPATH_SOURCE_DIR) + "/tests/experiments/data/sealed_goal.yaml --out " +
-                        out.string()),
+  ASSERT_EQ(runSoftpath("run " + std::string(SOFTPATH_SOURCE_DIR) +
+                        "/tests/experiments/data/sealed_goal.yaml --out " + out.string()),
             1);
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_FALSE(r["success"].get<bool>());
@@ -211,9 +231,10 @@ TEST(Scenario, SealedGoalEndsAsNoPathWithExitCodeOne) {
 
 TEST(Scenario, ARoadmapBudgetThatRunsOutEndsAsNoPathAndSaysWhereGrowthGot) {
   const fs::path out = scratch("sealed_budget");
-  const CommandOutput run = runCommand(std::string(SOFTPATH_BINARY) + " run " + std::string(SOFTPATH_SOURCE_DIR) +
-                                       "/tests/experiments/data/sealed_goal.yaml --out " + out.string() +
-                                       " --quiet --set roadmap.max_milestones=100000000 --set roadmap.max_time_s=0.5");
+  const CommandOutput run =
+      runCommand(std::string(SOFTPATH_BINARY) + " run " + std::string(SOFTPATH_SOURCE_DIR) +
+                 "/tests/experiments/data/sealed_goal.yaml --out " + out.string() +
+                 " --quiet --set roadmap.max_milestones=100000000 --set roadmap.max_time_s=0.5");
   ASSERT_EQ(run.code, 1) << run.text;
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_EQ(r["stopped"], "no_path");
@@ -226,8 +247,10 @@ TEST(Scenario, ARoadmapBudgetThatRunsOutEndsAsNoPathAndSaysWhereGrowthGot) {
   EXPECT_GT(rm["start_component"].get<int>(), rm["goal_component"].get<int>());
   EXPECT_GE(rm["goal_component"].get<int>(), 1);
   EXPECT_EQ(r["config"]["roadmap"]["max_time_s"], 0.5);
-  EXPECT_NE(run.text.find("roadmap not connected: roadmap.max_time_s ran out"), std::string::npos) << run.text;
-  EXPECT_NE(run.text.find("the start's component has " + std::to_string(rm["start_component"].get<int>())),
+  EXPECT_NE(run.text.find("roadmap not connected: roadmap.max_time_s ran out"), std::string::npos)
+      << run.text;
+  EXPECT_NE(run.text.find("the start's component has " +
+                          std::to_string(rm["start_component"].get<int>())),
             std::string::npos)
       << run.text;
   fs::remove_all(out);
@@ -236,17 +259,20 @@ TEST(Scenario, ARoadmapBudgetThatRunsOutEndsAsNoPathAndSaysWhereGrowthGot) {
 TEST(Scenario, BadInputExitsWithTwoAndNamesTheKey) {
   const fs::path out = scratch("bad");
   auto run = [&](const std::string& args) {
-    const std::string cmd = std::string(SOFTPATH_BINARY) + " " + args + " > " + (out.string() + ".log") + " 2>&1";
+    const std::string cmd =
+        std::string(SOFTPATH_BINARY) + " " + args + " > " + (out.string() + ".log") + " 2>&1";
     const int status = std::system(cmd.c_str());
     std::ifstream in(out.string() + ".log");
     std::stringstream ss;
     ss << in.rdbuf();
     return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str());
   };
-  auto [code, text] = run("run " + kBallInCup + " --out " + out.string() + " --set simulation.dt=-1");
+  auto [code, text] =
+      run("run " + kBallInCup + " --out " + out.string() + " --set simulation.dt=-1");
   EXPECT_EQ(code, 2);
   EXPECT_NE(text.find("simulation.dt"), std::string::npos) << text;
-  std::tie(code, text) = run("run " + kBallInCup + " --out " + out.string() + " --set robot.goal=[0,0,0.05]");
+  std::tie(code, text) =
+      run("run " + kBallInCup + " --out " + out.string() + " --set robot.goal=[0,0,0.05]");
   EXPECT_EQ(code, 2);
   EXPECT_NE(text.find("robot.goal"), std::string::npos) << text;
   std::tie(code, text) = run("run /nonexistent/config.yaml");
@@ -267,7 +293,8 @@ TEST(Scenario, ExplicitDivergesAtFiveTimesTheStiffnessWhileImplicitReachesTheGoa
   const std::string frames = " --set output.frames_every=5";
   const fs::path out = scratch("stiff_explicit");
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
-                        " --set simulation.integrator=explicit --set robot.springs.stiffness=1000" + frames),
+                        " --set simulation.integrator=explicit --set robot.springs.stiffness=1000" +
+                        frames),
             1);
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_EQ(r["stopped"], "diverged");
@@ -278,7 +305,8 @@ TEST(Scenario, ExplicitDivergesAtFiveTimesTheStiffnessWhileImplicitReachesTheGoa
   const Mesh frame = readObj(out / "frames" / last);
   for (const auto& v : frame.v)
     for (double x : v) ASSERT_TRUE(std::isfinite(x));
-  EXPECT_NE(r["stop_reason"].get<std::string>().find("step " + std::to_string(steps + 1) + ":"), std::string::npos)
+  EXPECT_NE(r["stop_reason"].get<std::string>().find("step " + std::to_string(steps + 1) + ":"),
+            std::string::npos)
       << r["stop_reason"];
   // log.csv: row 0 (the start) and one row per good step.
   std::ifstream log(out / "log.csv");

@@ -28,7 +28,9 @@ using Output = softpath::test_support::CommandOutput;
 using softpath::test_support::readFile;
 using softpath::test_support::writeFile;
 
-Output sh(const std::string& command) { return softpath::test_support::runCommand(command + " 2>&1"); }
+Output sh(const std::string& command) {
+  return softpath::test_support::runCommand(command + " 2>&1");
+}
 
 // `prefix` goes before the binary: environment assignments, or `cd DIR &&`.
 Output runSoftpath(const std::string& args, const std::string& prefix = "") {
@@ -37,16 +39,21 @@ Output runSoftpath(const std::string& args, const std::string& prefix = "") {
 
 // Only stdout: the --dry-run script.
 Output softpathStdout(const std::string& args, const std::string& prefix = "") {
-  return softpath::test_support::runCommand(prefix + " " + std::string(SOFTPATH_BINARY) + " " + args + " 2>/dev/null");
+  return softpath::test_support::runCommand(prefix + " " + std::string(SOFTPATH_BINARY) + " " +
+                                            args + " 2>/dev/null");
 }
 
 struct Scratch : softpath::test_support::ScratchDir {
   explicit Scratch(const std::string& name) : ScratchDir("softpath_slurm_", name) {}
 };
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
-int lines(const std::string& text) { return static_cast<int>(std::count(text.begin(), text.end(), '\n')); }
+int lines(const std::string& text) {
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
 
 // results.csv without its timing columns (naive split: no cell of these sweeps holds a comma).
 std::vector<std::vector<std::string>> tableWithoutTimings(const fs::path& csv) {
@@ -74,7 +81,8 @@ std::vector<std::vector<std::string>> tableWithoutTimings(const fs::path& csv) {
 // Ten sealed-goal runs (no path: each ends in milliseconds with exit code 1).
 std::string sealedSweep() {
   return "name: sealed_array\nbase: [" + kSealed +
-         "]\nseeds: [1, 2]\nparameters:\n  roadmap.milestones: [100, 120, 140, 160, 180]\nset: {output.frames_every: 0}\n";
+         "]\nseeds: [1, 2]\nparameters:\n  roadmap.milestones: [100, 120, 140, 160, 180]\nset: "
+         "{output.frames_every: 0}\n";
 }
 
 // A stand-in for sbatch: records its arguments and a copy of the script, answers as
@@ -84,11 +92,16 @@ fs::path fakeSlurm(const fs::path& dir) {
   fs::create_directories(bin);
   writeFile(bin / "sbatch",
             "#!/bin/sh\n"
-            "echo \"$@\" >> '" + (bin / "sbatch.log").string() + "'\n"
-            "for a; do script=$a; done\n"
-            "cp \"$script\" '" + (bin / "submitted.sbatch").string() + "'\n"
-            "echo '4242;local'\n");
-  writeFile(bin / "squeue", "#!/bin/sh\ncat '" + (bin / "active").string() + "' 2>/dev/null\nexit 0\n");
+            "echo \"$@\" >> '" +
+                (bin / "sbatch.log").string() +
+                "'\n"
+                "for a; do script=$a; done\n"
+                "cp \"$script\" '" +
+                (bin / "submitted.sbatch").string() +
+                "'\n"
+                "echo '4242;local'\n");
+  writeFile(bin / "squeue",
+            "#!/bin/sh\ncat '" + (bin / "active").string() + "' 2>/dev/null\nexit 0\n");
   fs::permissions(bin / "sbatch", fs::perms::owner_all);
   fs::permissions(bin / "squeue", fs::perms::owner_all);
   return bin;
@@ -111,38 +124,46 @@ TEST(SlurmArray, DryRunScriptRunsEveryShardAndMergesToTheLocalTable) {
   writeFile(dir / "sweep.yaml", sealedSweep());
   // Relative sweep file and output directory: the script holds them absolute.
   const Output dry = softpathStdout(
-      "sweep sweep.yaml --slurm --shards 3 --array-parallel 2 --partition short --time 0:10:00 --jobs 2 --out arr "
+      "sweep sweep.yaml --slurm --shards 3 --array-parallel 2 --partition short --time 0:10:00 "
+      "--jobs 2 --out arr "
       "--dry-run",
       "cd '" + dir.string() + "' &&");
   ASSERT_EQ(dry.code, 0) << dry.text;
   const std::string& script = dry.text;
   const std::string exe = fs::canonical(SOFTPATH_BINARY).string();
   for (const std::string& line : std::vector<std::string>{
-           "#!/bin/bash", "#SBATCH --array=1-3%2", "#SBATCH --partition=short", "#SBATCH --time=0:10:00",
-        "#SBATCH --cpus-per-task=2", "#SBATCH --output=" + (dir / "arr" / "slurm" / "shard-%a.out").string(),
-        "exec " + exe + " sweep " + (dir / "sweep.yaml").string() + " --shard \"${SLURM_ARRAY_TASK_ID}/3\" --jobs 2 --out " +
-            (dir / "arr").string() + " --quiet"})
+           "#!/bin/bash", "#SBATCH --array=1-3%2", "#SBATCH --partition=short",
+           "#SBATCH --time=0:10:00", "#SBATCH --cpus-per-task=2",
+           "#SBATCH --output=" + (dir / "arr" / "slurm" / "shard-%a.out").string(),
+           "exec " + exe + " sweep " + (dir / "sweep.yaml").string() +
+               " --shard \"${SLURM_ARRAY_TASK_ID}/3\" --jobs 2 --out " + (dir / "arr").string() +
+               " --quiet"})
     EXPECT_TRUE(contains(script, line + "\n")) << "no line '" << line << "' in:\n" << script;
   EXPECT_FALSE(fs::exists(dir / "arr")) << "--dry-run must write nothing";
 
   // Each array task as Slurm would start it, from another directory.
   writeFile(dir / "job.sbatch", script);
   for (int k = 1; k <= 3; ++k) {
-    const Output task = sh("cd / && SLURM_ARRAY_TASK_ID=" + std::to_string(k) + " SLURM_ARRAY_JOB_ID=7 bash '" +
-                           (dir / "job.sbatch").string() + "'");
+    const Output task = sh("cd / && SLURM_ARRAY_TASK_ID=" + std::to_string(k) +
+                           " SLURM_ARRAY_JOB_ID=7 bash '" + (dir / "job.sbatch").string() + "'");
     ASSERT_EQ(task.code, 0) << task.text;
     // 10 runs in 3 interleaved shards: 4, 3, 3.
-    EXPECT_TRUE(contains(task.text, std::to_string(k == 1 ? 4 : 3) + " runs in shard " + std::to_string(k) + "/3 of 10"))
+    EXPECT_TRUE(contains(task.text, std::to_string(k == 1 ? 4 : 3) + " runs in shard " +
+                                        std::to_string(k) + "/3 of 10"))
         << task.text;
   }
-  const Output merge = runSoftpath("sweep " + (dir / "sweep.yaml").string() + " --merge --shards 3 --out " + (dir / "arr").string());
+  const Output merge = runSoftpath("sweep " + (dir / "sweep.yaml").string() +
+                                   " --merge --shards 3 --out " + (dir / "arr").string());
   ASSERT_EQ(merge.code, 0) << merge.text;
-  EXPECT_TRUE(contains(merge.text, "10 runs in 3 shards: 10 complete (0 reached the goal, 10 failed honestly), 0 missing, 0 failed"))
+  EXPECT_TRUE(contains(merge.text,
+                       "10 runs in 3 shards: 10 complete (0 reached the goal, 10 failed honestly), "
+                       "0 missing, 0 failed"))
       << merge.text;
   EXPECT_EQ(lines(merge.text), 1) << merge.text;
   EXPECT_TRUE(fs::exists(dir / "arr" / "results.ompl.log"));
 
-  const Output local = runSoftpath("sweep " + (dir / "sweep.yaml").string() + " --jobs 2 --out " + (dir / "local").string());
+  const Output local = runSoftpath("sweep " + (dir / "sweep.yaml").string() + " --jobs 2 --out " +
+                                   (dir / "local").string());
   ASSERT_EQ(local.code, 0) << local.text;
   const auto merged = tableWithoutTimings(dir / "arr" / "results.csv");
   EXPECT_EQ(merged.size(), 11u);
@@ -156,9 +177,12 @@ TEST(SlurmArray, SubmitsWithSbatchAndResubmitsOnlyIncompleteShards) {
   const std::string sweep = writeFile(dir / "sweep.yaml", sealedSweep()).string();
   const std::string out = (dir / "out").string();
 
-  const Output first = runSoftpath("sweep " + sweep + " --slurm --shards 2 --out " + out, withPath(bin));
+  const Output first =
+      runSoftpath("sweep " + sweep + " --slurm --shards 2 --out " + out, withPath(bin));
   ASSERT_EQ(first.code, 0) << first.text;
-  EXPECT_TRUE(contains(first.text, "submitted job 4242: array tasks 1-2 of 2 shards, 10 of 10 runs")) << first.text;
+  EXPECT_TRUE(
+      contains(first.text, "submitted job 4242: array tasks 1-2 of 2 shards, 10 of 10 runs"))
+      << first.text;
   const fs::path script = dir / "out" / "slurm" / "sealed_array.sbatch";
   ASSERT_TRUE(fs::exists(script)) << first.text;
   EXPECT_EQ(readFile(bin / "sbatch.log"), "--parsable " + script.string() + "\n");
@@ -172,14 +196,18 @@ TEST(SlurmArray, SubmitsWithSbatchAndResubmitsOnlyIncompleteShards) {
   writeFile(bin / "active", "2 RUNNING\n");
   const Output busy = runSoftpath("sweep " + sweep + " --slurm --out " + out, withPath(bin));
   EXPECT_EQ(busy.code, 2) << busy.text;
-  EXPECT_TRUE(contains(busy.text, "job 4242 still has 1 array task queued or running there (2 running)")) << busy.text;
+  EXPECT_TRUE(
+      contains(busy.text, "job 4242 still has 1 array task queued or running there (2 running)"))
+      << busy.text;
   EXPECT_EQ(lines(readFile(bin / "sbatch.log")), 1) << "submitted while tasks of the job still run";
 
-  // A merge meanwhile reports the tasks, in task order, and gives no rerun hint: a rerun would be refused.
+  // A merge meanwhile reports the tasks, in task order, and gives no rerun hint: a rerun would be
+  // refused.
   writeFile(bin / "active", "10 PENDING\n2 RUNNING\n");
   const Output early = runSoftpath("sweep " + sweep + " --merge --out " + out, withPath(bin));
   EXPECT_EQ(early.code, 1) << early.text;
-  EXPECT_TRUE(contains(early.text, "job 4242 still has 2 array tasks queued or running (2 running, 10 pending)"))
+  EXPECT_TRUE(contains(
+      early.text, "job 4242 still has 2 array tasks queued or running (2 running, 10 pending)"))
       << early.text;
   EXPECT_FALSE(contains(early.text, "rerun")) << early.text;
   fs::remove(bin / "active");
@@ -189,7 +217,8 @@ TEST(SlurmArray, SubmitsWithSbatchAndResubmitsOnlyIncompleteShards) {
   const Output partial = runSoftpath("sweep " + sweep + " --merge --out " + out, withPath(bin));
   EXPECT_EQ(partial.code, 1) << partial.text;
   EXPECT_TRUE(contains(partial.text, "10 runs in 2 shards: 5 complete")) << partial.text;
-  EXPECT_TRUE(contains(partial.text, "shard 2/2: 0 of 5 runs complete, 5 missing, 0 failed")) << partial.text;
+  EXPECT_TRUE(contains(partial.text, "shard 2/2: 0 of 5 runs complete, 5 missing, 0 failed"))
+      << partial.text;
   EXPECT_FALSE(contains(partial.text, "shard 1/2")) << partial.text;
   EXPECT_TRUE(contains(partial.text, "--shard 2/2")) << partial.text;
 
@@ -214,17 +243,22 @@ TEST(SlurmArray, MergeReportsFailedRunsByShard) {
   const Scratch scratch("failed");
   const fs::path& dir = scratch.path;
   const std::string sweep =
-      writeFile(dir / "sweep.yaml", "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], [0, 0, 1.35]]\n")
+      writeFile(dir / "sweep.yaml",
+                "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], [0, 0, 1.35]]\n")
           .string();
   const std::string out = (dir / "out").string();
   EXPECT_EQ(runSoftpath("sweep " + sweep + " --shard 1/2 --out " + out).code, 0);
   EXPECT_EQ(runSoftpath("sweep " + sweep + " --shard 2/2 --out " + out).code, 1);
   const Output merge = runSoftpath("sweep " + sweep + " --merge --shards 2 --out " + out);
   EXPECT_EQ(merge.code, 1) << merge.text;
-  EXPECT_TRUE(contains(merge.text, "2 runs in 2 shards: 1 complete (0 reached the goal, 1 failed honestly), 0 missing, 1 failed"))
+  EXPECT_TRUE(contains(merge.text,
+                       "2 runs in 2 shards: 1 complete (0 reached the goal, 1 failed honestly), 0 "
+                       "missing, 1 failed"))
       << merge.text;
-  EXPECT_TRUE(contains(merge.text, "shard 2/2: 0 of 1 runs complete, 0 missing, 1 failed")) << merge.text;
-  EXPECT_TRUE(contains(merge.text, "failed: sealed_goal__robot.start=_0__0__1.35_ exited 2")) << merge.text;
+  EXPECT_TRUE(contains(merge.text, "shard 2/2: 0 of 1 runs complete, 0 missing, 1 failed"))
+      << merge.text;
+  EXPECT_TRUE(contains(merge.text, "failed: sealed_goal__robot.start=_0__0__1.35_ exited 2"))
+      << merge.text;
   EXPECT_TRUE(contains(merge.text, "inside an obstacle")) << merge.text;
   EXPECT_TRUE(fs::exists(dir / "out" / "results.csv"));
 }
@@ -258,7 +292,8 @@ TEST(SlurmArray, BadInputExitsTwoAndSubmitsNothing) {
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const fs::path out = dir / ("out" + std::to_string(i));
-    const Output r = runSoftpath("sweep " + sweep + " --out " + out.string() + " " + cases[i].options, cases[i].prefix);
+    const Output r = runSoftpath(
+        "sweep " + sweep + " --out " + out.string() + " " + cases[i].options, cases[i].prefix);
     EXPECT_EQ(r.code, 2) << cases[i].options << "\n" << r.text;
     for (const auto& part : cases[i].message)
       EXPECT_TRUE(contains(r.text, part)) << "'" << part << "' not in: " << r.text;
@@ -268,9 +303,11 @@ TEST(SlurmArray, BadInputExitsTwoAndSubmitsNothing) {
   EXPECT_FALSE(fs::exists(bin / "sbatch.log")) << "bad input must submit nothing";
 
   // sbatch itself refuses (an unknown partition): its message, exit code 2.
-  writeFile(bin / "sbatch", "#!/bin/sh\necho 'sbatch: error: invalid partition specified: nope' >&2\nexit 1\n");
-  const Output refused =
-      runSoftpath("sweep " + sweep + " --slurm --partition nope --out " + (dir / "refused").string(), withPath(bin));
+  writeFile(bin / "sbatch",
+            "#!/bin/sh\necho 'sbatch: error: invalid partition specified: nope' >&2\nexit 1\n");
+  const Output refused = runSoftpath(
+      "sweep " + sweep + " --slurm --partition nope --out " + (dir / "refused").string(),
+      withPath(bin));
   EXPECT_EQ(refused.code, 2) << refused.text;
   EXPECT_TRUE(contains(refused.text, "invalid partition specified: nope")) << refused.text;
   EXPECT_FALSE(fs::exists(dir / "refused" / "slurm" / "array.json"));

@@ -134,7 +134,9 @@ const std::vector<std::string> kSealedIds = {
     "sealed_goal__roadmap.planner=lazy_prm__roadmap.neighbors=10__seed=2",
 };
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
 
 }  // namespace
 
@@ -148,15 +150,17 @@ TEST(Sweep, CrossProductCountAndRunIds) {
 
   const Csv csv = readCsv(dir / "out" / "results.csv");
   ASSERT_EQ(csv.rows.size(), kSealedIds.size());
-  const std::vector<std::string> lead = {"run_id", "base", "roadmap.planner", "roadmap.milestones", "roadmap.neighbors",
-                                         "seed"};
+  const std::vector<std::string> lead = {
+      "run_id", "base", "roadmap.planner", "roadmap.milestones", "roadmap.neighbors", "seed"};
   ASSERT_GE(csv.header.size(), lead.size() + 3);
   EXPECT_EQ(std::vector<std::string>(csv.header.begin(), csv.header.begin() + lead.size()), lead);
   EXPECT_EQ(csv.header.back(), "exit_code");
-  for (const char* col : {"success", "stopped", "timing.simulation_s", "physics.max_volume_error", "path.replans"})
+  for (const char* col :
+       {"success", "stopped", "timing.simulation_s", "physics.max_volume_error", "path.replans"})
     EXPECT_NE(std::find(csv.header.begin(), csv.header.end(), col), csv.header.end()) << col;
   for (const char* omitted : {"path.milestones", "config", "config.seed", "warnings"})
-    EXPECT_EQ(std::find(csv.header.begin(), csv.header.end(), omitted), csv.header.end()) << omitted;
+    EXPECT_EQ(std::find(csv.header.begin(), csv.header.end(), omitted), csv.header.end())
+        << omitted;
   EXPECT_EQ(std::set<std::string>(csv.header.begin(), csv.header.end()).size(), csv.header.size())
       << "duplicate column";
 
@@ -169,11 +173,14 @@ TEST(Sweep, CrossProductCountAndRunIds) {
     EXPECT_TRUE(fs::exists(run / "result.json")) << run;
     EXPECT_TRUE(fs::exists(run / "run.log")) << run;
     EXPECT_TRUE(fs::exists(run / "done")) << run;
-    EXPECT_FALSE(fs::exists(run / "frames" / "frame_000000.obj")) << "the `set` block turns frames off";
+    EXPECT_FALSE(fs::exists(run / "frames" / "frame_000000.obj"))
+        << "the `set` block turns frames off";
     // The run's own config carries the swept values.
     const auto result = nlohmann::json::parse(readFile(run / "result.json"));
-    EXPECT_EQ(std::to_string(result["config"]["roadmap"]["neighbors"].get<int>()), csv.cell(i, "roadmap.neighbors"));
-    EXPECT_EQ(result["config"]["roadmap"]["planner"].get<std::string>(), csv.cell(i, "roadmap.planner"));
+    EXPECT_EQ(std::to_string(result["config"]["roadmap"]["neighbors"].get<int>()),
+              csv.cell(i, "roadmap.neighbors"));
+    EXPECT_EQ(result["config"]["roadmap"]["planner"].get<std::string>(),
+              csv.cell(i, "roadmap.planner"));
     EXPECT_EQ(std::to_string(result["seed"].get<int>()), csv.cell(i, "seed"));
   }
   EXPECT_EQ(csv.cell(6, "roadmap.milestones"), "") << "lazy_prm's group does not sweep milestones";
@@ -183,20 +190,22 @@ TEST(Sweep, RunIdsStayShortAndUniqueByAStableHash) {
   const Scratch scratch("long");
   const fs::path& dir = scratch.path;
   const fs::path sweep =
-      writeFile(dir / "sweep.yaml", "base: " + kSealed +
-                                        "\nparameters:\n"
-                                        "  roadmap.milestones: [100]\n  roadmap.neighbors: [10]\n"
-                                        "  roadmap.planner: [prm, prm_star]\n  simulation.max_steps: [200]\n"
-                                        "  simulation.goal_tolerance: [0.05]\n  simulation.path_gain: [40.0]\n"
-                                        "  contact.tolerance: [0.01]\n  volume.method: [local_pressure]\n");
+      writeFile(dir / "sweep.yaml",
+                "base: " + kSealed +
+                    "\nparameters:\n"
+                    "  roadmap.milestones: [100]\n  roadmap.neighbors: [10]\n"
+                    "  roadmap.planner: [prm, prm_star]\n  simulation.max_steps: [200]\n"
+                    "  simulation.goal_tolerance: [0.05]\n  simulation.path_gain: [40.0]\n"
+                    "  contact.tolerance: [0.01]\n  volume.method: [local_pressure]\n");
   const auto a = softpath::experiments::loadSweep(sweep.string());
   const auto b = softpath::experiments::loadSweep(sweep.string());
   ASSERT_EQ(a.runs.size(), 2u);
   EXPECT_EQ(a.name, "sweep");  // the file's stem without a `name`
   for (std::size_t i = 0; i < a.runs.size(); ++i) {
     EXPECT_LE(a.runs[i].id.size(), 160u);
-    EXPECT_TRUE(std::regex_match(a.runs[i].id,
-                                 std::regex("sealed_goal__roadmap\\.milestones=100__[-A-Za-z0-9._=+]*__[0-9a-f]{16}")))
+    EXPECT_TRUE(std::regex_match(
+        a.runs[i].id,
+        std::regex("sealed_goal__roadmap\\.milestones=100__[-A-Za-z0-9._=+]*__[0-9a-f]{16}")))
         << a.runs[i].id;
     EXPECT_EQ(a.runs[i].id, b.runs[i].id);
   }
@@ -204,12 +213,15 @@ TEST(Sweep, RunIdsStayShortAndUniqueByAStableHash) {
 
   // Values that differ only in characters a file name cannot hold keep apart by their hash.
   const fs::path clash =
-      writeFile(dir / "clash.yaml", "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], \"[0 ,0 ,3]\"]\n");
+      writeFile(dir / "clash.yaml",
+                "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], \"[0 ,0 ,3]\"]\n");
   const auto c = softpath::experiments::loadSweep(clash.string());
   ASSERT_EQ(c.runs.size(), 2u);
   EXPECT_NE(c.runs[0].id, c.runs[1].id);
   for (const auto& r : c.runs)
-    EXPECT_TRUE(std::regex_match(r.id, std::regex("sealed_goal__robot\\.start=_0__0__3___[0-9a-f]{16}"))) << r.id;
+    EXPECT_TRUE(
+        std::regex_match(r.id, std::regex("sealed_goal__robot\\.start=_0__0__3___[0-9a-f]{16}")))
+        << r.id;
 }
 
 TEST(Sweep, ShardsTogetherEqualTheUnshardedSweep) {
@@ -227,9 +239,11 @@ TEST(Sweep, ShardsTogetherEqualTheUnshardedSweep) {
   EXPECT_TRUE(fs::exists(fs::path(shared) / "runs" / kSealedIds[0]));
   EXPECT_TRUE(fs::exists(fs::path(shared) / "runs" / kSealedIds[1]));
 
-  const Output whole = runSoftpath("sweep " + sweep.string() + " --out " + (dir / "whole").string());
+  const Output whole =
+      runSoftpath("sweep " + sweep.string() + " --out " + (dir / "whole").string());
   ASSERT_EQ(whole.code, 0) << whole.text;
-  const Csv merged = readCsv(fs::path(shared) / "results.csv"), single = readCsv(dir / "whole" / "results.csv");
+  const Csv merged = readCsv(fs::path(shared) / "results.csv"),
+            single = readCsv(dir / "whole" / "results.csv");
   EXPECT_EQ(merged.rows.size(), 10u);
   EXPECT_EQ(withoutTimings(merged), withoutTimings(single));
 }
@@ -238,21 +252,26 @@ TEST(Sweep, TwoJobsEqualOneJob) {
   const Scratch scratch("jobs");
   const fs::path& dir = scratch.path;
   const fs::path sweep = writeFile(dir / "sweep.yaml", sealedSweep("jobs"));
-  const Output one = runSoftpath("sweep " + sweep.string() + " --out " + (dir / "one").string() + " --jobs 1");
-  const Output two = runSoftpath("sweep " + sweep.string() + " --out " + (dir / "two").string() + " --jobs 2");
+  const Output one =
+      runSoftpath("sweep " + sweep.string() + " --out " + (dir / "one").string() + " --jobs 1");
+  const Output two =
+      runSoftpath("sweep " + sweep.string() + " --out " + (dir / "two").string() + " --jobs 2");
   ASSERT_EQ(one.code, 0) << one.text;
   ASSERT_EQ(two.code, 0) << two.text;
-  EXPECT_EQ(withoutTimings(readCsv(dir / "one" / "results.csv")), withoutTimings(readCsv(dir / "two" / "results.csv")));
+  EXPECT_EQ(withoutTimings(readCsv(dir / "one" / "results.csv")),
+            withoutTimings(readCsv(dir / "two" / "results.csv")));
 }
 
 TEST(Sweep, RerunSkipsCompletedRuns) {
   const Scratch scratch("rerun");
   const fs::path& dir = scratch.path;
   const fs::path sweep = writeFile(dir / "sweep.yaml", sealedSweep("rerun"));
-  const std::string args = "sweep " + sweep.string() + " --out " + (dir / "out").string() + " --jobs 2";
+  const std::string args =
+      "sweep " + sweep.string() + " --out " + (dir / "out").string() + " --jobs 2";
   ASSERT_EQ(runSoftpath(args).code, 0);
   std::map<std::string, fs::file_time_type> logs;
-  for (const auto& id : kSealedIds) logs[id] = fs::last_write_time(dir / "out" / "runs" / id / "run.log");
+  for (const auto& id : kSealedIds)
+    logs[id] = fs::last_write_time(dir / "out" / "runs" / id / "run.log");
   const std::string table = readFile(dir / "out" / "results.csv");
 
   const Output again = runSoftpath(args);
@@ -260,7 +279,8 @@ TEST(Sweep, RerunSkipsCompletedRuns) {
   EXPECT_TRUE(contains(again.text, "0 executed, 10 skipped as complete")) << again.text;
   for (const auto& id : kSealedIds)
     EXPECT_EQ(fs::last_write_time(dir / "out" / "runs" / id / "run.log"), logs[id]) << id;
-  EXPECT_EQ(readFile(dir / "out" / "results.csv"), table) << "rebuilt from the same run directories";
+  EXPECT_EQ(readFile(dir / "out" / "results.csv"), table)
+      << "rebuilt from the same run directories";
 
   // A run without its `done` marker (the sweep was killed while it ran) runs again, alone.
   fs::remove(dir / "out" / "runs" / kSealedIds[3] / "done");
@@ -283,7 +303,9 @@ TEST(Sweep, BadInputExitsTwoNamingTheKey) {
        "",
        {"simulation.integrater", "did you mean 'simulation.integrator'"}},
       {base + "parameters:\n  dt: [0.001]\n", "", {"'dt'", "did you mean 'simulation.dt'"}},
-      {base + "parameter:\n  simulation.dt: [0.001]\n", "", {"'parameter'", "did you mean 'parameters'"}},
+      {base + "parameter:\n  simulation.dt: [0.001]\n",
+       "",
+       {"'parameter'", "did you mean 'parameters'"}},
       {base + "parameters:\n  simulation.dt: []\n", "", {"parameters.simulation.dt", "empty list"}},
       {base + "seeds: []\n", "", {"seeds", "empty list"}},
       {base + "parameters:\n  simulation.dt: 0.001\n", "", {"simulation.dt", "must be a list"}},
@@ -307,7 +329,8 @@ TEST(Sweep, BadInputExitsTwoNamingTheKey) {
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const fs::path sweep = writeFile(dir / ("bad" + std::to_string(i) + ".yaml"), cases[i].sweep);
     const fs::path out = dir / ("out" + std::to_string(i));
-    const Output r = runSoftpath("sweep " + sweep.string() + " --out " + out.string() + " " + cases[i].options);
+    const Output r =
+        runSoftpath("sweep " + sweep.string() + " --out " + out.string() + " " + cases[i].options);
     EXPECT_EQ(r.code, 2) << cases[i].sweep << cases[i].options << "\n" << r.text;
     for (const auto& part : cases[i].message)
       EXPECT_TRUE(contains(r.text, part)) << "'" << part << "' not in: " << r.text;
@@ -322,7 +345,8 @@ TEST(Sweep, RunThatExitsTwoMakesTheSweepExitOne) {
   const Scratch scratch("error");
   const fs::path& dir = scratch.path;
   const fs::path sweep =
-      writeFile(dir / "sweep.yaml", "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], [0, 0, 1.35]]\n");
+      writeFile(dir / "sweep.yaml",
+                "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], [0, 0, 1.35]]\n");
   const Output r = runSoftpath("sweep " + sweep.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(r.code, 1) << r.text;
   EXPECT_TRUE(contains(r.text, "exit code 2")) << r.text;
@@ -334,24 +358,27 @@ TEST(Sweep, RunThatExitsTwoMakesTheSweepExitOne) {
   EXPECT_EQ(csv.cell(1, "success"), "");
   EXPECT_EQ(csv.cell(1, "robot.start"), "[0, 0, 1.35]");
   // Run ids with characters a file name should not hold are made safe.
-  for (const auto& row : csv.rows) EXPECT_TRUE(std::regex_match(row[0], std::regex("[-A-Za-z0-9._=+]+"))) << row[0];
+  for (const auto& row : csv.rows)
+    EXPECT_TRUE(std::regex_match(row[0], std::regex("[-A-Za-z0-9._=+]+"))) << row[0];
 }
 
 TEST(Sweep, OmplLogParsesWithOnePlannerPerCombination) {
   const Scratch scratch("ompl");
   const fs::path& dir = scratch.path;
-  const fs::path sweep = writeFile(dir / "sweep.yaml", "name: bic\nbase: " + kBallInCup +
-                                                           "\nseeds: [1, 2]\n"
-                                                           "parameters:\n  simulation.dt: [0.0025, 0.005]\n"
-                                                           "set: {output.frames_every: 0}\n");
-  const Output r = runSoftpath("sweep " + sweep.string() + " --out " + (dir / "out").string() + " --jobs 2");
+  const fs::path sweep =
+      writeFile(dir / "sweep.yaml", "name: bic\nbase: " + kBallInCup +
+                                        "\nseeds: [1, 2]\n"
+                                        "parameters:\n  simulation.dt: [0.0025, 0.005]\n"
+                                        "set: {output.frames_every: 0}\n");
+  const Output r =
+      runSoftpath("sweep " + sweep.string() + " --out " + (dir / "out").string() + " --jobs 2");
   ASSERT_EQ(r.code, 0) << r.text;
   const fs::path log = dir / "out" / "results.ompl.log";
   ASSERT_TRUE(fs::exists(log));
 
   // The reader follows ompl_benchmark_statistics.py line by line, into SQLite.
-  const std::string cmd = "python3 " + kSource + "/tests/experiments/ompl_log_reader.py " + log.string() + " > " +
-                          (dir / "log.json").string();
+  const std::string cmd = "python3 " + kSource + "/tests/experiments/ompl_log_reader.py " +
+                          log.string() + " > " + (dir / "log.json").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0) << readFile(log);
   const auto j = nlohmann::json::parse(readFile(dir / "log.json"));
   EXPECT_EQ(j["experiment"], "bic");
@@ -385,11 +412,16 @@ TEST(Sweep, OmplLogParsesWithOnePlannerPerCombination) {
   const std::string ompl_script = "/usr/bin/ompl_benchmark_statistics";
   if (!fs::exists(ompl_script)) GTEST_SKIP() << "no " << ompl_script << " to read the log with";
   const fs::path db = dir / "benchmark.db";
-  ASSERT_EQ(std::system((ompl_script + " " + log.string() + " -d " + db.string() + " > /dev/null 2>&1").c_str()), 0);
-  const std::string query = "/usr/bin/python3 -c \"import sqlite3; c = sqlite3.connect('" + db.string() +
-                            "'); print(*[c.execute(q).fetchone()[0] for q in ['SELECT count(*) FROM plannerConfigs', "
-                            "'SELECT count(*) FROM runs', 'SELECT sum(solved) FROM runs', "
-                            "'SELECT runcount FROM experiments']])\" > " + (dir / "db.txt").string();
+  ASSERT_EQ(
+      std::system(
+          (ompl_script + " " + log.string() + " -d " + db.string() + " > /dev/null 2>&1").c_str()),
+      0);
+  const std::string query =
+      "/usr/bin/python3 -c \"import sqlite3; c = sqlite3.connect('" + db.string() +
+      "'); print(*[c.execute(q).fetchone()[0] for q in ['SELECT count(*) FROM plannerConfigs', "
+      "'SELECT count(*) FROM runs', 'SELECT sum(solved) FROM runs', "
+      "'SELECT runcount FROM experiments']])\" > " +
+      (dir / "db.txt").string();
   ASSERT_EQ(std::system(query.c_str()), 0);
   int solved = 0;
   for (std::size_t i = 0; i < 4; ++i) solved += csv.cell(i, "success") == "true";
@@ -398,13 +430,18 @@ TEST(Sweep, OmplLogParsesWithOnePlannerPerCombination) {
 
 TEST(Sweep, PlotScriptChartsTheResults) {
   if (std::system("/usr/bin/python3 -c 'import matplotlib' > /dev/null 2>&1") != 0)
-    GTEST_SKIP() << "no matplotlib for /usr/bin/python3 (scripts/install-deps.sh installs python3-matplotlib)";
+    GTEST_SKIP() << "no matplotlib for /usr/bin/python3 (scripts/install-deps.sh installs "
+                    "python3-matplotlib)";
   const Scratch scratch("plot");
   const fs::path& dir = scratch.path;
   const fs::path sweep = writeFile(dir / "sweep.yaml", sealedSweep("plot"));
-  ASSERT_EQ(runSoftpath("sweep " + sweep.string() + " --out " + (dir / "out").string() + " --jobs 2").code, 0);
-  const std::string cmd = kSource + "/experiments/plot_sweep.py " + (dir / "out" / "results.csv").string() + " --out " +
-                          (dir / "chart.png").string() + " --table > " + (dir / "table.md").string();
+  ASSERT_EQ(
+      runSoftpath("sweep " + sweep.string() + " --out " + (dir / "out").string() + " --jobs 2")
+          .code,
+      0);
+  const std::string cmd =
+      kSource + "/experiments/plot_sweep.py " + (dir / "out" / "results.csv").string() + " --out " +
+      (dir / "chart.png").string() + " --table > " + (dir / "table.md").string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const std::string png = readFile(dir / "chart.png");
   ASSERT_GT(png.size(), 1000u);
@@ -413,6 +450,7 @@ TEST(Sweep, PlotScriptChartsTheResults) {
   std::vector<std::string> lines;
   for (std::string l; std::getline(table, l);) lines.push_back(l);
   ASSERT_EQ(lines.size(), 2u + 5u) << "header, rule, one line per combination without its seed";
-  EXPECT_EQ(lines[0].rfind("| planner | milestones | neighbors | runs | success |", 0), 0u) << lines[0];
+  EXPECT_EQ(lines[0].rfind("| planner | milestones | neighbors | runs | success |", 0), 0u)
+      << lines[0];
   EXPECT_TRUE(contains(lines[2], "| prm | 100 | 8 | 2 | 0/2 |")) << lines[2];
 }

@@ -3,13 +3,13 @@
 // parsers and bad output directories. tests/browser/ drives the page itself in Chromium.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -83,7 +83,8 @@ struct RunDir {
           "step,t,cx,cy,cz,volume,energy,max_strain,min_clearance,target_milestone\n"
           "0,0,0.25,0.25,0.25,0.1666,0,0,inf,3\n"
           "10,0.05,5.4,-2.1,3.6,0.17,1.5,0.2,0.125,-1\n");
-    write(dir / "result.json", R"({"name": "tetra </script> run", "success": true, "timing": {"steps": 10}})");
+    write(dir / "result.json",
+          R"({"name": "tetra </script> run", "success": true, "timing": {"steps": 10}})");
   }
   ~RunDir() { fs::remove_all(dir); }
   static std::string obj(const std::vector<double>& v) {
@@ -122,8 +123,10 @@ TEST(Viewer, FramesRoundTripWithinTheQuantisationError) {
   // The rest mesh and the scene (the quad fanned into two triangles).
   EXPECT_EQ(d["rest"]["vertices"], 4);
   EXPECT_EQ(d["rest"]["triangles"], 4);
-  EXPECT_EQ(decode<std::uint32_t>(d["rest"]["faces"]), (std::vector<std::uint32_t>{0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}));
-  EXPECT_EQ(decode<std::uint32_t>(d["scene"]["faces"]), (std::vector<std::uint32_t>{0, 1, 3, 0, 3, 2}));
+  EXPECT_EQ(decode<std::uint32_t>(d["rest"]["faces"]),
+            (std::vector<std::uint32_t>{0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3}));
+  EXPECT_EQ(decode<std::uint32_t>(d["scene"]["faces"]),
+            (std::vector<std::uint32_t>{0, 1, 3, 0, 3, 2}));
 }
 
 TEST(Viewer, LogColumnsKeepInfinityAndTargets) {
@@ -142,7 +145,8 @@ TEST(Viewer, LogColumnsKeepInfinityAndTargets) {
 
 TEST(Viewer, PageCannotBeClosedEarlyByItsContents) {
   RunDir run;
-  const std::string html = viewerHtml(viewerData(run.dir), "var s = '</script><b>'; var r = /<\\/SCRIPT>/;");
+  const std::string html =
+      viewerHtml(viewerData(run.dir), "var s = '</script><b>'; var r = /<\\/SCRIPT>/;");
   std::size_t n = 0;
   for (std::size_t at = 0; (at = html.find("</script", at)) != std::string::npos; ++at) ++n;
   EXPECT_EQ(n, 2u) << "only the data's and the script's own end tags";
@@ -163,7 +167,9 @@ TEST(Viewer, BadOutputDirectoriesAreInputErrors) {
     viewerData(run.dir);
     FAIL() << "a frame of another robot was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("frame_000020.obj: 3 vertices, rest.obj has 4"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("frame_000020.obj: 3 vertices, rest.obj has 4"),
+              std::string::npos)
+        << e.what();
   }
   fs::remove(run.dir / "frames" / "frame_000020.obj");
   write(run.dir / "log.csv", "step,t\n0,0\n");
@@ -194,6 +200,7 @@ TEST(Viewer, FrameListsAndSizes) {
   const ImageSize s = parseImageSize("1200x800");
   EXPECT_EQ(s.width, 1200);
   EXPECT_EQ(s.height, 800);
-  for (const char* bad : {"", "1200", "1200x", "x800", "1200x800x", "1200*800", "8x800", "1200x9000", "-5x10"})
+  for (const char* bad :
+       {"", "1200", "1200x", "x800", "1200x800x", "1200*800", "8x800", "1200x9000", "-5x10"})
     EXPECT_THROW(parseImageSize(bad), InputError) << bad;
 }

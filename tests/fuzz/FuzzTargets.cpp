@@ -35,7 +35,8 @@ void write(const fs::path& p, const std::string& text) {
   write(p, reinterpret_cast<const std::uint8_t*>(text.data()), text.size());
 }
 
-const char* const kTetra = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+const char* const kTetra =
+    "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
 
 bool viewer(const fs::path& run) {
   try {
@@ -58,14 +59,16 @@ bool loadViewerJsonBytes(const std::uint8_t* data, std::size_t size) {
 
 bool loadViewerObjBytes(const std::uint8_t* data, std::size_t size) {
   const fs::path run = scratch() / "run_obj";
-  for (const char* name : {"rest.obj", "frames/frame_000000.obj", "scene.obj"}) write(run / name, data, size);
+  for (const char* name : {"rest.obj", "frames/frame_000000.obj", "scene.obj"})
+    write(run / name, data, size);
   return viewer(run);
 }
 
 bool loadSweepBytes(const std::uint8_t* data, std::size_t size) {
   const fs::path dir = scratch() / "sweep";
   write(dir / "base.yaml",
-        "name: base\nworkspace: {min: [-2, -2, -2], max: [2, 2, 2]}\nrobot:\n  start: [0, 0, 1]\n  goal: [0, 0, -1]\n"
+        "name: base\nworkspace: {min: [-2, -2, -2], max: [2, 2, 2]}\nrobot:\n  start: [0, 0, 1]\n  "
+        "goal: [0, 0, -1]\n"
         "  shape:\n    icosphere: {radius: 0.3, subdivisions: 0}\n");
   write(dir / "sweep.yaml", data, size);
   try {

@@ -34,11 +34,14 @@ std::map<std::string, bool> replay(const std::string& target) {
       if (!entry.is_regular_file()) continue;
       const std::vector<std::uint8_t> bytes = readBytes(entry.path());
       SCOPED_TRACE(entry.path().string());
-      const bool ok = target == "config"        ? softpath::fuzz::loadConfigBytes(bytes.data(), bytes.size())
-                      : target == "viewer_json" ? softpath::fuzz::loadViewerJsonBytes(bytes.data(), bytes.size())
-                      : target == "viewer_obj"  ? softpath::fuzz::loadViewerObjBytes(bytes.data(), bytes.size())
-                      : target == "sweep"       ? softpath::fuzz::loadSweepBytes(bytes.data(), bytes.size())
-                                                : softpath::fuzz::loadMeshBytes(bytes.data(), bytes.size(), "." + target);
+      const bool ok =
+          target == "config" ? softpath::fuzz::loadConfigBytes(bytes.data(), bytes.size())
+          : target == "viewer_json"
+              ? softpath::fuzz::loadViewerJsonBytes(bytes.data(), bytes.size())
+          : target == "viewer_obj" ? softpath::fuzz::loadViewerObjBytes(bytes.data(), bytes.size())
+          : target == "sweep"
+              ? softpath::fuzz::loadSweepBytes(bytes.data(), bytes.size())
+              : softpath::fuzz::loadMeshBytes(bytes.data(), bytes.size(), "." + target);
       accepted[std::string(kind) + "/" + entry.path().filename().string()] = ok;
     }
   }
@@ -84,21 +87,24 @@ TEST(FuzzRegressions, PlyInputsLoadOrFailCleanly) {
 // each must now be refused with a clean error (a hang would stop this test: ctest's timeout).
 TEST(FuzzRegressions, EveryFormerCrashIsRefusedAsBadInput) {
   const std::map<std::string, std::vector<std::string>> expected = {
-      {"config", {"comma_as_document.yaml", "comma_after_flow_sequence.yaml", "comma_after_tag.yaml"}},
+      {"config",
+       {"comma_as_document.yaml", "comma_after_flow_sequence.yaml", "comma_after_tag.yaml"}},
       {"off",
-       {"coff_vertex_line_without_colour.off", "coff_keyword_with_trailing_garbage.off", "garbled_vertex_count.off",
-        "coff_vertex_on_the_counts_line_and_missing.off", "coff_colour_then_none.off", "coff_truncated_vertices.off",
-        "negative_face_index.off", "nul_after_the_edge_count.off", "edge_count_overflows_int.off",
+       {"coff_vertex_line_without_colour.off", "coff_keyword_with_trailing_garbage.off",
+        "garbled_vertex_count.off", "coff_vertex_on_the_counts_line_and_missing.off",
+        "coff_colour_then_none.off", "coff_truncated_vertices.off", "negative_face_index.off",
+        "nul_after_the_edge_count.off", "edge_count_overflows_int.off",
         "noff_of_dimension_two.off"}},
       {"ply",
-       {"property_before_element.ply", "integer_vertex_coordinates.ply", "mixed_colour_channel_types.ply",
-        "list_size_read_past_the_end.ply", "no_end_header_huge_vertex_count.ply",
-        "tab_before_the_magic_word.ply"}},
+       {"property_before_element.ply", "integer_vertex_coordinates.ply",
+        "mixed_colour_channel_types.ply", "list_size_read_past_the_end.ply",
+        "no_end_header_huge_vertex_count.ply", "tab_before_the_magic_word.ply"}},
       {"obj", {}},
       {"stl", {}}};
   for (const auto& [target, names] : expected) {
     const auto r = replay(target);
-    for (const std::string& name : names) EXPECT_EQ(r.count("regressions/" + name), 1u) << target << ": " << name;
+    for (const std::string& name : names)
+      EXPECT_EQ(r.count("regressions/" + name), 1u) << target << ": " << name;
     for (const auto& [name, ok] : r) {
       if (name.rfind("regressions/", 0) == 0) {
         EXPECT_FALSE(ok) << target << ": " << name << " was accepted";

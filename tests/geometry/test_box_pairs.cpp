@@ -14,11 +14,13 @@ namespace {
 using softpath::geometry::detail::overlappingBoxPairs;
 using Vec3 = Eigen::Vector3d;
 
-std::vector<std::pair<int, int>> bruteForce(const std::vector<Vec3>& lo, const std::vector<Vec3>& hi, double tol) {
+std::vector<std::pair<int, int>> bruteForce(const std::vector<Vec3>& lo,
+                                            const std::vector<Vec3>& hi, double tol) {
   std::vector<std::pair<int, int>> out;
   for (int a = 0; a < static_cast<int>(lo.size()); ++a)
     for (int b = a + 1; b < static_cast<int>(lo.size()); ++b)
-      if (!(lo[a].array() > hi[b].array() + tol).any() && !(lo[b].array() > hi[a].array() + tol).any())
+      if (!(lo[a].array() > hi[b].array() + tol).any() &&
+          !(lo[b].array() > hi[a].array() + tol).any())
         out.emplace_back(a, b);
   return out;
 }
@@ -29,19 +31,22 @@ TEST(BoxPairs, SameAsBruteForceForBoxesOfMixedSizesPointsAndTouchingFaces) {
   std::vector<Vec3> lo, hi;
   for (int i = 0; i < 1500; ++i) {
     const Vec3 c(pos(rng), pos(rng), pos(rng));
-    const Vec3 h(std::pow(10, logsize(rng)), std::pow(10, logsize(rng)), i % 17 == 0 ? 0.0 : std::pow(10, logsize(rng)));
+    const Vec3 h(std::pow(10, logsize(rng)), std::pow(10, logsize(rng)),
+                 i % 17 == 0 ? 0.0 : std::pow(10, logsize(rng)));
     lo.push_back(c - h), hi.push_back(c + h);
   }
   lo.push_back(Vec3(0, 0, 0)), hi.push_back(Vec3(1, 1, 1));  // two boxes sharing a face exactly
   lo.push_back(Vec3(1, 0, 0)), hi.push_back(Vec3(2, 1, 1));
   lo.push_back(Vec3(3, 3, 3)), hi.push_back(Vec3(3, 3, 3));  // a point
-  for (double tol : {0.0, 1e-9, 0.01}) EXPECT_EQ(overlappingBoxPairs(lo, hi, tol, 1u << 30), bruteForce(lo, hi, tol));
+  for (double tol : {0.0, 1e-9, 0.01})
+    EXPECT_EQ(overlappingBoxPairs(lo, hi, tol, 1u << 30), bruteForce(lo, hi, tol));
 }
 
 TEST(BoxPairs, ManySmallBoxesInOneRegionTakeTimeByTheirPairsAndTheLimitHolds) {
   // 40 000 small boxes along a line: few pairs, though a brute force would try 8e8.
   std::vector<Vec3> lo, hi;
-  for (int i = 0; i < 40000; ++i) lo.emplace_back(0.01 * i, 0, 0), hi.emplace_back(0.01 * i + 0.015, 0.01, 0.01);
+  for (int i = 0; i < 40000; ++i)
+    lo.emplace_back(0.01 * i, 0, 0), hi.emplace_back(0.01 * i + 0.015, 0.01, 0.01);
   const auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(overlappingBoxPairs(lo, hi, 0.0, 1u << 30).size(), 39999u);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);

@@ -2,6 +2,7 @@
 // orientation), role checks (robot vs obstacle) and error reporting on bad files.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,7 +12,6 @@
 #include <random>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "core/Error.h"
 #include "geometry/ExactVolume.h"
@@ -68,7 +68,8 @@ std::string objText(const TriangleMesh& m, bool soup = false, bool flip = false)
     }
     return os.str();
   }
-  for (int i = 0; i < m.numVertices(); ++i) os << "v " << m.V(i, 0) << ' ' << m.V(i, 1) << ' ' << m.V(i, 2) << '\n';
+  for (int i = 0; i < m.numVertices(); ++i)
+    os << "v " << m.V(i, 0) << ' ' << m.V(i, 1) << ' ' << m.V(i, 2) << '\n';
   for (int f = 0; f < m.numFaces(); ++f) {
     const int a = m.F(f, 0) + 1, b = m.F(f, 1) + 1, c = m.F(f, 2) + 1;
     if (flip)
@@ -140,7 +141,8 @@ TEST_F(MeshIO, InsideOutBoxIsReoriented) {
   EXPECT_EQ(rep.reoriented_components, 1);
   EXPECT_EQ(rep.flipped_faces, 12);
   ASSERT_EQ(rep.warnings.size(), 1u);  // repaired, and the user is told
-  EXPECT_NE(rep.warnings[0].find("12 of 12 faces were flipped"), std::string::npos) << rep.warnings[0];
+  EXPECT_NE(rep.warnings[0].find("12 of 12 faces were flipped"), std::string::npos)
+      << rep.warnings[0];
   EXPECT_DOUBLE_EQ(exactVolume(m), 1.0);
 }
 
@@ -153,7 +155,8 @@ TEST_F(MeshIO, SingleFlippedFaceIsFixedWithoutCountingTheComponent) {
   EXPECT_EQ(rep.reoriented_components, 0);  // the component as a whole kept its orientation
   EXPECT_EQ(rep.flipped_faces, 1);
   ASSERT_EQ(rep.warnings.size(), 1u);
-  EXPECT_NE(rep.warnings[0].find("1 of 12 faces were flipped"), std::string::npos) << rep.warnings[0];
+  EXPECT_NE(rep.warnings[0].find("1 of 12 faces were flipped"), std::string::npos)
+      << rep.warnings[0];
   EXPECT_DOUBLE_EQ(exactVolume(m), 1.0);
 }
 
@@ -196,8 +199,8 @@ TEST_F(MeshIO, PolygonsAreTriangulatedIncludingNonConvex) {
   for (int z = 0; z < 2; ++z)
     for (const auto& q : L) os << "v " << q[0] << ' ' << q[1] << ' ' << z << '\n';
   // Start the caps at the reflex corner (index 4, 1-based) to defeat a naive fan.
-  os << "f 4 3 2 1 6 5\n";         // bottom, normal -z
-  os << "f 10 11 12 7 8 9\n";      // top, normal +z
+  os << "f 4 3 2 1 6 5\n";     // bottom, normal -z
+  os << "f 10 11 12 7 8 9\n";  // top, normal +z
   for (int i = 0; i < 6; ++i) {
     const int a = i + 1, b = (i + 1) % 6 + 1;
     os << "f " << a << ' ' << b << ' ' << b + 6 << ' ' << a + 6 << '\n';
@@ -253,10 +256,14 @@ TEST_F(MeshIO, BoxesSharingAVertexAreSplitForObstaclesAndRefusedForRobots) {
   TriangleMesh b = box(Eigen::Vector3d::Ones(), Eigen::Vector3d::Constant(2.0));
   std::ostringstream os;
   os.precision(17);
-  for (int i = 0; i < a.numVertices(); ++i) os << "v " << a.V(i, 0) << ' ' << a.V(i, 1) << ' ' << a.V(i, 2) << '\n';
-  for (int i = 0; i < b.numVertices(); ++i) os << "v " << b.V(i, 0) << ' ' << b.V(i, 1) << ' ' << b.V(i, 2) << '\n';
-  for (int f = 0; f < a.numFaces(); ++f) os << "f " << a.F(f, 0) + 1 << ' ' << a.F(f, 1) + 1 << ' ' << a.F(f, 2) + 1 << '\n';
-  for (int f = 0; f < b.numFaces(); ++f) os << "f " << b.F(f, 0) + 9 << ' ' << b.F(f, 1) + 9 << ' ' << b.F(f, 2) + 9 << '\n';
+  for (int i = 0; i < a.numVertices(); ++i)
+    os << "v " << a.V(i, 0) << ' ' << a.V(i, 1) << ' ' << a.V(i, 2) << '\n';
+  for (int i = 0; i < b.numVertices(); ++i)
+    os << "v " << b.V(i, 0) << ' ' << b.V(i, 1) << ' ' << b.V(i, 2) << '\n';
+  for (int f = 0; f < a.numFaces(); ++f)
+    os << "f " << a.F(f, 0) + 1 << ' ' << a.F(f, 1) + 1 << ' ' << a.F(f, 2) + 1 << '\n';
+  for (int f = 0; f < b.numFaces(); ++f)
+    os << "f " << b.F(f, 0) + 9 << ' ' << b.F(f, 1) + 9 << ' ' << b.F(f, 2) + 9 << '\n';
   const std::string p = write("touch.obj", os.str());
   MeshLoadReport rep;
   const TriangleMesh m = loadMesh(p, MeshRole::Obstacle, &rep);
@@ -283,8 +290,9 @@ TEST_F(MeshIO, SelfIntersectingRobotIsRefused) {
 
 TEST_F(MeshIO, FlatClosedSurfaceIsWarnedForObstaclesAndRefusedForRobots) {
   // A tetrahedron squashed into the plane z = 0: closed, but it bounds nothing.
-  const std::string p = write("flat_tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0.25 0.25 0\n"
-                                              "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const std::string p = write("flat_tet.obj",
+                              "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0.25 0.25 0\n"
+                              "f 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
   MeshLoadReport rep;
   EXPECT_NO_THROW(loadMesh(p, MeshRole::Obstacle, &rep));
   EXPECT_TRUE(rep.closed);
@@ -299,19 +307,25 @@ TEST_F(MeshIO, OtherFormatsLoad) {
                                 "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   const std::string stl = write("tet.stl",
                                 "solid tet\n"
-                                "facet normal 0 0 -1\n outer loop\n  vertex 0 0 0\n  vertex 0 1 0\n  vertex 1 0 0\n endloop\nendfacet\n"
-                                "facet normal 0 -1 0\n outer loop\n  vertex 0 0 0\n  vertex 1 0 0\n  vertex 0 0 1\n endloop\nendfacet\n"
-                                "facet normal -1 0 0\n outer loop\n  vertex 0 0 0\n  vertex 0 0 1\n  vertex 0 1 0\n endloop\nendfacet\n"
-                                "facet normal 1 1 1\n outer loop\n  vertex 1 0 0\n  vertex 0 1 0\n  vertex 0 0 1\n endloop\nendfacet\n"
+                                "facet normal 0 0 -1\n outer loop\n  vertex 0 0 0\n  vertex 0 1 "
+                                "0\n  vertex 1 0 0\n endloop\nendfacet\n"
+                                "facet normal 0 -1 0\n outer loop\n  vertex 0 0 0\n  vertex 1 0 "
+                                "0\n  vertex 0 0 1\n endloop\nendfacet\n"
+                                "facet normal -1 0 0\n outer loop\n  vertex 0 0 0\n  vertex 0 0 "
+                                "1\n  vertex 0 1 0\n endloop\nendfacet\n"
+                                "facet normal 1 1 1\n outer loop\n  vertex 1 0 0\n  vertex 0 1 0\n "
+                                " vertex 0 0 1\n endloop\nendfacet\n"
                                 "endsolid tet\n");
-  const std::string ply = write("tet.ply",
-                                "ply\nformat ascii 1.0\nelement vertex 4\n"
-                                "property double x\nproperty double y\nproperty double z\n"
-                                "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
-                                "0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
-                                "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
-  const std::string upper = write("TET.OFF", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
-                                             "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const std::string ply =
+      write("tet.ply",
+            "ply\nformat ascii 1.0\nelement vertex 4\n"
+            "property double x\nproperty double y\nproperty double z\n"
+            "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
+            "0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+            "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
+  const std::string upper = write("TET.OFF",
+                                  "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+                                  "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n");
   for (const std::string& p : {off, stl, ply, upper}) {
     MeshLoadReport rep;
     TriangleMesh m;
@@ -331,17 +345,23 @@ TEST_F(MeshIO, BadFilesThrowInputErrorNamingThePath) {
   expectInputError(write("empty.stl", ""), MeshRole::Obstacle);
   expectInputError(write("empty.off", ""), MeshRole::Obstacle);
   expectInputError(write("empty.ply", ""), MeshRole::Obstacle);
-  expectInputError(write("nan.obj", "# comment\nv 1 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), MeshRole::Obstacle,
-                   "nan.obj:3: non-finite");
-  expectInputError(write("inf.obj", "v inf 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), MeshRole::Obstacle, "non-finite");
-  expectInputError(write("huge.obj", "v 1e999 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), MeshRole::Obstacle, "non-finite");
-  expectInputError(write("nan.off", "OFF\n3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle);
+  expectInputError(write("nan.obj", "# comment\nv 1 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"),
+                   MeshRole::Obstacle, "nan.obj:3: non-finite");
+  expectInputError(write("inf.obj", "v inf 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"), MeshRole::Obstacle,
+                   "non-finite");
+  expectInputError(write("huge.obj", "v 1e999 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n"),
+                   MeshRole::Obstacle, "non-finite");
+  expectInputError(write("nan.off", "OFF\n3 1 0\nnan 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                   MeshRole::Obstacle);
   expectInputError(write("range.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"), MeshRole::Obstacle);
   expectInputError(write("range0.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n"), MeshRole::Obstacle);
   expectInputError(write("nofaces.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\n"), MeshRole::Obstacle);
-  expectInputError(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), MeshRole::Obstacle, "degenerate");
-  expectInputError(write("text.obj", "this is not a mesh\n"), MeshRole::Obstacle, "text.obj:1: unsupported OBJ statement 'this'");
-  expectInputError(write("short.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"), MeshRole::Obstacle, "short.obj:2:");
+  expectInputError(write("flat.obj", "v 0 0 0\nv 1 0 0\nv 2 0 0\nf 1 2 3\n"), MeshRole::Obstacle,
+                   "degenerate");
+  expectInputError(write("text.obj", "this is not a mesh\n"), MeshRole::Obstacle,
+                   "text.obj:1: unsupported OBJ statement 'this'");
+  expectInputError(write("short.obj", "v 0 0 0\nv 1 0\nv 0 1 0\nf 1 2 3\n"), MeshRole::Obstacle,
+                   "short.obj:2:");
   fs::create_directories(file("dir.obj"));
   expectInputError(file("dir.obj"), MeshRole::Obstacle);
 
@@ -352,11 +372,13 @@ TEST_F(MeshIO, BadFilesThrowInputErrorNamingThePath) {
   for (const char* ext : {".obj", ".off", ".stl", ".ply"})
     expectInputError(write(std::string("garbage") + ext, garbage), MeshRole::Obstacle);
   // Garbage after a plausible header.
-  expectInputError(write("garbage_header.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
-                                               "property float x\nproperty float y\nproperty float z\nend_header\n" +
-                                                   garbage),
+  expectInputError(write("garbage_header.ply",
+                         "ply\nformat binary_little_endian 1.0\nelement vertex 4000000000\n"
+                         "property float x\nproperty float y\nproperty float z\nend_header\n" +
+                             garbage),
                    MeshRole::Obstacle);
-  expectInputError(write("garbage_header.off", "OFF\n100000000 1 0\n" + garbage), MeshRole::Obstacle);
+  expectInputError(write("garbage_header.off", "OFF\n100000000 1 0\n" + garbage),
+                   MeshRole::Obstacle);
 }
 
 // CGAL's OFF and PLY readers read past their arrays on these (found by fuzzing,
@@ -364,59 +386,75 @@ TEST_F(MeshIO, BadFilesThrowInputErrorNamingThePath) {
 // one; the well-formed variants still load.
 TEST_F(MeshIO, OffAndPlyHeadersCgalMisreadsAreRefused) {
   const std::string faces = "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
-  const std::string coff = write("tet_coff.off", "COFF\n4 4 0\n# colours: rgb, rgba, index, rgb\n0 0 0 255 0 0\n"
-                                                 "1 0 0 0 1 0 0.5\n\n0 1 0 7\n0 0 1 0 0 255\n" + faces);
-  const std::string noff = write("tet_noff.off", "NOFF\n4 4 0\n0 0 0 0 0 -1\n1 0 0 1 0 0\n0 1 0 0 1 0\n0 0 1 0 0 1\n" + faces);
+  const std::string coff = write("tet_coff.off",
+                                 "COFF\n4 4 0\n# colours: rgb, rgba, index, rgb\n0 0 0 255 0 0\n"
+                                 "1 0 0 0 1 0 0.5\n\n0 1 0 7\n0 0 1 0 0 255\n" +
+                                     faces);
+  const std::string noff = write(
+      "tet_noff.off", "NOFF\n4 4 0\n0 0 0 0 0 -1\n1 0 0 1 0 0\n0 1 0 0 1 0\n0 0 1 0 0 1\n" + faces);
   for (const std::string& p : {coff, noff}) {
     TriangleMesh m;
     ASSERT_NO_THROW(m = loadMesh(p, MeshRole::Robot)) << p;
     EXPECT_EQ(m.numFaces(), 4) << p;
   }
-  expectInputError(write("keyword.off", "COFF-\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
-                   "keyword.off:1: 'COFF-' is not an OFF keyword");
-  expectInputError(write("short.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0\n0 1 0 1 1 1\n3 0 1 2\n"), MeshRole::Obstacle,
-                   "short.off:4: vertex 2 of 3 has 2 numbers");
-  expectInputError(write("two.off", "COFF\n3 1 0\n0 0 0 1 1\n1 0 0 1 1\n0 1 0 1 1\n3 0 1 2\n"), MeshRole::Obstacle,
-                   "two.off:3: vertex 1 of 3 has 2 colour entries");
-  expectInputError(write("then_none.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0 0\n0 1 0 1 1 1\n3 0 1 2\n"),
-                   MeshRole::Obstacle, "then_none.off:4: vertex 2 of 3 has no colour while earlier ones have one");
-  expectInputError(write("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"), MeshRole::Obstacle,
-                   "negative.off:6: face 1 of 1: vertex index -1");
-  expectInputError(write("huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1e18 0 1 2\n"), MeshRole::Obstacle,
-                   "huge_face.off:6: face 1 of 1 declares");
-  expectInputError(write("face_colour.off", "COFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 1 1 1\n3 0 2 1\n"),
-                   MeshRole::Obstacle, "face_colour.off:7: face 2 of 2 has no colour");
+  expectInputError(write("keyword.off", "COFF-\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                   MeshRole::Obstacle, "keyword.off:1: 'COFF-' is not an OFF keyword");
+  expectInputError(write("short.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0\n0 1 0 1 1 1\n3 0 1 2\n"),
+                   MeshRole::Obstacle, "short.off:4: vertex 2 of 3 has 2 numbers");
+  expectInputError(write("two.off", "COFF\n3 1 0\n0 0 0 1 1\n1 0 0 1 1\n0 1 0 1 1\n3 0 1 2\n"),
+                   MeshRole::Obstacle, "two.off:3: vertex 1 of 3 has 2 colour entries");
+  expectInputError(
+      write("then_none.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0 0\n0 1 0 1 1 1\n3 0 1 2\n"),
+      MeshRole::Obstacle,
+      "then_none.off:4: vertex 2 of 3 has no colour while earlier ones have one");
+  expectInputError(write("negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n"),
+                   MeshRole::Obstacle, "negative.off:6: face 1 of 1: vertex index -1");
+  expectInputError(write("huge_face.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n1e18 0 1 2\n"),
+                   MeshRole::Obstacle, "huge_face.off:6: face 1 of 1 declares");
+  expectInputError(
+      write("face_colour.off", "COFF\n3 2 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 1 1 1\n3 0 2 1\n"),
+      MeshRole::Obstacle, "face_colour.off:7: face 2 of 2 has no colour");
   // CGAL reads the first vertex from what follows the counts on their line.
-  expectInputError(write("counts_line.off", "COFF\n3 1 0 1 0 1 255 0 0\n0 1 0\n0 0 1\n3 0 1 2\n"), MeshRole::Obstacle,
-                   "counts_line.off:3: vertex 2 of 3 has no colour");
-  expectInputError(write("truncated.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0 0 1 1 1\n"), MeshRole::Obstacle,
-                   "vertex 3 of the 3 the COFF header declares is missing");
-  expectInputError(write("count.off", "COFF\n3x 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
-                   "malformed vertex count '3x'");
-  expectInputError(write("dim2.off", "nOFF\n2\n3 1 0\n0 0\n1 0\n0 1\n3 0 1 2\n"), MeshRole::Obstacle,
+  expectInputError(write("counts_line.off", "COFF\n3 1 0 1 0 1 255 0 0\n0 1 0\n0 0 1\n3 0 1 2\n"),
+                   MeshRole::Obstacle, "counts_line.off:3: vertex 2 of 3 has no colour");
+  expectInputError(write("truncated.off", "COFF\n3 1 0\n0 0 0 1 1 1\n1 0 0 1 1 1\n"),
+                   MeshRole::Obstacle, "vertex 3 of the 3 the COFF header declares is missing");
+  expectInputError(write("count.off", "COFF\n3x 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                   MeshRole::Obstacle, "malformed vertex count '3x'");
+  expectInputError(write("dim2.off", "nOFF\n2\n3 1 0\n0 0\n1 0\n0 1\n3 0 1 2\n"),
+                   MeshRole::Obstacle,
                    "dim2.off: nOFF dimension '2': softpath reads three-dimensional meshes only");
   {
     TriangleMesh m;
-    ASSERT_NO_THROW(m = loadMesh(write("tet_noff3.off", "nOFF\n3\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n" + faces),
-                                 MeshRole::Robot));
+    ASSERT_NO_THROW(
+        m = loadMesh(write("tet_noff3.off", "nOFF\n3\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n" + faces),
+                     MeshRole::Robot));
     EXPECT_EQ(m.numFaces(), 4);
   }
-  expectInputError(write("edges.off", "OFF\n3 1 1420856963\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"), MeshRole::Obstacle,
-                   "edges.off: edge count 1420856963 in the OFF header is negative or more than the file can hold");
+  expectInputError(write("edges.off", "OFF\n3 1 1420856963\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+                   MeshRole::Obstacle,
+                   "edges.off: edge count 1420856963 in the OFF header is negative or more than "
+                   "the file can hold");
   const std::string ply_head = "ply\nformat ascii 1.0\nelement vertex 4\n";
-  const std::string ply_tail = "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
-  expectInputError(write("int.ply", ply_head + "property int x\nproperty int y\nproperty int z\n" + ply_tail +
-                                        "0 0 0\n1 0 0\n0 1 0\n0 0 1\n" + faces),
+  const std::string ply_tail =
+      "element face 4\nproperty list uchar int vertex_indices\nend_header\n";
+  expectInputError(write("int.ply", ply_head + "property int x\nproperty int y\nproperty int z\n" +
+                                        ply_tail + "0 0 0\n1 0 0\n0 1 0\n0 0 1\n" + faces),
                    MeshRole::Obstacle, "int.ply:4: PLY vertex coordinate 'x' is declared int");
-  expectInputError(write("mixed.ply", ply_head + "property float x\nproperty float y\nproperty float z\n"
-                                                 "property uchar red\nproperty float green\nproperty uchar blue\n" +
-                                          ply_tail),
-                   MeshRole::Obstacle, "mixes colour channel types");
-  expectInputError(write("orphan.ply", "ply\nformat ascii 1.0\nproperty float x\n" + ply_tail), MeshRole::Obstacle,
+  expectInputError(
+      write("mixed.ply", ply_head +
+                             "property float x\nproperty float y\nproperty float z\n"
+                             "property uchar red\nproperty float green\nproperty uchar blue\n" +
+                             ply_tail),
+      MeshRole::Obstacle, "mixes colour channel types");
+  expectInputError(write("orphan.ply", "ply\nformat ascii 1.0\nproperty float x\n" + ply_tail),
+                   MeshRole::Obstacle,
                    "orphan.ply:3: PLY header has a property before any element");
-  const std::string rgb = write("rgb.ply", ply_head + "property float x\nproperty float y\nproperty float z\n"
-                                                      "property uchar red\nproperty uchar green\nproperty uchar blue\n" +
-                                               ply_tail + "0 0 0 1 2 3\n1 0 0 1 2 3\n0 1 0 1 2 3\n0 0 1 1 2 3\n" + faces);
+  const std::string rgb = write(
+      "rgb.ply", ply_head +
+                     "property float x\nproperty float y\nproperty float z\n"
+                     "property uchar red\nproperty uchar green\nproperty uchar blue\n" +
+                     ply_tail + "0 0 0 1 2 3\n1 0 0 1 2 3\n0 1 0 1 2 3\n0 0 1 1 2 3\n" + faces);
   EXPECT_NO_THROW(loadMesh(rgb, MeshRole::Robot));
 }
 
@@ -424,21 +462,26 @@ TEST_F(MeshIO, OffAndPlyHeadersCgalMisreadsAreRefused) {
 // count, or one read past the end of the file or of a header without end_header, allocated
 // gigabytes (found by fuzzing). Every list is bounded by the bytes left; valid binary files load.
 TEST_F(MeshIO, PlyListSizesAreBoundedByTheFile) {
-  const std::string head = "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
-                           "element face 4\nproperty list uint int vertex_indices\nend_header\n";
+  const std::string head =
+      "element vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 4\nproperty list uint int vertex_indices\nend_header\n";
   const std::string verts = "0 0 0\n1 0 0\n0 1 0\n0 0 1\n";
-  expectInputError(write("huge_list.ply", "ply\nformat ascii 1.0\n" + head + verts + "3000000000 0 2 1\n"),
-                   MeshRole::Obstacle, "huge_list.ply: PLY element 'face' 1 of 4, property 'vertex_indices': list of "
-                                      "3000000000 entries, more than the");
-  expectInputError(write("short_ascii.ply", "ply\nformat ascii 1.0\n" + head + verts + "3 0 2 1\n3 0 1\n"),
-                   MeshRole::Obstacle, "PLY element 'face' 2 of 4, property 'vertex_indices': file ends here");
-  expectInputError(write("no_end.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list int int v\n"),
-                   MeshRole::Obstacle, "no_end.ply: PLY header has no end_header line");
+  expectInputError(
+      write("huge_list.ply", "ply\nformat ascii 1.0\n" + head + verts + "3000000000 0 2 1\n"),
+      MeshRole::Obstacle,
+      "huge_list.ply: PLY element 'face' 1 of 4, property 'vertex_indices': list of "
+      "3000000000 entries, more than the");
+  expectInputError(
+      write("short_ascii.ply", "ply\nformat ascii 1.0\n" + head + verts + "3 0 2 1\n3 0 1\n"),
+      MeshRole::Obstacle, "PLY element 'face' 2 of 4, property 'vertex_indices': file ends here");
+  expectInputError(
+      write("no_end.ply", "ply\nformat ascii 1.0\nelement face 1\nproperty list int int v\n"),
+      MeshRole::Obstacle, "no_end.ply: PLY header has no end_header line");
 
   // The same tetrahedron in both binary byte orders.
   auto binary = [&](bool big, std::uint32_t firstSize, bool truncate) {
-    std::string data = std::string("ply\nformat ") + (big ? "binary_big_endian" : "binary_little_endian") +
-                       " 1.0\n" + head;
+    std::string data = std::string("ply\nformat ") +
+                       (big ? "binary_big_endian" : "binary_little_endian") + " 1.0\n" + head;
     auto put = [&](auto v) {
       char b[sizeof v];
       std::memcpy(b, &v, sizeof v);
@@ -459,13 +502,16 @@ TEST_F(MeshIO, PlyListSizesAreBoundedByTheFile) {
   for (bool big : {false, true}) {
     const std::string tag = big ? "be" : "le";
     TriangleMesh m;
-    ASSERT_NO_THROW(m = loadMesh(write("tet_" + tag + ".ply", binary(big, 3, false)), MeshRole::Robot)) << tag;
+    ASSERT_NO_THROW(
+        m = loadMesh(write("tet_" + tag + ".ply", binary(big, 3, false)), MeshRole::Robot))
+        << tag;
     EXPECT_EQ(m.numFaces(), 4) << tag;
     EXPECT_DOUBLE_EQ(exactVolume(m), 1.0 / 6.0) << tag;
-    expectInputError(write("huge_" + tag + ".ply", binary(big, 0xffffffffu, false)), MeshRole::Obstacle,
-                     "list of 4294967295 entries");
-    expectInputError(write("cut_" + tag + ".ply", binary(big, 3, true)), MeshRole::Obstacle,
-                     "PLY element 'face' 4 of 4, property 'vertex_indices': file ends here (truncated)");
+    expectInputError(write("huge_" + tag + ".ply", binary(big, 0xffffffffu, false)),
+                     MeshRole::Obstacle, "list of 4294967295 entries");
+    expectInputError(
+        write("cut_" + tag + ".ply", binary(big, 3, true)), MeshRole::Obstacle,
+        "PLY element 'face' 4 of 4, property 'vertex_indices': file ends here (truncated)");
   }
 }
 

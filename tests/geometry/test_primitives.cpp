@@ -37,10 +37,13 @@ constexpr double kPi = std::numbers::pi;
     }
   }
   for (const auto& [e, n] : directed) {
-    if (n != 1) return ::testing::AssertionFailure() << "edge " << e.first << "->" << e.second << " used " << n << " times";
+    if (n != 1)
+      return ::testing::AssertionFailure()
+             << "edge " << e.first << "->" << e.second << " used " << n << " times";
     auto it = directed.find({e.second, e.first});
     if (it == directed.end())
-      return ::testing::AssertionFailure() << "edge " << e.first << "->" << e.second << " has no reverse (open)";
+      return ::testing::AssertionFailure()
+             << "edge " << e.first << "->" << e.second << " has no reverse (open)";
   }
   return ::testing::AssertionSuccess();
 }
@@ -78,9 +81,11 @@ TEST(Primitives, IcosphereCountsRadiusAndOrientation) {
     EXPECT_EQ(eulerCharacteristic(m), 2);
     for (int i = 0; i < m.numVertices(); ++i) EXPECT_NEAR((m.vertex(i) - c).norm(), 1.7, 1e-12);
     for (int f = 0; f < m.numFaces(); ++f) {
-      const Eigen::Vector3d a = m.vertex(m.F(f, 0)), b = m.vertex(m.F(f, 1)), d = m.vertex(m.F(f, 2));
+      const Eigen::Vector3d a = m.vertex(m.F(f, 0)), b = m.vertex(m.F(f, 1)),
+                            d = m.vertex(m.F(f, 2));
       const Eigen::Vector3d n = (b - a).cross(d - a);
-      EXPECT_GT(n.dot((a + b + d) / 3.0 - c), 0.0) << "face " << f << " points inward (s=" << s << ")";
+      EXPECT_GT(n.dot((a + b + d) / 3.0 - c), 0.0)
+          << "face " << f << " points inward (s=" << s << ")";
     }
   }
 }
@@ -201,9 +206,10 @@ TEST(Primitives, CupFacesClosedOutwardAndVolume) {
   EXPECT_TRUE(isClosedOriented(m));
   EXPECT_EQ(eulerCharacteristic(m), 2);
 
-  const double R = c.outer_radius, rr = c.rim_radius, rc = c.cavity_radius, H = c.height, w = c.wall;
-  const double analytic = revolvedVolume({{0, 0}, {R, 0}, {R, H}, {rr, H}, {rr, H - w * 4 / 3},
-                                          {rc, H - w * 7 / 3}, {rc, w}, {0, w}});
+  const double R = c.outer_radius, rr = c.rim_radius, rc = c.cavity_radius, H = c.height,
+               w = c.wall;
+  const double analytic = revolvedVolume(
+      {{0, 0}, {R, 0}, {R, H}, {rr, H}, {rr, H - w * 4 / 3}, {rc, H - w * 7 / 3}, {rc, w}, {0, w}});
   const double v = exactVolume(m);
   EXPECT_GT(v, 0.0);
   EXPECT_NEAR(v, analytic, 0.02 * analytic);
@@ -274,7 +280,8 @@ TEST(ExactVolume, TetrahedronAndSignAndTranslation) {
   // Far from the origin the double formula cancels catastrophically; the exact one does not.
   const Eigen::Vector3d off(1e9, -3e8, 7e7);
   const TriangleMesh b = box(off, off + Eigen::Vector3d(1e-3, 2e-3, 3e-3));
-  const double expected = (off.x() + 1e-3 - off.x()) * (off.y() + 2e-3 - off.y()) * (off.z() + 3e-3 - off.z());
+  const double expected =
+      (off.x() + 1e-3 - off.x()) * (off.y() + 2e-3 - off.y()) * (off.z() + 3e-3 - off.z());
   EXPECT_NEAR(exactVolume(b), expected, 1e-15 * expected);
   EXPECT_EQ(exactVolume(TriangleMesh{}), 0.0);
 }

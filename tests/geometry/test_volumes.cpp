@@ -30,9 +30,10 @@ TEST(PrismVolume, IcosphereConvergesToTheBallAtSecondOrder) {
 TEST(PrismVolume, EqualsCgalsExactVolumeOnRandomDeformedClosedMeshes) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> u(-0.15, 0.15);
-  const std::vector<core::TriangleMesh> shapes = {
-      geometry::icosphere(1.0, 2, {0.3, -2.0, 5.0}), geometry::cylinder(0.5, 3.0, 24, 14, {1, 1, 0}),
-      geometry::box({-1, -2, 3}, {2, 1, 4}), geometry::cup({})};
+  const std::vector<core::TriangleMesh> shapes = {geometry::icosphere(1.0, 2, {0.3, -2.0, 5.0}),
+                                                  geometry::cylinder(0.5, 3.0, 24, 14, {1, 1, 0}),
+                                                  geometry::box({-1, -2, 3}, {2, 1, 4}),
+                                                  geometry::cup({})};
   for (const auto& shape : shapes)
     for (int trial = 0; trial < 5; ++trial) {
       core::TriangleMesh m = shape;
@@ -40,6 +41,7 @@ TEST(PrismVolume, EqualsCgalsExactVolumeOnRandomDeformedClosedMeshes) {
         for (int c = 0; c < 3; ++c) m.V(i, c) += u(rng) * (c == 2 ? 2.0 : 1.0);
       const double fast = core::prismVolume(core::stackPositions(m), m.F);
       const double exact = geometry::exactVolume(m);
-      EXPECT_NEAR(fast, exact, 1e-12 * (1 + std::abs(exact))) << m.numFaces() << " faces, trial " << trial;
+      EXPECT_NEAR(fast, exact, 1e-12 * (1 + std::abs(exact)))
+          << m.numFaces() << " faces, trial " << trial;
     }
 }

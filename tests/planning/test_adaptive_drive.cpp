@@ -28,7 +28,8 @@ TEST(AdaptiveDrive, EaseIsOneBelowItsStartAndTheFloorBeyondItsEnd) {
   planning::AdaptiveDriveParams p;
   EXPECT_EQ(planning::easeFactor(0.0, p), 1.0);
   EXPECT_EQ(planning::easeFactor(p.ease_start, p), 1.0);
-  EXPECT_NEAR(planning::easeFactor(0.5 * (p.ease_start + p.ease_end), p), 0.5 * (1 + p.floor), 1e-12);
+  EXPECT_NEAR(planning::easeFactor(0.5 * (p.ease_start + p.ease_end), p), 0.5 * (1 + p.floor),
+              1e-12);
   EXPECT_EQ(planning::easeFactor(p.ease_end, p), p.floor);
   EXPECT_EQ(planning::easeFactor(3.0, p), p.floor);
   // Monotone in between.
@@ -97,9 +98,11 @@ TEST(ReplanPolicy, RetriesALinkThatBrokeALimitBeforeItPrunesIt) {
   planning::ReplanPolicy policy(2, 100);
   using D = planning::ReplanPolicy::Decision;
   EXPECT_EQ(policy.decide(3, 7, planning::LinkFailureKind::Limit), D::RetryGentler);
-  EXPECT_EQ(policy.decide(7, 3, planning::LinkFailureKind::Volume), D::RetryGentler) << "a link in either direction";
+  EXPECT_EQ(policy.decide(7, 3, planning::LinkFailureKind::Volume), D::RetryGentler)
+      << "a link in either direction";
   EXPECT_EQ(policy.decide(3, 7, planning::LinkFailureKind::Limit), D::Prune);
-  EXPECT_EQ(policy.decide(3, 8, planning::LinkFailureKind::Stall), D::Prune) << "a stall is not retried";
+  EXPECT_EQ(policy.decide(3, 8, planning::LinkFailureKind::Stall), D::Prune)
+      << "a stall is not retried";
   EXPECT_EQ(policy.gentleRetries(), 2);
   EXPECT_EQ(policy.replans(), 2);
 }
@@ -111,7 +114,8 @@ TEST(ReplanPolicy, GivesUpAfterMaxReplansAndKeepsEveryArrival) {
   EXPECT_EQ(policy.decide(1, 2, planning::LinkFailureKind::Stall), D::GiveUp);
   EXPECT_EQ(policy.arrival(4), nullptr);
   policy.recordArrival(4, Eigen::VectorXd::Constant(6, 2.0), Eigen::VectorXd::Zero(6), 1.5);
-  policy.recordArrival(4, Eigen::VectorXd::Constant(6, 3.0), Eigen::VectorXd::Zero(6), 2.5);  // the latest wins
+  policy.recordArrival(4, Eigen::VectorXd::Constant(6, 3.0), Eigen::VectorXd::Zero(6),
+                       2.5);  // the latest wins
   ASSERT_NE(policy.arrival(4), nullptr);
   EXPECT_EQ(policy.arrival(4)->X[0], 3.0);
   EXPECT_EQ(policy.arrival(4)->t, 2.5);

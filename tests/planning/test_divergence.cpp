@@ -26,8 +26,9 @@ class FaultyIntegrator final : public solvers::Integrator {
   solvers::IntegratorCaps caps() const override { return inner_->caps(); }
 
  protected:
-  solvers::StepStats doStep(const solvers::RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external,
-                            double h, Eigen::VectorXd& X, Eigen::VectorXd& V) override {
+  solvers::StepStats doStep(const solvers::RobotDynamics& dyn,
+                            const Eigen::Ref<const Eigen::VectorXd>& external, double h,
+                            Eigen::VectorXd& X, Eigen::VectorXd& V) override {
     const solvers::StepStats s = inner_->step(dyn, external, h, X, V);
     fault_(++steps_, X, V);
     return s;
@@ -40,13 +41,15 @@ class FaultyIntegrator final : public solvers::Integrator {
 };
 
 // A ball in free space following a straight link from the origin to (3, 0, 0).
-planning::PathQueryOutcome runWith(std::function<void(int, Eigen::VectorXd&, Eigen::VectorXd&)> fault) {
+planning::PathQueryOutcome runWith(
+    std::function<void(int, Eigen::VectorXd&, Eigen::VectorXd&)> fault) {
   test_support::PressureBall ball(200.0, 2.0);
   geometry::ObstacleSet obstacles;
   obstacles.finalize(ball.net.longestRestEdge(), 2 * ball.net.longestRestEdge());
   solvers::ContactResolver contact(obstacles, ball.net, 0.01);
   planning::Roadmap roadmap;
-  const int a = roadmap.addMilestone(Eigen::Vector3d::Zero()), b = roadmap.addMilestone(Eigen::Vector3d(3, 0, 0));
+  const int a = roadmap.addMilestone(Eigen::Vector3d::Zero()),
+            b = roadmap.addMilestone(Eigen::Vector3d(3, 0, 0));
   roadmap.addLink(a, b, 3.0);
   planning::PathQueryParams p;
   p.dt = 0.0025;
@@ -61,11 +64,13 @@ planning::PathQueryOutcome runWith(std::function<void(int, Eigen::VectorXd&, Eig
   return query.run(X0, Eigen::VectorXd::Zero(X0.size()));
 }
 
-void expectStoppedAtStep(const planning::PathQueryOutcome& r, int bad_step, const std::string& reason) {
+void expectStoppedAtStep(const planning::PathQueryOutcome& r, int bad_step,
+                         const std::string& reason) {
   EXPECT_EQ(planning::toString(r.stopped), "diverged");
   EXPECT_FALSE(r.success);
   EXPECT_EQ(r.steps, bad_step - 1) << "the last good step";
-  EXPECT_NE(r.stop_reason.find("step " + std::to_string(bad_step) + ":"), std::string::npos) << r.stop_reason;
+  EXPECT_NE(r.stop_reason.find("step " + std::to_string(bad_step) + ":"), std::string::npos)
+      << r.stop_reason;
   EXPECT_NE(r.stop_reason.find(reason), std::string::npos) << r.stop_reason;
   EXPECT_TRUE(r.X.allFinite());
   EXPECT_TRUE(r.V.allFinite());

@@ -20,7 +20,8 @@ const std::string kEnvs = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/envs/
 
 TEST(ParasolEnvs, SerialWallsLoadAsClosedTouchingParts) {
   geometry::MeshLoadReport report;
-  const core::TriangleMesh m = geometry::loadMesh(kEnvs + "SerialWalls_env.obj", geometry::MeshRole::Obstacle, &report);
+  const core::TriangleMesh m =
+      geometry::loadMesh(kEnvs + "SerialWalls_env.obj", geometry::MeshRole::Obstacle, &report);
   EXPECT_EQ(m.numFaces(), 216);
   EXPECT_TRUE(report.closed);
   EXPECT_GT(report.components, 6);  // plates and walls are built of several boxes each
@@ -34,7 +35,7 @@ TEST(ParasolEnvs, SerialWallsLoadAsClosedTouchingParts) {
   EXPECT_FALSE(o.isInside({2.5, 1.5, 0.0}));
   EXPECT_FALSE(o.isInside({1.5, 2.0, -2.5}));
   EXPECT_FALSE(o.isInside({1.5, 2.0, 12.0}));
-  EXPECT_TRUE(o.segmentCollides({1.5, 2.0, -2.5}, {1.5, 2.0, 12.0}));   // straight up hits the walls
+  EXPECT_TRUE(o.segmentCollides({1.5, 2.0, -2.5}, {1.5, 2.0, 12.0}));  // straight up hits the walls
   EXPECT_FALSE(o.segmentCollides({2.5, 1.5, -1.0}, {2.5, 1.5, 1.0}));  // through the first opening
 
   planning::Roadmap roadmap;
@@ -42,24 +43,27 @@ TEST(ParasolEnvs, SerialWallsLoadAsClosedTouchingParts) {
   ws.min = {0, 0, -4.7};
   ws.max = {4, 4, 13.7};
   core::RoadmapConfig cfg;
-  const auto query = planning::RoadmapBuilder::create("prm")->build(o, ws, cfg, {1.5, 2.0, -2.5}, {1.5, 2.0, 12.0}, 1, roadmap);
+  const auto query = planning::RoadmapBuilder::create("prm")->build(o, ws, cfg, {1.5, 2.0, -2.5},
+                                                                    {1.5, 2.0, 12.0}, 1, roadmap);
   ASSERT_TRUE(query.connected);
   const std::vector<int> path = roadmap.shortestPath(query.start, query.goal);
   ASSERT_GE(path.size(), 5u);  // at least one milestone per opening
   for (std::size_t k = 1; k < path.size(); ++k)
-    EXPECT_FALSE(o.segmentCollides(roadmap.milestone(path[k - 1]).position, roadmap.milestone(path[k]).position));
+    EXPECT_FALSE(o.segmentCollides(roadmap.milestone(path[k - 1]).position,
+                                   roadmap.milestone(path[k]).position));
 }
 
 TEST(ParasolEnvs, TunnelsLoadAndAreClosed) {
   for (const std::string name : {"ZTunnel_env.obj", "STunnel_env.obj"}) {
     geometry::MeshLoadReport report;
-    const core::TriangleMesh m = geometry::loadMesh(kEnvs + name, geometry::MeshRole::Obstacle, &report);
+    const core::TriangleMesh m =
+        geometry::loadMesh(kEnvs + name, geometry::MeshRole::Obstacle, &report);
     EXPECT_TRUE(report.closed) << name;
     geometry::ObstacleSet o;
     o.add(m);
     o.finalize(0.2, 0.4);
     EXPECT_TRUE(o.closed()) << name;
-    EXPECT_TRUE(o.isInside({2.5, 1.8, 0.0})) << name;  // in the block, away from the passage
+    EXPECT_TRUE(o.isInside({2.5, 1.8, 0.0})) << name;   // in the block, away from the passage
     EXPECT_FALSE(o.isInside({0.0, 0.0, 8.0})) << name;  // above the block, where the query starts
   }
 }
@@ -78,23 +82,27 @@ double innerRadius(const core::TriangleMesh& robot) {
   c /= robot.numVertices();
   double r = std::numeric_limits<double>::infinity();
   for (int f = 0; f < robot.numFaces(); ++f)
-    r = std::min(r, (c - geometry::closestPointOnTriangle(c, robot.vertex(robot.F(f, 0)), robot.vertex(robot.F(f, 1)),
-                                                         robot.vertex(robot.F(f, 2))))
+    r = std::min(r, (c - geometry::closestPointOnTriangle(c, robot.vertex(robot.F(f, 0)),
+                                                          robot.vertex(robot.F(f, 1)),
+                                                          robot.vertex(robot.F(f, 2))))
                         .norm());
   return r;
 }
 // Largest clearance + s/sqrt(2) over the plane z = const within the box [lo, hi] in x and y.
-double planeBound(const geometry::ObstacleSet& o, double z, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi, double s) {
+double planeBound(const geometry::ObstacleSet& o, double z, const Eigen::Vector2d& lo,
+                  const Eigen::Vector2d& hi, double s) {
   double worst = 0;
   for (double x = lo.x(); x <= hi.x() + 1e-12; x += s)
-    for (double y = lo.y(); y <= hi.y() + 1e-12; y += s) worst = std::max(worst, o.clearance({x, y, z}));
+    for (double y = lo.y(); y <= hi.y() + 1e-12; y += s)
+      worst = std::max(worst, o.clearance({x, y, z}));
   return worst + s / std::sqrt(2.0);
 }
 }  // namespace
 
 TEST(ParasolEnvs, TheWideCylinderCannotPassSerialWallsOrTheZTunnelRigidly) {
   // The robot of experiments/walls_with_holes.yaml and tunnel.yaml (720 triangles).
-  const core::TriangleMesh robot = geometry::cylinder(0.6, 2.0, 24, 15, Eigen::Vector3d::UnitZ(), true);
+  const core::TriangleMesh robot =
+      geometry::cylinder(0.6, 2.0, 24, 15, Eigen::Vector3d::UnitZ(), true);
   ASSERT_EQ(robot.numFaces(), 720);
   const double r_in = innerRadius(robot);
   EXPECT_NEAR(r_in, 0.595, 0.005);
@@ -105,7 +113,8 @@ TEST(ParasolEnvs, TheWideCylinderCannotPassSerialWallsOrTheZTunnelRigidly) {
     o.finalize(0.2, 0.4);
     // The walls at z = 0 and z = 6 have their openings inside the wall (the other two are notches
     // at the workspace's corner); either one is a plane the centroid must cross.
-    for (double z : {0.0, 6.0}) EXPECT_LT(planeBound(o, z, {0, 0}, {4, 4}, s), r_in) << "wall at z = " << z;
+    for (double z : {0.0, 6.0})
+      EXPECT_LT(planeBound(o, z, {0, 0}, {4, 4}, s), r_in) << "wall at z = " << z;
     // Sanity: the bound is not vacuous, the opening's middle is free.
     EXPECT_NEAR(o.clearance({2.5, 1.5, 0.0}), 0.5, 1e-9);
   }
@@ -115,7 +124,8 @@ TEST(ParasolEnvs, TheWideCylinderCannotPassSerialWallsOrTheZTunnelRigidly) {
     o.finalize(0.2, 0.4);
     // Through the upper shaft (z 0.5..5.5) and the lower one (z -5.5..-0.5); the workspace of
     // tunnel.yaml is x [-4, 3], y [-3.75, 3.25].
-    for (double z : {3.0, -3.0}) EXPECT_LT(planeBound(o, z, {-4, -3.75}, {3, 3.25}, s), r_in) << "shaft plane z = " << z;
+    for (double z : {3.0, -3.0})
+      EXPECT_LT(planeBound(o, z, {-4, -3.75}, {3, 3.25}, s), r_in) << "shaft plane z = " << z;
     EXPECT_NEAR(o.clearance({-2.5, 1.75, 3.0}), 0.5, 1e-9);
   }
 }

@@ -113,7 +113,8 @@ namespace {
 // A plate `thickness` thick across x = x0, wide enough that no test segment passes round it.
 geometry::ObstacleSet plateAcrossX(double x0, double thickness) {
   geometry::ObstacleSet obstacles;
-  obstacles.add(geometry::box(Eigen::Vector3d(x0 - 0.5 * thickness, -2, -2), Eigen::Vector3d(x0 + 0.5 * thickness, 2, 2)));
+  obstacles.add(geometry::box(Eigen::Vector3d(x0 - 0.5 * thickness, -2, -2),
+                              Eigen::Vector3d(x0 + 0.5 * thickness, 2, 2)));
   obstacles.finalize(0.3, 1.0);
   return obstacles;
 }
@@ -144,15 +145,19 @@ TEST(PathCentering, CentredPathsRoundAThinPlateKeepEverySegmentFree) {
   params.spacing = 0.5;
   params.influence = 0.3;
   std::srand(7);
-  auto uniform = [](double lo, double hi) { return lo + (hi - lo) * (std::rand() / (RAND_MAX + 1.0)); };
+  auto uniform = [](double lo, double hi) {
+    return lo + (hi - lo) * (std::rand() / (RAND_MAX + 1.0));
+  };
   int colliding = 0, paths = 0;
   for (int n = 0; n < 1200; ++n) {
     const double y = uniform(-1.8, 1.8), x = 2.0 + uniform(0.05, 0.4);
-    const std::vector<Eigen::Vector3d> path = {{uniform(-1.8, 1.8), uniform(-1.8, 1.8), uniform(0.02, 0.6)},
-                                               {x, y, uniform(0.02, 0.3)},
-                                               {x, y, -uniform(0.02, 0.3)},
-                                               {uniform(-1.8, 1.8), uniform(-1.8, 1.8), -uniform(0.02, 0.6)}};
-    if (plate.segmentCollides(path[0], path[1]) || plate.segmentCollides(path[2], path[3])) continue;
+    const std::vector<Eigen::Vector3d> path = {
+        {uniform(-1.8, 1.8), uniform(-1.8, 1.8), uniform(0.02, 0.6)},
+        {x, y, uniform(0.02, 0.3)},
+        {x, y, -uniform(0.02, 0.3)},
+        {uniform(-1.8, 1.8), uniform(-1.8, 1.8), -uniform(0.02, 0.6)}};
+    if (plate.segmentCollides(path[0], path[1]) || plate.segmentCollides(path[2], path[3]))
+      continue;
     ++paths;
     const planning::CenteredPath c = planning::centerPath(path, plate, params);
     for (std::size_t j = 0; j + 1 < c.points.size(); ++j)

@@ -30,7 +30,8 @@ TEST(PathShortcut, StraightensAFreePath) {
 
 TEST(PathShortcut, NeverCrossesAnObstacleNorReusesAPrunedLink) {
   Roadmap r = dogLeg();
-  ShortcutTests t{[](int a, int b) { return !((a == 0 && b == 3) || (a == 3 && b == 0)); }, {}, 0.0};
+  ShortcutTests t{
+      [](int a, int b) { return !((a == 0 && b == 3) || (a == 3 && b == 0)); }, {}, 0.0};
   EXPECT_EQ(shortcutPath(r, {0, 1, 2, 3}, t), (std::vector<int>{0, 2, 3}));
   r.prune(0, 2);
   EXPECT_EQ(shortcutPath(r, {0, 1, 2, 3}, t), (std::vector<int>{0, 1, 3}));
@@ -39,7 +40,9 @@ TEST(PathShortcut, NeverCrossesAnObstacleNorReusesAPrunedLink) {
 TEST(PathShortcut, KeepsItsDistanceFromObstacles) {
   Roadmap r = dogLeg();
   // The straight line 0-3 passes 0.1 from an obstacle; the dog-leg keeps 0.6 everywhere.
-  auto clearance = [](int a, int b) { return (std::min(a, b) == 0 && std::max(a, b) == 3) ? 0.1 : 0.6; };
+  auto clearance = [](int a, int b) {
+    return (std::min(a, b) == 0 && std::max(a, b) == 3) ? 0.1 : 0.6;
+  };
   ShortcutTests robot_of_radius_half{[](int, int) { return true; }, clearance, 0.5};
   EXPECT_EQ(shortcutPath(r, {0, 1, 2, 3}, robot_of_radius_half), (std::vector<int>{0, 2, 3}));
   // A robot that needs only 0.05 may take the straight line.

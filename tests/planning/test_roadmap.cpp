@@ -94,8 +94,7 @@ struct Scene {
   }
   double distanceToSolids(const Vector3d& p) const {
     double d = std::numeric_limits<double>::infinity();
-    for (const Box& b : boxes)
-      d = std::min(d, (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm());
+    for (const Box& b : boxes) d = std::min(d, (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm());
     return d;
   }
 };
@@ -372,7 +371,8 @@ TEST_P(EveryPlanner, MilestonesAreFreeAndCheckedLinksMissTheObstacles) {
   }
   int crossing = 0;
   for (const Link& l : r.links()) {
-    const bool hits = s.segmentHitsAnyTriangle(r.milestone(l.a).position, r.milestone(l.b).position);
+    const bool hits =
+        s.segmentHitsAnyTriangle(r.milestone(l.a).position, r.milestone(l.b).position);
     const bool query = l.a >= q.start || l.b >= q.start;
     EXPECT_EQ(l.checked, !lazy || query);
     if (l.checked) {
@@ -469,8 +469,7 @@ TEST_P(EveryPlanner, SealedGoalStaysDisconnectedAfterGrowth) {
   EXPECT_EQ(r.numMilestones(), 302);  // grown to the cap, plus start and goal
 }
 
-INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner,
-                         ::testing::Values("prm", "prm_star", "lazy_prm"));
+INSTANTIATE_TEST_SUITE_P(Planners, EveryPlanner, ::testing::Values("prm", "prm_star", "lazy_prm"));
 
 TEST(RoadmapBuilder, ClearanceWeightKeepsThePathAwayFromTheObstacle) {
   const Scene s = pillar();
@@ -506,9 +505,9 @@ TEST(RoadmapBuilder, ClearanceWeightKeepsThePathAwayFromTheObstacle) {
 // that lead away from it stay, and unprune gives the others back.
 TEST(Roadmap, PruneNearTakesTheLinksThroughAPlaceAndUnpruneGivesThemBack) {
   Roadmap g;
-  const int o = g.addMilestone({0, 0, 0});      // the origin, 0.5 before the failure point
-  const int f = g.addMilestone({1, 0, 0});      // beyond the failure point
-  const int s = g.addMilestone({0.5, 1, -0.1}); // a link from it to b passes the point
+  const int o = g.addMilestone({0, 0, 0});       // the origin, 0.5 before the failure point
+  const int f = g.addMilestone({1, 0, 0});       // beyond the failure point
+  const int s = g.addMilestone({0.5, 1, -0.1});  // a link from it to b passes the point
   const int b = g.addMilestone({0.5, -1, 0.1});
   const int back = g.addMilestone({-2, 0, 0});  // behind the origin
   const int far = g.addMilestone({3, 3, 0});

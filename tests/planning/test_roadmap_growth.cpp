@@ -110,8 +110,10 @@ core::RoadmapConfig config(const std::string& sampler, bool retract, int milesto
   return c;
 }
 
-RoadmapQuery build(const BoxScene& s, const core::RoadmapConfig& cfg, std::uint32_t seed, Roadmap& out) {
-  return RoadmapBuilder::create(cfg.planner)->build(s.obstacles, s.workspace, cfg, s.start, s.goal, seed, out);
+RoadmapQuery build(const BoxScene& s, const core::RoadmapConfig& cfg, std::uint32_t seed,
+                   Roadmap& out) {
+  return RoadmapBuilder::create(cfg.planner)
+      ->build(s.obstacles, s.workspace, cfg, s.start, s.goal, seed, out);
 }
 
 // The sampled milestones, start and goal (the last two) left out.
@@ -188,7 +190,8 @@ TEST(RoadmapGrowth, RejectsABadBudgetAndAnUnknownSampler) {
 
 TEST(MilestoneSamplers, TheRegistryListsThemInOrder) {
   EXPECT_EQ(milestoneSamplerNames(),
-            (std::vector<std::string>{"uniform", "obstacle_based", "gaussian", "bridge", "uniform_bridge"}));
+            (std::vector<std::string>{"uniform", "obstacle_based", "gaussian", "bridge",
+                                      "uniform_bridge"}));
   EXPECT_THROW(checkMilestoneSampler("x"), core::InputError);
 }
 
@@ -205,8 +208,10 @@ TEST_P(EverySampler, SameSeedSameMilestonesOtherSeedOthers) {
   build(s, cfg, 7, c);
   ASSERT_EQ(a.numMilestones(), c.numMilestones());
   ASSERT_EQ(a.numLinks(), c.numLinks());
-  for (int i = 0; i < a.numMilestones(); ++i) EXPECT_EQ(a.milestone(i).position, c.milestone(i).position);
-  for (int i = 0; i < a.numLinks(); ++i) EXPECT_TRUE(a.link(i).a == c.link(i).a && a.link(i).b == c.link(i).b);
+  for (int i = 0; i < a.numMilestones(); ++i)
+    EXPECT_EQ(a.milestone(i).position, c.milestone(i).position);
+  for (int i = 0; i < a.numLinks(); ++i)
+    EXPECT_TRUE(a.link(i).a == c.link(i).a && a.link(i).b == c.link(i).b);
   int moved = 0;
   for (int i = 0; i + 2 < std::min(a.numMilestones(), b.numMilestones()); ++i)
     moved += a.milestone(i).position != b.milestone(i).position;
@@ -224,7 +229,8 @@ TEST(MilestoneSamplers, NarrowPassageSamplersPutMoreMilestonesNearTheObstacles) 
     Roadmap r;
     build(s, config(sampler, false, 300), 3, r);
     const std::vector<Vector3d> p = sampled(r);
-    const auto near = std::count_if(p.begin(), p.end(), [&](const Vector3d& q) { return s.distanceToSolids(q) < 0.5; });
+    const auto near = std::count_if(p.begin(), p.end(),
+                                    [&](const Vector3d& q) { return s.distanceToSolids(q) < 0.5; });
     return static_cast<double>(near) / static_cast<double>(p.size());
   };
   const double uniform = nearFraction("uniform");
@@ -259,7 +265,8 @@ TEST(MedialRetraction, MilestonesInASlotLieNearItsMidPlane) {
 TEST(MedialRetraction, MovesOnlyMilestonesNearerThanTheCapAndNoFartherThanIt) {
   // One small box in a large workspace: the same seed draws the same samples with and without
   // retraction, so each retracted milestone can be compared with the one it came from.
-  const BoxScene s(Vector3d::Zero(), Vector3d::Constant(20), {{{9, 9, 9}, {11, 11, 11}}}, {1, 1, 1}, {19, 19, 19});
+  const BoxScene s(Vector3d::Zero(), Vector3d::Constant(20), {{{9, 9, 9}, {11, 11, 11}}}, {1, 1, 1},
+                   {19, 19, 19});
   auto cfg = config("uniform", true, 300);
   cfg.retract_distance = 2.0;
   Roadmap retracted, plain;

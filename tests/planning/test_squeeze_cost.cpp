@@ -34,7 +34,8 @@ TEST(SqueezeCost, MatchesTheClosedFormInASlotOfKnownClearance) {
   // radius / c - 1 = 1 everywhere on the segment.
   EXPECT_NEAR(cost, weight * (radius / g - 1) * length, 1e-9 * length);
   // Linear in the weight, zero without it or without a radius.
-  EXPECT_NEAR(RoadmapBuilder::squeezeCost(s, {-2, 0, 0}, {2, 0, 0}, radius, 2 * weight), 2 * cost, 1e-9);
+  EXPECT_NEAR(RoadmapBuilder::squeezeCost(s, {-2, 0, 0}, {2, 0, 0}, radius, 2 * weight), 2 * cost,
+              1e-9);
   EXPECT_EQ(RoadmapBuilder::squeezeCost(s, {-2, 0, 0}, {2, 0, 0}, radius, 0), 0);
   EXPECT_EQ(RoadmapBuilder::squeezeCost(s, {-2, 0, 0}, {2, 0, 0}, 0, weight), 0);
 }
@@ -55,7 +56,7 @@ TEST(SqueezeCost, IsZeroWhereTheRobotFitsAndGrowsAsTheGapCloses) {
   const geometry::ObstacleSet s = slot(0.3);
   const double out = RoadmapBuilder::squeezeCost(s, {8, 0, 0}, {14, 0, 0}, radius, 8);
   const double in = RoadmapBuilder::squeezeCost(s, {14, 0, 0}, {8, 0, 0}, radius, 8);
-  EXPECT_GT(out, 8 * 1.0 * 1.9);                 // at least the 2 units with c = 0.3 inside
+  EXPECT_GT(out, 8 * 1.0 * 1.9);                  // at least the 2 units with c = 0.3 inside
   EXPECT_LT(out, 8 * 1.0 * 2.0 + 8 * 1.0 * 0.6);  // and less than those plus the exit at c <= 0.6
   EXPECT_NEAR(in, out, 0.05 * out);
 }
@@ -88,7 +89,8 @@ TEST(SqueezeCost, SendsThePathTheWayTheRobotFits) {
   for (double weight : {0.0, 8.0}) {
     cfg.squeeze_weight = weight;
     Roadmap map;
-    const RoadmapQuery q = RoadmapBuilder::create("prm")->build(s, ws, cfg, {-2.5, 0, 0}, {2.5, 0, 0}, 1, map);
+    const RoadmapQuery q =
+        RoadmapBuilder::create("prm")->build(s, ws, cfg, {-2.5, 0, 0}, {2.5, 0, 0}, 1, map);
     ASSERT_TRUE(q.connected);
     const std::vector<int> path = map.shortestPath(q.start, q.goal);
     ASSERT_FALSE(path.empty());
@@ -105,7 +107,8 @@ TEST(SqueezeCost, TheAutoRadiusIsTheRobotsHalfThickness) {
   const core::SpringNetwork ball(geometry::icosphere(0.8, 2), {1.0, 1.0, 0.0});
   EXPECT_NEAR(ball.halfThickness(), 0.8, 0.01);
   const core::SpringNetwork capsule(
-      geometry::cylinder(0.5, 3.0, 24, 12, Vector3d::UnitX(), /*round_ends=*/true), {1.0, 1.0, 0.0});
+      geometry::cylinder(0.5, 3.0, 24, 12, Vector3d::UnitX(), /*round_ends=*/true),
+      {1.0, 1.0, 0.0});
   EXPECT_NEAR(capsule.halfThickness(), 0.5, 0.02);
   EXPECT_GT(capsule.characteristicRadius(), 0.6);
 }

@@ -30,8 +30,10 @@ planning::StepPipelineParams params() {
 class FailingVolume final : public solvers::VolumeMethod {
  public:
   std::string name() const override { return "failing"; }
-  solvers::VolumeStepResult apply(const solvers::RobotDynamics&, const std::vector<solvers::NodeContact>&, double,
-                                  const Eigen::VectorXd&, Eigen::VectorXd&, Eigen::VectorXd&) override {
+  solvers::VolumeStepResult apply(const solvers::RobotDynamics&,
+                                  const std::vector<solvers::NodeContact>&, double,
+                                  const Eigen::VectorXd&, Eigen::VectorXd&,
+                                  Eigen::VectorXd&) override {
     return {false, 3, "cannot meet the band"};
   }
 };
@@ -78,7 +80,8 @@ TEST(StepPipeline, ABallDrivenHardIntoAWallBreaksALimit) {
   EXPECT_EQ(r.detail, core::toString(r.limits.violation));
   EXPECT_GT(r.contact.nodes_in_contact, 0);
   // The stepped state is handed back as it is: the strain the check saw.
-  EXPECT_NEAR(core::checkLimits(ball.net, ball.gas, X, params().limits).max_strain, r.limits.max_strain, 1e-12);
+  EXPECT_NEAR(core::checkLimits(ball.net, ball.gas, X, params().limits).max_strain,
+              r.limits.max_strain, 1e-12);
 }
 
 TEST(StepPipeline, AFailedVolumeMethodAndANanEachHaveTheirOutcome) {

@@ -16,9 +16,12 @@ namespace {
 
 void runScene(const std::string& name, int seed) {
   SCOPED_TRACE(name + " seed " + std::to_string(seed));
-  const std::string config = std::string(SOFTPATH_SOURCE_DIR) + "/experiments/benchmark/scenes/" + name + ".yaml";
+  const std::string config =
+      std::string(SOFTPATH_SOURCE_DIR) + "/experiments/benchmark/scenes/" + name + ".yaml";
   const fs::path out = scratch("bench_" + name + "_" + std::to_string(seed));
-  ASSERT_EQ(runSoftpath("run " + config + " --seed " + std::to_string(seed) + " --out " + out.string()), 0);
+  ASSERT_EQ(
+      runSoftpath("run " + config + " --seed " + std::to_string(seed) + " --out " + out.string()),
+      0);
   // The nodes are checked in every frame; obstacle corners pressed into the skin are contact's
   // business (the clutter's box corners reach several contact tolerances).
   checkReachedGoal(out, {-1, -1, false});

@@ -16,7 +16,9 @@ using namespace softpath::test_support;
 
 namespace {
 
-std::string config(const std::string& name) { return std::string(SOFTPATH_SOURCE_DIR) + "/experiments/" + name + ".yaml"; }
+std::string config(const std::string& name) {
+  return std::string(SOFTPATH_SOURCE_DIR) + "/experiments/" + name + ".yaml";
+}
 
 // A wall across x = 0 with a 0.7 x 0.7 hole on the straight line from start to goal, and a gap 3
 // wide at its end (y > 3): a ball of radius 0.8 cannot squeeze through the hole within its
@@ -46,11 +48,14 @@ TEST(Generality, TheTunnelNeedsTheAdaptiveDriveAtTheDefaultGain) {
             1);
   const nlohmann::json f = readJson(fixed / "result.json");
   EXPECT_EQ(f["stopped"], "no_path");
-  EXPECT_NE(f["path"]["prune_reasons"].dump().find("max_strain"), std::string::npos) << f["path"]["prune_reasons"];
+  EXPECT_NE(f["path"]["prune_reasons"].dump().find("max_strain"), std::string::npos)
+      << f["path"]["prune_reasons"];
   fs::remove_all(fixed);
 
   const fs::path adaptive = scratch("tunnel_adaptive_drive");
-  ASSERT_EQ(runSoftpath("run " + config("tunnel") + " --out " + adaptive.string() + " --set output.frames_every=200"), 0);
+  ASSERT_EQ(runSoftpath("run " + config("tunnel") + " --out " + adaptive.string() +
+                        " --set output.frames_every=200"),
+            0);
   const nlohmann::json r = checkReachedGoal(adaptive, {720, 108});
   EXPECT_EQ(r["path"]["replans"], 0);
   fs::remove_all(adaptive);
@@ -63,7 +68,8 @@ TEST(Generality, TheRobotTakesTheWayItFitsWithoutAFailedLink) {
   fs::create_directories(dir);
   std::ofstream(dir / "hole_or_gap.yaml") << kHoleOrGap;
   const fs::path out = dir / "out";
-  ASSERT_EQ(runSoftpath("run " + (dir / "hole_or_gap.yaml").string() + " --out " + out.string()), 0);
+  ASSERT_EQ(runSoftpath("run " + (dir / "hole_or_gap.yaml").string() + " --out " + out.string()),
+            0);
   const nlohmann::json r = checkReachedGoal(out, {320, -1, false});
   EXPECT_EQ(r["path"]["replans"], 0);
   EXPECT_EQ(r["path"]["pruned_links"], 0);
@@ -107,8 +113,9 @@ TEST(Generality, ThePaperScenariosSetNoControllerKey) {
     for (std::string line; std::getline(in, line);) {
       std::string key = line.substr(0, std::min(line.find(':'), line.find('#')));
       key.erase(0, key.find_first_not_of(" -"));
-      for (const char* controller : {"dt", "path_gain", "path_damping", "lookahead", "stall_time", "goal_tolerance",
-                                     "adaptive_drive", "gentle_retries", "prune_radius", "roadmap"})
+      for (const char* controller :
+           {"dt", "path_gain", "path_damping", "lookahead", "stall_time", "goal_tolerance",
+            "adaptive_drive", "gentle_retries", "prune_radius", "roadmap"})
         EXPECT_NE(key, controller) << name << ".yaml sets " << line;
     }
   }

@@ -13,7 +13,9 @@ using namespace softpath::test_support;
 
 namespace {
 
-std::string config(const std::string& name) { return std::string(SOFTPATH_SOURCE_DIR) + "/experiments/" + name + ".yaml"; }
+std::string config(const std::string& name) {
+  return std::string(SOFTPATH_SOURCE_DIR) + "/experiments/" + name + ".yaml";
+}
 
 }  // namespace
 
@@ -21,8 +23,8 @@ TEST(PaperScenario, ManySpheresBallSqueezesAcrossTheScreenOfSpheres) {
   for (int seed : {1, 2}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const fs::path out = scratch("many_spheres_" + std::to_string(seed));
-    ASSERT_EQ(runSoftpath("run " + config("many_spheres") + " --seed " + std::to_string(seed) + " --out " + out.string() +
-                          " --set output.frames_every=20"),
+    ASSERT_EQ(runSoftpath("run " + config("many_spheres") + " --seed " + std::to_string(seed) +
+                          " --out " + out.string() + " --set output.frames_every=20"),
               0);
     const nlohmann::json r = checkReachedGoal(out, {320, 3200});
     // It had to squeeze: no gap between the spheres is as wide as the ball.
@@ -37,8 +39,8 @@ TEST(PaperScenario, WallsWithHolesCylinderSqueezesThroughEveryWall) {
   for (int seed : {1, 3}) {
     SCOPED_TRACE("seed " + std::to_string(seed));
     const fs::path out = scratch("walls_with_holes_" + std::to_string(seed));
-    ASSERT_EQ(runSoftpath("run " + config("walls_with_holes") + " --seed " + std::to_string(seed) + " --out " +
-                          out.string() + " --set output.frames_every=100"),
+    ASSERT_EQ(runSoftpath("run " + config("walls_with_holes") + " --seed " + std::to_string(seed) +
+                          " --out " + out.string() + " --set output.frames_every=100"),
               0);
     const nlohmann::json r = checkReachedGoal(out, {720, 216});
     EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
@@ -50,7 +52,9 @@ TEST(PaperScenario, WallsWithHolesCylinderSqueezesThroughEveryWall) {
 // passage is 1 x 1, so it has to squeeze and bend round both corners.
 TEST(PaperScenario, TunnelCylinderBendsRoundBothCorners) {
   const fs::path out = scratch("tunnel_1");
-  ASSERT_EQ(runSoftpath("run " + config("tunnel") + " --seed 1 --out " + out.string() + " --set output.frames_every=200"), 0);
+  ASSERT_EQ(runSoftpath("run " + config("tunnel") + " --seed 1 --out " + out.string() +
+                        " --set output.frames_every=200"),
+            0);
   const nlohmann::json r = checkReachedGoal(out, {720, 108});
   EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.1);
   fs::remove_all(out);
@@ -69,7 +73,9 @@ TEST(PaperScenario, BallInCupUnderItsConfigFromOffAxisStartsAndWithUnshortenedPa
   for (const std::string& v : variants) {
     SCOPED_TRACE(v);
     const fs::path out = scratch("bic_variant");
-    ASSERT_EQ(runSoftpath("run " + config("ball_in_cup") + " --out " + out.string() + " --set output.frames_every=20 " + v), 0);
+    ASSERT_EQ(runSoftpath("run " + config("ball_in_cup") + " --out " + out.string() +
+                          " --set output.frames_every=20 " + v),
+              0);
     checkReachedGoal(out, {320, 504});
     fs::remove_all(out);
   }

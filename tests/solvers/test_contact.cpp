@@ -19,9 +19,11 @@ struct Scene {
   core::PressureModel gas;
   solvers::RobotDynamics dyn;
   geometry::ObstacleSet obstacles;
-  explicit Scene(const std::vector<core::TriangleMesh>& parts, Eigen::Vector3d center = Eigen::Vector3d::Zero())
+  explicit Scene(const std::vector<core::TriangleMesh>& parts,
+                 Eigen::Vector3d center = Eigen::Vector3d::Zero())
       : net(geometry::icosphere(1.0, 2, center), {1.0, 200.0, 0.0}),
-        gas(core::PressureModel::autoNRT(4.0, 200.0, net.characteristicRadius(), net.restVolume()), net.restVolume()),
+        gas(core::PressureModel::autoNRT(4.0, 200.0, net.characteristicRadius(), net.restVolume()),
+            net.restVolume()),
         dyn(net, gas, 2.0) {
     for (const auto& p : parts) obstacles.add(p);
     obstacles.finalize(net.longestRestEdge(), 2 * net.longestRestEdge());
@@ -42,7 +44,8 @@ TEST(ContactResolver, BallThrownOntoAFloorNeverEndsAStepInsideIt) {
   auto integ = solvers::Integrator::create("implicit_euler");
   Eigen::VectorXd X = s.net.restPositions(), V = Eigen::VectorXd::Zero(X.size());
   Eigen::VectorXd gravity(X.size());
-  for (int i = 0; i < s.net.numNodes(); ++i) gravity.segment<3>(3 * i) = s.net.masses()[i] * Eigen::Vector3d(0, 0, -30);
+  for (int i = 0; i < s.net.numNodes(); ++i)
+    gravity.segment<3>(3 * i) = s.net.masses()[i] * Eigen::Vector3d(0, 0, -30);
   for (int i = 0; i < s.net.numNodes(); ++i) V.segment<3>(3 * i) = Eigen::Vector3d(1, 0, -8);
   int touching = 0;
   for (int step = 0; step < 300; ++step) {
@@ -70,7 +73,8 @@ TEST(ContactResolver, FastBallDoesNotTunnelThroughAThinWall) {
     const Eigen::VectorXd Xp = X;
     ASSERT_TRUE(integ->step(s.dyn, Eigen::VectorXd(), 0.005, X, V).ok);
     entries += contact.resolve(Xp, X, V).swept_entries;
-    for (int i = 0; i < s.net.numNodes(); ++i) ASSERT_LT(X[3 * i + 2], 1.2 + 1e-9) << "node " << i << " step " << step;
+    for (int i = 0; i < s.net.numNodes(); ++i)
+      ASSERT_LT(X[3 * i + 2], 1.2 + 1e-9) << "node " << i << " step " << step;
   }
   EXPECT_GT(entries, 0);
 }
@@ -87,7 +91,8 @@ TEST(ContactResolver, SharpEdgeDoesNotCutBetweenNodes) {
   Eigen::VectorXd Xp = X;
   contact.resolve(Xp, X, V);
   Eigen::VectorXd push(X.size());
-  for (int i = 0; i < s.net.numNodes(); ++i) push.segment<3>(3 * i) = s.net.masses()[i] * Eigen::Vector3d(40, 0, 0);
+  for (int i = 0; i < s.net.numNodes(); ++i)
+    push.segment<3>(3 * i) = s.net.masses()[i] * Eigen::Vector3d(40, 0, 0);
   int pushes = 0;
   for (int step = 0; step < 100; ++step) {
     Xp = X;
@@ -113,7 +118,8 @@ TEST(ContactResolver, NodeBesideTheRimOfAnOpeningSlidesRoundItInsteadOfHooking) 
   const Eigen::Vector3d p = rest.segment<3>(3 * top);
   auto slideAfterHit = [&](double rim_offset) -> Eigen::Vector3d {  // a copy: V is local
     const double underside = p.z() + 0.002;
-    Scene s({geometry::box({p.x() - 2, p.y() - 3, underside}, {p.x() + 2, p.y() + rim_offset, underside + 0.25})});
+    Scene s({geometry::box({p.x() - 2, p.y() - 3, underside},
+                           {p.x() + 2, p.y() + rim_offset, underside + 0.25})});
     solvers::ContactResolver contact(s.obstacles, s.net, 0.01);
     Eigen::VectorXd X = rest, V = Eigen::VectorXd::Zero(X.size());
     for (int i = 0; i < s.net.numNodes(); ++i) X[3 * i + 2] += 0.01, V[3 * i + 2] = 4.0;
@@ -127,8 +133,8 @@ TEST(ContactResolver, NodeBesideTheRimOfAnOpeningSlidesRoundItInsteadOfHooking) 
     return V.segment<3>(3 * top);
   };
   const Eigen::Vector3d beside = slideAfterHit(0.001);
-  EXPECT_GT(beside.y(), 1.0);   // toward the opening, a good part of the 4 it rose with
-  EXPECT_GT(beside.z(), 0.0);   // and up round the rim
+  EXPECT_GT(beside.y(), 1.0);  // toward the opening, a good part of the 4 it rose with
+  EXPECT_GT(beside.z(), 0.0);  // and up round the rim
   const Eigen::Vector3d far = slideAfterHit(0.5);
   EXPECT_NEAR(far.y(), 0.0, 1e-9);
   EXPECT_NEAR(far.z(), 0.0, 1e-9);

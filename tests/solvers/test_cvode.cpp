@@ -122,8 +122,11 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
   ASSERT_LT((e.force + w * w * m * a * X0).norm(), 1e-9 * e.force.norm());  // purely radial, linear
 
   const double period = 2 * std::numbers::pi / w, T = 2 * period;
-  auto error = [&](const std::string& solver, double rtol, double h, const std::string& integrator = "cvode") {
-    auto integ = solvers::Integrator::create(integrator, {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
+  auto error = [&](const std::string& solver, double rtol, double h,
+                   const std::string& integrator = "cvode") {
+    auto integ = solvers::Integrator::create(
+        integrator,
+        {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
     Eigen::VectorXd X = (1 + a) * X0, V = Eigen::VectorXd::Zero(X0.size());
     double worst = 0;
     const int steps = static_cast<int>(std::lround(T / h));
@@ -146,7 +149,8 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
       for (const double rtol : {1e-3, 1e-6, 1e-9}) {
         const double err = error(solver, rtol, h);
         EXPECT_LT(err, 50 * steps * rtol) << solver << " h " << h << " rtol " << rtol;
-        EXPECT_LT(err, previous / (steps > 1 ? 20 : 50)) << solver << " h " << h << " rtol " << rtol;
+        EXPECT_LT(err, previous / (steps > 1 ? 20 : 50))
+            << solver << " h " << h << " rtol " << rtol;
         previous = err;
       }
     }
@@ -155,8 +159,10 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
     // 7.3e-2 of the amplitude 0.1), so "cvode within 3x of implicit_euler per simulated second"
     // is at no less accuracy.
     const double h = period / 20;
-    const double cvode = error(solver, 1e-4, h), implicit = error("cholmod", 1e-4, h, "implicit_euler");
-    EXPECT_LT(4 * cvode, implicit) << solver << ": cvode " << cvode << ", implicit_euler " << implicit;
+    const double cvode = error(solver, 1e-4, h),
+                 implicit = error("cholmod", 1e-4, h, "implicit_euler");
+    EXPECT_LT(4 * cvode, implicit)
+        << solver << ": cvode " << cvode << ", implicit_euler " << implicit;
   }
 }
 
@@ -164,7 +170,8 @@ TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
   // A mildly deformed, damped ball with a gas, falling: smooth enough that the tolerance, not
   // the chaos of undamped fast modes, sets the difference.
   Ball b(200.0, 2.0, 1, {.nRT = 0.0});
-  const double nRT = core::PressureModel::autoNRT(4.0, 200.0, b.net.characteristicRadius(), b.net.restVolume());
+  const double nRT =
+      core::PressureModel::autoNRT(4.0, 200.0, b.net.characteristicRadius(), b.net.restVolume());
   const core::PressureModel gas(nRT, b.net.restVolume());
   const solvers::RobotDynamics dyn(b.net, gas, 2.0);
   const Eigen::VectorXd F = gravity(b.net);
@@ -173,7 +180,8 @@ TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
   // state is that of a new integrator: EveryStepStartsAfreshFromTheGivenState); otherwise CVODE
   // goes on across the planner steps.
   auto run = [&](const std::string& solver, double rtol, bool restart) {
-    const solvers::IntegratorOptions o{.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+    const solvers::IntegratorOptions o{
+        .linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
     auto integ = solvers::Integrator::create("cvode", o);
     Eigen::VectorXd X = deformed(b.net, 1.02), V = Eigen::VectorXd::Zero(X.size());
     for (int k = 0; k < steps; ++k) {
@@ -186,7 +194,8 @@ TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
   for (const bool restart : {true, false}) {
     for (const double rtol : {1e-4, 1e-6}) {
       const Eigen::VectorXd c = run("cholmod", rtol, restart), k = run("klu", rtol, restart);
-      const double ec = (c - reference).lpNorm<Eigen::Infinity>(), ek = (k - reference).lpNorm<Eigen::Infinity>();
+      const double ec = (c - reference).lpNorm<Eigen::Infinity>(),
+                   ek = (k - reference).lpNorm<Eigen::Infinity>();
       // Each within about the tolerance per step of the accurate trajectory.
       EXPECT_LT(ec, 10 * steps * rtol) << rtol << " restart " << restart;
       EXPECT_LT(ek, 10 * steps * rtol) << rtol << " restart " << restart;
@@ -206,13 +215,15 @@ TEST(Cvode, EveryStepStartsAfreshFromTheGivenState) {
   Ball b(200.0, 2.0, 1, {.nRT = 300.0});
   const Eigen::VectorXd F = gravity(b.net);
   for (const std::string solver : {"cholmod", "klu"}) {
-    auto used = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
+    auto used = solvers::Integrator::create(
+        "cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
     Eigen::VectorXd X = deformed(b.net, 1.1), V = Eigen::VectorXd::Zero(X.size());
     for (int k = 0; k < 10; ++k) ASSERT_TRUE(used->step(b.dyn, F, 0.0025, X, V).ok);
     V *= -0.5;  // a velocity correction as after a contact
     Eigen::VectorXd X2 = X, V2 = V;
     ASSERT_TRUE(used->step(b.dyn, F, 0.0025, X, V).ok);
-    auto fresh = solvers::Integrator::create("cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
+    auto fresh = solvers::Integrator::create(
+        "cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
     ASSERT_TRUE(fresh->step(b.dyn, F, 0.0025, X2, V2).ok);
     EXPECT_LT((X - X2).norm(), 1e-10 * X.norm()) << solver;
     EXPECT_LT((V - V2).norm(), 1e-8 * V.norm()) << solver;
@@ -228,7 +239,8 @@ TEST(Cvode, GoesOnAcrossPlannerStepsWhileNothingChangesTheState) {
   const double rtol = 1e-5;
   const int steps = 40;
   for (const std::string solver : {"cholmod", "klu"}) {
-    const solvers::IntegratorOptions o{.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+    const solvers::IntegratorOptions o{
+        .linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
     struct Run {
       Eigen::VectorXd X;
       int iterations = 0, factorizations = 0;
@@ -257,23 +269,34 @@ TEST(Cvode, GoesOnAcrossPlannerStepsWhileNothingChangesTheState) {
 TEST(Cvode, IsImplicitAndStableAtLargeSteps) {
   // As for implicit Euler: k = 1000 per edge, where the explicit scheme needs h < 1e-3.
   Ball b(1000.0, 0.0, 1, {.nRT = 0.0});
-  const double nRT = core::PressureModel::autoNRT(10.0, 1000.0, b.net.characteristicRadius(), b.net.restVolume());
+  const double nRT =
+      core::PressureModel::autoNRT(10.0, 1000.0, b.net.characteristicRadius(), b.net.restVolume());
   const core::PressureModel gas(nRT, b.net.restVolume());
   const solvers::RobotDynamics dyn(b.net, gas, 0.0);
   auto integ = solvers::Integrator::create("cvode");
   EXPECT_TRUE(integ->caps().implicit);
   EXPECT_TRUE(integ->caps().uses_linear_solver);
   Eigen::VectorXd X = deformed(b.net, 1.1), V = Eigen::VectorXd::Zero(X.size());
-  for (int k = 0; k < 20; ++k) ASSERT_TRUE(integ->step(dyn, Eigen::VectorXd(), 1.0 / 60.0, X, V).ok);
+  for (int k = 0; k < 20; ++k)
+    ASSERT_TRUE(integ->step(dyn, Eigen::VectorXd(), 1.0 / 60.0, X, V).ok);
   EXPECT_NEAR(core::prismVolume(X, b.net.faces()) / b.net.restVolume(), 1.0, 0.05);
 }
 
 TEST(Cvode, RejectsBadOptions) {
   EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "lu"}), core::InputError);
-  EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 0.0, .atol = 1e-4}), core::InputError);
-  EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 1e-4, .atol = -1.0}), core::InputError);
+  EXPECT_THROW(
+      solvers::Integrator::create(
+          "cvode",
+          {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 0.0, .atol = 1e-4}),
+      core::InputError);
+  EXPECT_THROW(
+      solvers::Integrator::create(
+          "cvode",
+          {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 1e-4, .atol = -1.0}),
+      core::InputError);
   EXPECT_NO_THROW(solvers::Integrator::create("cvode", {.linear_solver = "klu"}));
   EXPECT_NO_THROW(solvers::Integrator::create("cvode", {.linear_solver = "ldlt"}));
   // KLU is CVODE's: implicit Euler solves 3N SPD systems.
-  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {.linear_solver = "klu"}), core::InputError);
+  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {.linear_solver = "klu"}),
+               core::InputError);
 }

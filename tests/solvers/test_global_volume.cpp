@@ -26,7 +26,8 @@ namespace {
 
 constexpr double kH = 0.0025;
 
-core::VolumeConfig globalConfig(double eps, const std::string& algorithm = core::VolumeConfig().algorithm) {
+core::VolumeConfig globalConfig(double eps,
+                                const std::string& algorithm = core::VolumeConfig().algorithm) {
   core::VolumeConfig c;
   c.method = "global_nlopt";
   c.tolerance = eps;
@@ -45,20 +46,22 @@ struct Squeeze {
 
   explicit Squeeze(int subdivisions = 2)
       : net(geometry::icosphere(1.0, subdivisions, {0, 0, 1.02}), {1.0, 200.0, 0.0}),
-        gas(core::PressureModel::autoNRT(0.5, 200.0, net.characteristicRadius(), net.restVolume()), net.restVolume()),
+        gas(core::PressureModel::autoNRT(0.5, 200.0, net.characteristicRadius(), net.restVolume()),
+            net.restVolume()),
         dyn(net, gas, 2.0) {
     obstacles.add(geometry::box({-5, -5, -1}, {5, 5, 0}));
     obstacles.finalize(net.longestRestEdge(), 2 * net.longestRestEdge());
     body_force.resize(net.numDofs());
-    for (int i = 0; i < net.numNodes(); ++i) body_force.segment<3>(3 * i) = net.masses()[i] * Eigen::Vector3d(0, 0, -150);
+    for (int i = 0; i < net.numNodes(); ++i)
+      body_force.segment<3>(3 * i) = net.masses()[i] * Eigen::Vector3d(0, 0, -150);
   }
 };
 
 struct RunStats {
-  double max_volume_error = 0;      // |V - V0| / V0 after the volume method, over the steps
-  double max_contact_violation = 0; // of the step's contact planes, after the volume method
-  double max_penetration = 0;       // deepest node inside the floor after the volume method
-  int projections = 0;              // steps on which the optimiser ran
+  double max_volume_error = 0;       // |V - V0| / V0 after the volume method, over the steps
+  double max_contact_violation = 0;  // of the step's contact planes, after the volume method
+  double max_penetration = 0;        // deepest node inside the floor after the volume method
+  int projections = 0;               // steps on which the optimiser ran
   int failures = 0;
   int max_contacts = 0;
 };
@@ -77,10 +80,11 @@ RunStats run(Squeeze& s, solvers::VolumeMethod& method, int steps) {
     r.failures += !v.ok;
     r.projections += v.iterations > 0;
     r.max_contacts = std::max<int>(r.max_contacts, contacts.size());
-    r.max_volume_error =
-        std::max(r.max_volume_error, std::abs(core::prismVolume(X, s.net.faces()) / s.net.restVolume() - 1));
+    r.max_volume_error = std::max(
+        r.max_volume_error, std::abs(core::prismVolume(X, s.net.faces()) / s.net.restVolume() - 1));
     for (const auto& c : contacts)
-      r.max_contact_violation = std::max(r.max_contact_violation, c.normal.dot(c.point - X.segment<3>(3 * c.node)));
+      r.max_contact_violation =
+          std::max(r.max_contact_violation, c.normal.dot(c.point - X.segment<3>(3 * c.node)));
     r.max_penetration = std::max(r.max_penetration, contact.nodePenetration(X));
   }
   return r;
@@ -141,8 +145,8 @@ TEST(GlobalVolume, ObjectiveAndConstraintGradientsMatchFiniteDifferences) {
   EXPECT_LT(worst_c, 1e-6 * Jc.cwiseAbs().maxCoeff());
   // The scaling: at X~ only the springs count, E h^2 / (m R^2).
   const double R = d.net.characteristicRadius();
-  EXPECT_NEAR(p.objective(d.X_tilde, empty), d.net.elasticEnergy(d.X_tilde) * kH * kH / (d.net.totalMass() * R * R),
-              1e-15);
+  EXPECT_NEAR(p.objective(d.X_tilde, empty),
+              d.net.elasticEnergy(d.X_tilde) * kH * kH / (d.net.totalMass() * R * R), 1e-15);
   // The values: the volume rows straddle the band, the contacts' planes sit 0.01 below X~.
   const double rel = core::prismVolume(d.X, d.net.faces()) / d.net.restVolume();
   EXPECT_NEAR(v[0], rel - 1.01, 1e-12);
@@ -158,7 +162,8 @@ TEST(GlobalVolume, LocalPressureLetsTheSqueezedBallLoseVolume) {
   const RunStats r = run(s, *local, 200);
   EXPECT_EQ(r.failures, 0);
   EXPECT_GT(r.max_contacts, 10);  // it is pressed onto the floor
-  EXPECT_GT(r.max_volume_error, 0.02) << "choose a harder squeeze: the tightest tolerance tested is 0.005";
+  EXPECT_GT(r.max_volume_error, 0.02)
+      << "choose a harder squeeze: the tightest tolerance tested is 0.005";
 }
 
 class GlobalVolumeBand : public ::testing::TestWithParam<double> {};
@@ -182,8 +187,9 @@ INSTANTIATE_TEST_SUITE_P(Tolerances, GlobalVolumeBand, ::testing::Values(0.005, 
 TEST(GlobalVolume, EveryAlgorithmReachesTheSameProjection) {
   // A 42-node ball (SLSQP is dense) compressed to 0.9 of its radius, two nodes on contact planes.
   core::SpringNetwork net(geometry::icosphere(1.0, 1), {1.0, 200.0, 0.0});
-  core::PressureModel gas(core::PressureModel::autoNRT(4.0, 200.0, net.characteristicRadius(), net.restVolume()),
-                          net.restVolume());
+  core::PressureModel gas(
+      core::PressureModel::autoNRT(4.0, 200.0, net.characteristicRadius(), net.restVolume()),
+      net.restVolume());
   solvers::RobotDynamics dyn(net, gas, 2.0);
   const Eigen::VectorXd X_tilde = 0.95 * net.restPositions();
   const std::vector<solvers::NodeContact> contacts = {
@@ -227,7 +233,8 @@ TEST(GlobalVolume, IterationCapOfOneOnALargeViolationFails) {
   core::VolumeConfig c = globalConfig(0.01);
   c.max_iterations = 1;
   auto global = solvers::VolumeMethod::create(c);
-  Eigen::VectorXd X = 0.97 * s.net.restPositions(), V = Eigen::VectorXd::Zero(X.size());  // 9% volume lost
+  Eigen::VectorXd X = 0.97 * s.net.restPositions(),
+                  V = Eigen::VectorXd::Zero(X.size());  // 9% volume lost
   const Eigen::VectorXd X0 = X;
   const solvers::VolumeStepResult r = global->apply(s.dyn, {}, kH, X0, X, V);
   EXPECT_FALSE(r.ok);
@@ -241,8 +248,9 @@ TEST(GlobalVolume, ContactsThatForbidReinflatingMakeItInfeasible) {
   // the projection's trust region) may only move inwards (a contact plane through it facing the
   // centre): the volume cannot come back within any tolerance.
   core::SpringNetwork net(geometry::icosphere(1.0, 1), {1.0, 200.0, 0.0});
-  core::PressureModel gas(core::PressureModel::autoNRT(4.0, 200.0, net.characteristicRadius(), net.restVolume()),
-                          net.restVolume());
+  core::PressureModel gas(
+      core::PressureModel::autoNRT(4.0, 200.0, net.characteristicRadius(), net.restVolume()),
+      net.restVolume());
   solvers::RobotDynamics dyn(net, gas, 2.0);
   Eigen::VectorXd X = 0.97 * net.restPositions(), V = Eigen::VectorXd::Zero(X.size());
   std::vector<solvers::NodeContact> contacts;
@@ -267,5 +275,6 @@ TEST(GlobalVolume, BadOptimiserSettingsAreInputErrors) {
   c = globalConfig(0.01);
   c.xtol_rel = 0;
   EXPECT_THROW(solvers::VolumeMethod::create(c), core::InputError);
-  EXPECT_EQ(solvers::VolumeMethod::names(), (std::vector<std::string>{"local_pressure", "global_nlopt"}));
+  EXPECT_EQ(solvers::VolumeMethod::names(),
+            (std::vector<std::string>{"local_pressure", "global_nlopt"}));
 }

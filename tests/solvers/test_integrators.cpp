@@ -92,12 +92,14 @@ TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
                           solvers::ContactPlane::node(1, x1 - 0.01 * n1, n1, k)});
   EXPECT_NEAR(b.dyn.potentialEnergy(X) - E_free, 0.5 * k * 1e-4, 1e-9);
   const Eigen::VectorXd df = force(X) - f_free;
-  EXPECT_LT((df.segment<3>(0) - k * 0.01 * n0).norm(), 1e-9) << "pushes node 0 out along the normal";
+  EXPECT_LT((df.segment<3>(0) - k * 0.01 * n0).norm(), 1e-9)
+      << "pushes node 0 out along the normal";
   EXPECT_LT(df.tail(X.size() - 3).norm(), 1e-9) << "node 1 is in front of its plane";
   const double h = 1e-6;
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd d = Eigen::VectorXd::Random(X.size());
-    const double dE = (b.dyn.potentialEnergy(X + h * d) - b.dyn.potentialEnergy(X - h * d)) / (2 * h);
+    const double dE =
+        (b.dyn.potentialEnergy(X + h * d) - b.dyn.potentialEnergy(X - h * d)) / (2 * h);
     EXPECT_NEAR(dE, -force(X).dot(d), 1e-5 * std::abs(dE) + 1e-8) << "force = -dE/dX";
   }
   solvers::SparseMatrix K;
@@ -105,7 +107,8 @@ TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
   const Eigen::MatrixXd dK = Eigen::MatrixXd(K) - Eigen::MatrixXd(K_free);
   const Eigen::Matrix3d expected = k * n0 * n0.transpose();
   EXPECT_LT((dK.topLeftCorner(3, 3) - expected).norm(), 1e-9);
-  EXPECT_LT(dK.norm() - dK.topLeftCorner(3, 3).norm(), 1e-9) << "only node 0's diagonal block changes";
+  EXPECT_LT(dK.norm() - dK.topLeftCorner(3, 3).norm(), 1e-9)
+      << "only node 0's diagonal block changes";
   // The same planes from the other side: no force, no energy, no stiffness.
   b.dyn.setContactPlanes({solvers::ContactPlane::node(0, x0 - 0.01 * n0, n0, k)});
   EXPECT_NEAR(b.dyn.potentialEnergy(X), E_free, 1e-12);
@@ -131,7 +134,8 @@ TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
   const Eigen::VectorXd fp = planeForce(X);
   for (int j = 0; j < 3; ++j)
     EXPECT_LT((fp.segment<3>(3 * face[j]) - k * 0.02 * w[j] * nf).norm(), 1e-9) << "node " << j;
-  EXPECT_NEAR(fp.norm(), k * 0.02 * Eigen::Vector3d(w[0], w[1], w[2]).norm(), 1e-9) << "only the face's nodes";
+  EXPECT_NEAR(fp.norm(), k * 0.02 * Eigen::Vector3d(w[0], w[1], w[2]).norm(), 1e-9)
+      << "only the face's nodes";
   b.dyn.setContactPlanes({solvers::ContactPlane::face(face, w, p + 0.02 * nf, nf, k)});
   solvers::SparseMatrix Kf;
   b.dyn.assembleSpringStiffness(X, Kf);
@@ -141,7 +145,8 @@ TEST(RobotDynamics, ContactPlaneForceAndStiffnessMatchTheirEnergy) {
     const Eigen::VectorXd fd = -(planeForce(X + h * d) - planeForce(X - h * d)) / (2 * h);
     EXPECT_LT((dKf * d - fd).norm(), 1e-6 * fd.norm());
     b.dyn.setContactPlanes({solvers::ContactPlane::face(face, w, p + 0.02 * nf, nf, k)});
-    const double dE = (b.dyn.potentialEnergy(X + h * d) - b.dyn.potentialEnergy(X - h * d)) / (2 * h);
+    const double dE =
+        (b.dyn.potentialEnergy(X + h * d) - b.dyn.potentialEnergy(X - h * d)) / (2 * h);
     EXPECT_NEAR(dE, -force(X).dot(d), 1e-5 * std::abs(dE) + 1e-8) << "force = -dE/dX";
   }
   b.dyn.setContactPlanes({});
@@ -201,7 +206,8 @@ TEST(Integrators, ConserveLinearMomentumWithoutExternalForces) {
   for (const std::string& name : solvers::Integrator::names()) {
     auto integ = solvers::Integrator::create(name);
     Eigen::VectorXd X = deformed(b.net, 1.2), V = Eigen::VectorXd::Zero(X.size());
-    for (int i = 0; i < b.net.numNodes(); ++i) V.segment<3>(3 * i) = Eigen::Vector3d(0.5, -0.2, 0.1);
+    for (int i = 0; i < b.net.numNodes(); ++i)
+      V.segment<3>(3 * i) = Eigen::Vector3d(0.5, -0.2, 0.1);
     auto momentum = [&]() {
       Eigen::Vector3d p = Eigen::Vector3d::Zero();
       for (int i = 0; i < b.net.numNodes(); ++i) p += b.net.masses()[i] * V.segment<3>(3 * i);
@@ -228,8 +234,8 @@ TEST(Integrators, ConvergeAtFirstOrder) {
   // is set by its tolerances, not by h (test_cvode.cpp checks it against an exact solution).
   for (const std::string& name : solvers::Integrator::names()) {
     if (name == "cvode") continue;
-    const Eigen::VectorXd x1 = integrate(name, T / 100), x2 = integrate(name, T / 200), x3 = integrate(name, T / 400),
-                          x4 = integrate(name, T / 800);
+    const Eigen::VectorXd x1 = integrate(name, T / 100), x2 = integrate(name, T / 200),
+                          x3 = integrate(name, T / 400), x4 = integrate(name, T / 800);
     const double order1 = std::log2((x1 - x2).norm() / (x2 - x3).norm());
     const double order2 = std::log2((x2 - x3).norm() / (x3 - x4).norm());
     EXPECT_NEAR(order1, 1.0, 0.2) << name;
@@ -266,8 +272,10 @@ TEST(Integrators, UnknownNameIsAnInputError) {
 
 TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
   Ball b(200.0, 2.0, 2);
-  auto every = solvers::Integrator::create("implicit_euler", {.linear_solver = "cholmod", .refactor = "every_step"});
-  auto reuse = solvers::Integrator::create("implicit_euler", {.linear_solver = "cholmod", .refactor = "when_needed"});
+  auto every = solvers::Integrator::create("implicit_euler",
+                                           {.linear_solver = "cholmod", .refactor = "every_step"});
+  auto reuse = solvers::Integrator::create("implicit_euler",
+                                           {.linear_solver = "cholmod", .refactor = "when_needed"});
   Eigen::VectorXd X1 = deformed(b.net, 1.15), V1 = Eigen::VectorXd::Zero(X1.size());
   Eigen::VectorXd X2 = X1, V2 = V1;
   int factorisations = 0;
@@ -280,7 +288,9 @@ TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
   EXPECT_LT((X1 - X2).norm(), 1e-7 * X1.norm());
   EXPECT_LT(factorisations, 50);
   EXPECT_GE(factorisations, 1);
-  EXPECT_THROW(solvers::Integrator::create("implicit_euler", {.linear_solver = "cholmod", .refactor = "sometimes"}), std::exception);
+  EXPECT_THROW(solvers::Integrator::create("implicit_euler",
+                                           {.linear_solver = "cholmod", .refactor = "sometimes"}),
+               std::exception);
 }
 
 TEST(Integrators, ImplicitEulerEnergyNeverGrowsOnADampedFreeOscillation) {
@@ -315,7 +325,8 @@ TEST(LinearSolvers, CholmodMethodsAndCgToleranceAreHonoured) {
     ASSERT_TRUE(s->solve(rhs, x)) << mode;
     EXPECT_LT((A * x - rhs).norm(), 1e-10 * rhs.norm()) << mode;
   }
-  EXPECT_THROW(solvers::LinearSolver::create("cholmod", {.cholmod = "multifrontal"}), std::exception);
+  EXPECT_THROW(solvers::LinearSolver::create("cholmod", {.cholmod = "multifrontal"}),
+               std::exception);
   int iterations[2];
   double tolerance[2] = {1e-4, 1e-12};
   for (int k = 0; k < 2; ++k) {

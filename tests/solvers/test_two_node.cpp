@@ -19,8 +19,8 @@ using test_support::TwoNodeSpring;
 constexpr double kAmplitude = 0.1;  // of a rest length 1
 
 // Largest position error against the exact solution over the steps of h up to time T.
-double worstError(TwoNodeSpring& s, const std::string& integrator, const solvers::IntegratorOptions& options, double h,
-                  double T) {
+double worstError(TwoNodeSpring& s, const std::string& integrator,
+                  const solvers::IntegratorOptions& options, double h, double T) {
   auto integ = solvers::Integrator::create(integrator, options);
   Eigen::VectorXd X = s.exact(kAmplitude, 0), V = Eigen::VectorXd::Zero(6);
   const int steps = static_cast<int>(std::lround(T / h));
@@ -50,7 +50,8 @@ TEST(TwoNodeSpring, IsTheHarmonicOscillatorItClaimsToBe) {
   EXPECT_NEAR(e.force[0] / s.m, -0.5 * sep_acc, 1e-12);
   EXPECT_NEAR(e.force.tail(2).norm() + e.force.segment<2>(1).norm(), 0.0, 1e-12);
   // Bad bare networks are refused.
-  EXPECT_THROW(core::SpringNetwork(Eigen::VectorXd::Zero(6), Eigen::Vector2d(1, 1), {{0, 1}}, 1.0), std::invalid_argument);
+  EXPECT_THROW(core::SpringNetwork(Eigen::VectorXd::Zero(6), Eigen::Vector2d(1, 1), {{0, 1}}, 1.0),
+               std::invalid_argument);
   EXPECT_THROW(core::SpringNetwork(X, Eigen::Vector2d(1, 0), {{0, 1}}, 1.0), std::invalid_argument);
   EXPECT_THROW(core::SpringNetwork(X, Eigen::Vector2d(1, 1), {{0, 2}}, 1.0), std::invalid_argument);
 }
@@ -83,11 +84,13 @@ TEST(TwoNodeSpring, CvodeMeetsItsTolerance) {
   for (const std::string solver : {"cholmod", "klu"}) {
     double previous = 1;
     for (const double rtol : {1e-4, 1e-6, 1e-8}) {
-      const solvers::IntegratorOptions o{.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+      const solvers::IntegratorOptions o{
+          .linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
       // One call over two periods: CVODE's error control over the whole interval.
       const double err = worstError(s, "cvode", o, T, T);
       EXPECT_LT(err, 50 * rtol) << solver << " rtol " << rtol;
-      EXPECT_LT(err, previous / 20) << solver << " rtol " << rtol;  // and it falls with the tolerance
+      EXPECT_LT(err, previous / 20)
+          << solver << " rtol " << rtol;  // and it falls with the tolerance
       previous = err;
     }
   }

@@ -34,7 +34,8 @@ inline CommandOutput runCommand(const std::string& command) {
 struct ScratchDir {
   std::filesystem::path path;
   ScratchDir(const std::string& prefix, const std::string& name)
-      : path(std::filesystem::temp_directory_path() / (prefix + name + "_" + std::to_string(getpid()))) {
+      : path(std::filesystem::temp_directory_path() /
+             (prefix + name + "_" + std::to_string(getpid()))) {
     std::filesystem::remove_all(path);
     std::filesystem::create_directories(path);
   }

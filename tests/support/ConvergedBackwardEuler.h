@@ -20,20 +20,22 @@
 namespace softpath::test_support {
 
 struct ConvergedStep {
-  Eigen::VectorXd W;      // the new velocity; the new positions are X + h W
-  double residual = 0;    // |r(W)| / |r(V)|
+  Eigen::VectorXd W;    // the new velocity; the new positions are X + h W
+  double residual = 0;  // |r(W)| / |r(V)|
   int iterations = 0;
   bool ok = false;
 };
 
-inline ConvergedStep convergedBackwardEuler(const solvers::RobotDynamics& dyn, const Eigen::VectorXd& external, double h,
+inline ConvergedStep convergedBackwardEuler(const solvers::RobotDynamics& dyn,
+                                            const Eigen::VectorXd& external, double h,
                                             const Eigen::VectorXd& X, const Eigen::VectorXd& V,
                                             double tolerance = 1e-12, int max_iterations = 200) {
   const Eigen::VectorXd& m = dyn.massDiagonal();
   const double d = dyn.damping();
   auto psi = [&](const Eigen::VectorXd& W) {
     const double work = external.size() == W.size() ? h * external.dot(W) : 0.0;
-    return 0.5 * (W - V).cwiseAbs2().dot(m) + 0.5 * h * d * W.cwiseAbs2().dot(m) + dyn.potentialEnergy(X + h * W) - work;
+    return 0.5 * (W - V).cwiseAbs2().dot(m) + 0.5 * h * d * W.cwiseAbs2().dot(m) +
+           dyn.potentialEnergy(X + h * W) - work;
   };
   solvers::ForceEvaluation e;
   auto residual = [&](const Eigen::VectorXd& W) {
@@ -48,7 +50,8 @@ inline ConvergedStep convergedBackwardEuler(const solvers::RobotDynamics& dyn, c
   Eigen::VectorXd r = residual(out.W);
   const double r0 = std::max(r.norm(), 1e-300);
   double value = psi(out.W);
-  for (out.iterations = 0; out.iterations < max_iterations && r.norm() > tolerance * r0; ++out.iterations) {
+  for (out.iterations = 0; out.iterations < max_iterations && r.norm() > tolerance * r0;
+       ++out.iterations) {
     dyn.assembleSpringStiffness(X + h * out.W, K);
     if (A.assemble(dyn, K, h)) solver->analyzePattern(A.matrix());
     if (!solver->factorize(A.matrix())) return out;

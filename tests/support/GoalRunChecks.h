@@ -16,7 +16,8 @@ struct GoalRunExpectations {
   bool features_within_tolerance = true;
 };
 
-inline nlohmann::json checkReachedGoal(const std::filesystem::path& out, const GoalRunExpectations& expect = {}) {
+inline nlohmann::json checkReachedGoal(const std::filesystem::path& out,
+                                       const GoalRunExpectations& expect = {}) {
   const nlohmann::json r = readJson(out / "result.json");
   EXPECT_TRUE(r["success"].get<bool>()) << r["stopped"] << " " << r["path"]["prune_reasons"];
   EXPECT_EQ(r["stopped"], "goal");
@@ -32,7 +33,8 @@ inline nlohmann::json checkReachedGoal(const std::filesystem::path& out, const G
   }
   const auto& limits = r["config"]["robot"]["limits"];
   EXPECT_LE(r["physics"]["max_strain"].get<double>(), limits["max_strain"].get<double>());
-  EXPECT_LE(r["physics"]["max_pressure_change"].get<double>(), limits["max_pressure_change"].get<double>());
+  EXPECT_LE(r["physics"]["max_pressure_change"].get<double>(),
+            limits["max_pressure_change"].get<double>());
 
   const Mesh scene = readObj(out / "scene.obj");
   const std::vector<std::filesystem::path> frames = frameFiles(out);
@@ -40,13 +42,15 @@ inline nlohmann::json checkReachedGoal(const std::filesystem::path& out, const G
   for (const auto& f : frames) {
     const Mesh m = readObj(f);
     for (std::size_t i = 0; i < m.v.size(); ++i)
-      EXPECT_LE(penetrationDepth(scene, m.v[i]), tolerance) << f.filename() << " node " << i << " is inside an obstacle";
+      EXPECT_LE(penetrationDepth(scene, m.v[i]), tolerance)
+          << f.filename() << " node " << i << " is inside an obstacle";
   }
   if (frames.empty()) return r;
   const auto start = r["config"]["robot"]["start"].get<std::vector<double>>();
   const auto goal = r["config"]["robot"]["goal"].get<std::vector<double>>();
   EXPECT_LT(distance(centroid(readObj(frames.front())), start), 1e-6);
-  EXPECT_LT(distance(centroid(readObj(frames.back())), goal), 1.5 * r["resolved"]["goal_tolerance"].get<double>());
+  EXPECT_LT(distance(centroid(readObj(frames.back())), goal),
+            1.5 * r["resolved"]["goal_tolerance"].get<double>());
   return r;
 }
 

@@ -20,7 +20,8 @@ namespace fs = std::filesystem;
 
 // Starts `softpath ARGS...` with stdout and stderr into `log`; returns its pid.
 // With `blocked`, the stop signals start blocked, as a sweep starts its runs (SweepRunner.cpp).
-inline pid_t spawnSoftpath(std::vector<std::string> args, const fs::path& log, bool blocked = false) {
+inline pid_t spawnSoftpath(std::vector<std::string> args, const fs::path& log,
+                           bool blocked = false) {
   softpath::experiments::SpawnSpec spec;
   spec.argv = std::move(args);
   spec.argv.insert(spec.argv.begin(), SOFTPATH_BINARY);

@@ -53,12 +53,17 @@ inline double winding(const Mesh& m, const std::array<double, 3>& p) {
     double a[3][3];
     for (int k = 0; k < 3; ++k)
       for (int c = 0; c < 3; ++c) a[k][c] = m.v[t[k]][c] - p[c];
-    auto dot = [](const double* x, const double* y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
-    const double la = std::sqrt(dot(a[0], a[0])), lb = std::sqrt(dot(a[1], a[1])), lc = std::sqrt(dot(a[2], a[2]));
-    const double cross[3] = {a[1][1] * a[2][2] - a[1][2] * a[2][1], a[1][2] * a[2][0] - a[1][0] * a[2][2],
+    auto dot = [](const double* x, const double* y) {
+      return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+    };
+    const double la = std::sqrt(dot(a[0], a[0])), lb = std::sqrt(dot(a[1], a[1])),
+                 lc = std::sqrt(dot(a[2], a[2]));
+    const double cross[3] = {a[1][1] * a[2][2] - a[1][2] * a[2][1],
+                             a[1][2] * a[2][0] - a[1][0] * a[2][2],
                              a[1][0] * a[2][1] - a[1][1] * a[2][0]};
     const double num = dot(a[0], cross);
-    const double den = la * lb * lc + dot(a[0], a[1]) * lc + dot(a[1], a[2]) * la + dot(a[2], a[0]) * lb;
+    const double den =
+        la * lb * lc + dot(a[0], a[1]) * lc + dot(a[1], a[2]) * la + dot(a[2], a[0]) * lb;
     total += 2 * std::atan2(num, den);
   }
   return total / (4 * std::numbers::pi);
@@ -71,9 +76,12 @@ inline double distanceToTriangle(const std::array<double, 3>& p, const std::arra
   auto sub = [](const std::array<double, 3>& x, const std::array<double, 3>& y) {
     return std::array<double, 3>{x[0] - y[0], x[1] - y[1], x[2] - y[2]};
   };
-  auto dot = [](const std::array<double, 3>& x, const std::array<double, 3>& y) { return x[0] * y[0] + x[1] * y[1] + x[2] * y[2]; };
+  auto dot = [](const std::array<double, 3>& x, const std::array<double, 3>& y) {
+    return x[0] * y[0] + x[1] * y[1] + x[2] * y[2];
+  };
   auto at = [&](double u, double v, double w) {  // a u + b v + c w
-    const std::array<double, 3> q{a[0] * u + b[0] * v + c[0] * w, a[1] * u + b[1] * v + c[1] * w, a[2] * u + b[2] * v + c[2] * w};
+    const std::array<double, 3> q{a[0] * u + b[0] * v + c[0] * w, a[1] * u + b[1] * v + c[1] * w,
+                                  a[2] * u + b[2] * v + c[2] * w};
     const auto d = sub(p, q);
     return std::sqrt(dot(d, d));
   };
@@ -107,7 +115,8 @@ inline double distanceToTriangle(const std::array<double, 3>& p, const std::arra
 
 inline double distanceToMesh(const Mesh& m, const std::array<double, 3>& p) {
   double best = std::numeric_limits<double>::infinity();
-  for (const auto& t : m.f) best = std::min(best, distanceToTriangle(p, m.v[t[0]], m.v[t[1]], m.v[t[2]]));
+  for (const auto& t : m.f)
+    best = std::min(best, distanceToTriangle(p, m.v[t[0]], m.v[t[1]], m.v[t[2]]));
   return best;
 }
 
@@ -140,7 +149,8 @@ inline nlohmann::json readJson(const std::filesystem::path& p) {
 }
 
 inline std::filesystem::path scratch(const std::string& name) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() / ("softpath_scenario_" + name + "_" + std::to_string(getpid()));
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("softpath_scenario_" + name + "_" + std::to_string(getpid()));
   std::filesystem::remove_all(p);
   return p;
 }
@@ -148,7 +158,8 @@ inline std::filesystem::path scratch(const std::string& name) {
 // The frame files of an output directory, in step order.
 inline std::vector<std::filesystem::path> frameFiles(const std::filesystem::path& out) {
   std::vector<std::filesystem::path> frames;
-  for (const auto& e : std::filesystem::directory_iterator(out / "frames")) frames.push_back(e.path());
+  for (const auto& e : std::filesystem::directory_iterator(out / "frames"))
+    frames.push_back(e.path());
   std::sort(frames.begin(), frames.end());
   return frames;
 }

@@ -12,9 +12,9 @@
 namespace softpath::test_support {
 
 struct GasSpec {
-  double bulk_ratio = 4.0;                                 // nRT = bulk_ratio * k / R * V0 ...
+  double bulk_ratio = 4.0;                                // nRT = bulk_ratio * k / R * V0 ...
   double nRT = std::numeric_limits<double>::quiet_NaN();  // ... unless given here
-  double rest_volume = 0;                                  // 0: the network's rest volume
+  double rest_volume = 0;                                 // 0: the network's rest volume
 };
 
 struct PressureBall {
@@ -23,7 +23,8 @@ struct PressureBall {
   solvers::RobotDynamics dyn;
   PressureBall(double k, double damping, int subdivisions = 1, GasSpec g = {})
       : net(geometry::icosphere(1.0, subdivisions), {1.0, k, 0.0}),
-        gas(std::isnan(g.nRT) ? core::PressureModel::autoNRT(g.bulk_ratio, k, net.characteristicRadius(), net.restVolume())
+        gas(std::isnan(g.nRT) ? core::PressureModel::autoNRT(
+                                    g.bulk_ratio, k, net.characteristicRadius(), net.restVolume())
                               : g.nRT,
             g.rest_volume > 0 ? g.rest_volume : net.restVolume()),
         dyn(net, gas, damping) {}
@@ -40,8 +41,8 @@ struct TwoNodeSpring {
   solvers::RobotDynamics dyn;
   double m, k, L0;
   TwoNodeSpring(double mass, double stiffness, double rest_length, double damping = 0.0)
-      : net((Eigen::VectorXd(6) << 0, 0, 0, rest_length, 0, 0).finished(), Eigen::Vector2d(mass, mass), {{0, 1}},
-            stiffness),
+      : net((Eigen::VectorXd(6) << 0, 0, 0, rest_length, 0, 0).finished(),
+            Eigen::Vector2d(mass, mass), {{0, 1}}, stiffness),
         gas(0.0, 1.0),
         dyn(net, gas, damping),
         m(mass),
@@ -59,7 +60,8 @@ struct TwoNodeSpring {
 };
 
 // Kinetic plus potential energy of the robot at (X, V).
-inline double totalEnergy(const solvers::RobotDynamics& d, const Eigen::VectorXd& X, const Eigen::VectorXd& V) {
+inline double totalEnergy(const solvers::RobotDynamics& d, const Eigen::VectorXd& X,
+                          const Eigen::VectorXd& V) {
   return d.potentialEnergy(X) + 0.5 * V.dot(d.massDiagonal().cwiseProduct(V));
 }
 
@@ -69,7 +71,8 @@ inline Eigen::VectorXd deformed(const core::SpringNetwork& net, double stretch) 
   Eigen::VectorXd X = net.restPositions();
   for (int i = 0; i < net.numNodes(); ++i) {
     const Eigen::Vector3d p = X.segment<3>(3 * i);
-    X.segment<3>(3 * i) = Eigen::Vector3d(p.x() * stretch, p.y() / std::sqrt(stretch), p.z() + 0.05 * p.x() * p.y());
+    X.segment<3>(3 * i) =
+        Eigen::Vector3d(p.x() * stretch, p.y() / std::sqrt(stretch), p.z() + 0.05 * p.x() * p.y());
   }
   return X;
 }

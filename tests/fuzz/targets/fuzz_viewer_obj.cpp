@@ -1,4 +1,5 @@
-// libFuzzer target: the bytes as a run's rest.obj, frame and scene.obj through experiments::viewerData (softpath view) (docs/failure-modes.md#fuzzing).
+// libFuzzer target: the bytes as a run's rest.obj, frame and scene.obj through
+// experiments::viewerData (softpath view) (docs/failure-modes.md#fuzzing).
 #include "FuzzTargets.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
