@@ -29,7 +29,7 @@ if(SOFTPATH_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   # GCC's flow analysis sees through the sanitizer's instrumentation poorly: under ASan g++ 12
-  # reports std::regex's own std::function members (MeshIO.cpp) as maybe uninitialised. The
+  # reports std::regex's own std::function members (geometry/OffChecks.cpp) as maybe uninitialised. The
   # Release build keeps the warning, as an error in CI.
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(softpath_warnings INTERFACE -Wno-maybe-uninitialized)

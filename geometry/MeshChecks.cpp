@@ -1,12 +1,16 @@
 #include "geometry/MeshChecks.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <climits>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "core/Error.h"
@@ -45,6 +49,73 @@ void checkObjFaceIndices(const std::string& path) {
     throw core::InputError(path + ":" + std::to_string(worst_line) + ": face index " +
                            worst_token.substr(0, 40) + " is out of range: the file has " +
                            std::to_string(vertices) + " vertices");
+}
+
+void checkBinaryStlFinite(const std::string& path, std::uintmax_t fileSize) {
+  if (fileSize < 84) return;
+  std::ifstream in(path, std::ios::binary);
+  char header[80];
+  std::uint32_t n = 0;
+  if (!in.read(header, 80) || !in.read(reinterpret_cast<char*>(&n), 4)) return;
+  if (84 + 50 * static_cast<std::uintmax_t>(n) != fileSize) return;  // not the binary layout
+  for (std::uint32_t t = 0; t < n; ++t) {
+    char rec[50];
+    if (!in.read(rec, 50)) return;
+    for (int k = 3; k < 12; ++k) {  // skip the normal, check the three corners
+      float x;
+      std::memcpy(&x, rec + 4 * k, sizeof x);
+      if (!std::isfinite(x))
+        throw core::InputError(path + ": triangle " + std::to_string(t + 1) +
+                               " has a non-finite vertex coordinate");
+    }
+  }
+}
+
+std::string diagnoseObj(const std::string& path) {
+  static const char* const kKnown[] = {
+      "vt",     "vn",    "vp",       "bevel",  "lod",        "ctech",     "c_interp", "usemap",
+      "usemtl", "stech", "d_interp", "mtllib", "shadow_obj", "trace_obj", "o",        "g",
+      "s",      "p",     "cstype",   "deg",    "step",       "bmat",      "con",      "curv",
+      "curv2",  "surf",  "parm",     "trim",   "hole",       "scrv",      "sp",       "end"};
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (long n = 1; std::getline(in, line); ++n) {
+    std::istringstream ls(line);
+    std::string kw;
+    if (!(ls >> kw) || kw[0] == '#') continue;
+    const std::string where = path + ":" + std::to_string(n) + ": ";
+    if (kw == "v") {
+      for (int k = 0; k < 3; ++k) {
+        std::string tok;
+        char* end = nullptr;
+        if (!(ls >> tok)) return where + "vertex has fewer than 3 coordinates";
+        const double x = std::strtod(tok.c_str(), &end);
+        if (*end != '\0') return where + "malformed vertex coordinate";
+        if (!std::isfinite(x)) return where + "non-finite vertex coordinate";
+      }
+    } else if (kw == "f") {
+      std::string tok;
+      while (ls >> tok) {
+        char* end = nullptr;
+        std::strtol(tok.c_str(), &end, 10);
+        if (end == tok.c_str() || (*end != '\0' && *end != '/'))
+          return where + "malformed face index";
+      }
+    } else if (std::find(std::begin(kKnown), std::end(kKnown), kw) == std::end(kKnown)) {
+      const bool printable =
+          kw.size() <= 16 &&
+          std::all_of(kw.begin(), kw.end(), [](unsigned char ch) { return std::isprint(ch) != 0; });
+      return where +
+             (printable ? "unsupported OBJ statement '" + kw + "'" : std::string("not OBJ text"));
+    }
+  }
+  return "";
+}
+
+void throwCountsBeyondFile(const std::string& path, const std::string& what,
+                           std::uintmax_t fileSize) {
+  throw core::InputError(path + ": header declares " + what + ", more than the " +
+                         std::to_string(fileSize) + "-byte file can hold (truncated or corrupt)");
 }
 
 void checkCoordinate(const std::string& path, std::size_t vertex, double x, double y, double z) {

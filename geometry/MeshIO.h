@@ -1,7 +1,8 @@
 #pragma once
-// Loading and writing triangle meshes (OBJ, OFF, STL, PLY) with the cleanup pipeline applied to
-// every loaded mesh: merge duplicate vertices, drop degenerate and duplicated faces, orient each
-// closed component outward. CGAL does the work inside MeshIO.cpp only.
+// Loading and writing triangle meshes (OBJ, OFF, STL, PLY; the readers are in MeshReaders.h) with
+// the cleanup applied to every loaded mesh (MeshCleanup.h): merge duplicate vertices, drop
+// degenerate and duplicated faces, orient each closed component outward. No library type appears
+// here.
 #include <string>
 #include <vector>
 

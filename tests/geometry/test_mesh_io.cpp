@@ -16,6 +16,7 @@
 #include "core/Error.h"
 #include "geometry/ExactVolume.h"
 #include "geometry/MeshIO.h"
+#include "geometry/MeshReaders.h"
 #include "geometry/Primitives.h"
 
 namespace softpath::geometry {
@@ -334,6 +335,22 @@ TEST_F(MeshIO, OtherFormatsLoad) {
     EXPECT_EQ(m.numFaces(), 4) << p;
     EXPECT_TRUE(rep.closed) << p;
     EXPECT_DOUBLE_EQ(exactVolume(m), 1.0 / 6.0) << p;
+  }
+}
+
+// A file of an unknown extension is told every extension a reader takes, so a reader added to the
+// table (MeshReaders.cpp) is offered to the user without another edit.
+TEST_F(MeshIO, UnknownExtensionListsEveryReadersExtension) {
+  const std::string path = write("points.xyz", "0 0 0\n");
+  try {
+    loadMesh(path, MeshRole::Obstacle);
+    ADD_FAILURE() << "expected InputError for " << path;
+  } catch (const core::InputError& e) {
+    const std::string what = e.what();
+    ASSERT_FALSE(meshReaders().empty());
+    for (const MeshReader& reader : meshReaders())
+      for (const std::string& ext : reader.extensions)
+        EXPECT_NE(what.find(ext), std::string::npos) << ext << " missing from: " << what;
   }
 }
 
