@@ -56,7 +56,9 @@ void checkObjFile(const std::string& path, std::uintmax_t) { checkObjFaceIndices
 
 }  // namespace
 
-MeshReader cgalObjReader() { return {"obj", {".obj"}, nullptr, checkObjFile, readObj, diagnoseObj}; }
+MeshReader cgalObjReader() {
+  return {"obj", {".obj"}, nullptr, checkObjFile, readObj, diagnoseObj};
+}
 MeshReader cgalOffReader() { return {"off", {".off"}, nullptr, checkOffFile, readOff, nullptr}; }
 MeshReader cgalStlReader() {
   return {"stl", {".stl"}, nullptr, checkBinaryStlFinite, readStl, nullptr};

@@ -211,7 +211,7 @@ InputCorners orientConsistently(const std::string& path, MeshRole role, std::vec
 
 // The connected components of the surface and the border edges of each.
 struct Components {
-  std::vector<std::size_t> ofFace;             // component of each triangle
+  std::vector<std::size_t> ofFace;              // component of each triangle
   std::vector<std::vector<std::size_t>> faces;  // triangles of each component
   std::vector<int> borderEdges;                 // of each component
   int totalBorder = 0;
@@ -257,8 +257,7 @@ void checkRobotSurface(const std::string& path, const Mesh& mesh, const Componen
 // Whether closed component c encloses negative volume; "no volume" is relative to the
 // component's own size, so small parts are not flagged.
 bool enclosesNegativeVolume(const std::string& path, MeshRole role,
-                            const std::vector<Point>& points,
-                            const std::vector<Polygon>& triangles,
+                            const std::vector<Point>& points, const std::vector<Polygon>& triangles,
                             const std::vector<std::size_t>& faces, MeshLoadReport& rep) {
   CGAL::Bbox_3 bb;
   for (std::size_t f : faces)

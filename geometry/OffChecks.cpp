@@ -84,15 +84,16 @@ bool readOffCounts(const std::string& path, std::ifstream& in, std::uintmax_t fi
   // The whole token, an embedded NUL included, must be the number: CGAL stops reading there.
   auto whole = [&end](const std::string& tok) { return end == tok.c_str() + tok.size(); };
   const long long nv = std::strtoll(sv.c_str(), &end, 10);
-  if (!whole(sv)) throw InputError(path + ": malformed vertex count '" + sv + "' in the OFF header");
+  if (!whole(sv))
+    throw InputError(path + ": malformed vertex count '" + sv + "' in the OFF header");
   const long long nf = std::strtoll(sf.c_str(), &end, 10);
   if (!whole(sf)) throw InputError(path + ": malformed face count '" + sf + "' in the OFF header");
   if (nv < 0 || nf < 0) throw InputError(path + ": negative vertex or face count in OFF header");
   // Smallest ASCII vertex is "0 0 0\n", smallest face "0\n".
   if (static_cast<long double>(nv) * 6 + static_cast<long double>(nf) * 2 >
       static_cast<long double>(fileSize))
-    throwCountsBeyondFile(path, std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces",
-                          fileSize);
+    throwCountsBeyondFile(
+        path, std::to_string(nv) + " vertices and " + std::to_string(nf) + " faces", fileSize);
   if (!nextHeaderToken(in, se)) return false;
   const long long ne = std::strtoll(se.c_str(), &end, 10);
   // CGAL would read the first vertex from what follows the number.
@@ -151,11 +152,10 @@ class OffBodyChecker {
       if (!(size >= 0) || size != std::floor(size) ||
           size > static_cast<double>(entries_.size()) - 1)
         throw InputError(where +
-                         (entries_.empty()
-                              ? std::string(" is empty")
-                              : " declares " + std::to_string(entries_[0]) +
-                                    " vertices but lists " + std::to_string(entries_.size() - 1) +
-                                    " numbers") +
+                         (entries_.empty() ? std::string(" is empty")
+                                           : " declares " + std::to_string(entries_[0]) +
+                                                 " vertices but lists " +
+                                                 std::to_string(entries_.size() - 1) + " numbers") +
                          "; a face is its vertex count, then that many vertex indices");
       const std::size_t n = static_cast<std::size_t>(size);
       for (std::size_t j = 1; j <= n; ++j)

@@ -142,8 +142,8 @@ class PlyHeaderReader {
     if (element == "vertex" || element == "vertices") {
       if ((name == "x" || name == "y" || name == "z") &&
           (!p.size_type.empty() || !isPlyFloatType(type)))
-        throw InputError(path_ + ":" + std::to_string(n + 2) + ": PLY vertex coordinate '" +
-                         name + "' is declared " + (p.size_type.empty() ? type : "a list") +
+        throw InputError(path_ + ":" + std::to_string(n + 2) + ": PLY vertex coordinate '" + name +
+                         "' is declared " + (p.size_type.empty() ? type : "a list") +
                          "; it must be float or double");
     }
     static const std::set<std::string> channels = {"red", "green", "blue", "r", "g", "b"};
@@ -152,8 +152,8 @@ class PlyHeaderReader {
 
   const std::string& path_;
   std::ifstream& in_;
-  long long count_ = 0;  // of the current element
-  int props_ = 0;        // properties of the current element
+  long long count_ = 0;               // of the current element
+  int props_ = 0;                     // properties of the current element
   std::set<std::string> colorTypes_;  // declared types of the current element's colour channels
 };
 
