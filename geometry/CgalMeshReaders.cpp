@@ -7,7 +7,6 @@
 #include <CGAL/IO/STL.h>
 
 #include <string>
-#include <utility>
 #include <vector>
 
 #include "geometry/MeshChecks.h"
@@ -18,38 +17,25 @@ namespace {
 
 using Point = CGAL::Exact_predicates_inexact_constructions_kernel::Point_3;
 
-// Runs one of CGAL's polygon soup readers and hands its points over as plain coordinates.
-template <class Read>
-bool readWithCgal(const std::string& path, PolygonSoup& soup, Read&& read) {
+enum class CgalFormat { Obj, Off, Stl, Ply };
+
+// Runs CGAL's polygon soup reader of one format and hands its points over as plain coordinates.
+template <CgalFormat format>
+bool readWithCgal(const std::string& path, PolygonSoup& soup) {
   std::vector<Point> points;
-  const bool ok = read(path, points, soup.polygons);
+  const auto options = CGAL::parameters::verbose(false);
+  bool ok = false;
+  if constexpr (format == CgalFormat::Obj)
+    ok = CGAL::IO::read_OBJ(path, points, soup.polygons, options);
+  else if constexpr (format == CgalFormat::Off)
+    ok = CGAL::IO::read_OFF(path, points, soup.polygons, options);
+  else if constexpr (format == CgalFormat::Stl)
+    ok = CGAL::IO::read_STL(path, points, soup.polygons, options);
+  else
+    ok = CGAL::IO::read_PLY(path, points, soup.polygons, options);
   soup.points.reserve(points.size());
   for (const Point& p : points) soup.points.push_back({p.x(), p.y(), p.z()});
   return ok;
-}
-
-bool readObj(const std::string& path, PolygonSoup& soup) {
-  return readWithCgal(path, soup, [](const std::string& p, auto& points, auto& polygons) {
-    return CGAL::IO::read_OBJ(p, points, polygons, CGAL::parameters::verbose(false));
-  });
-}
-
-bool readOff(const std::string& path, PolygonSoup& soup) {
-  return readWithCgal(path, soup, [](const std::string& p, auto& points, auto& polygons) {
-    return CGAL::IO::read_OFF(p, points, polygons, CGAL::parameters::verbose(false));
-  });
-}
-
-bool readStl(const std::string& path, PolygonSoup& soup) {
-  return readWithCgal(path, soup, [](const std::string& p, auto& points, auto& polygons) {
-    return CGAL::IO::read_STL(p, points, polygons, CGAL::parameters::verbose(false));
-  });
-}
-
-bool readPly(const std::string& path, PolygonSoup& soup) {
-  return readWithCgal(path, soup, [](const std::string& p, auto& points, auto& polygons) {
-    return CGAL::IO::read_PLY(p, points, polygons, CGAL::parameters::verbose(false));
-  });
 }
 
 void checkObjFile(const std::string& path, std::uintmax_t) { checkObjFaceIndices(path); }
@@ -57,12 +43,16 @@ void checkObjFile(const std::string& path, std::uintmax_t) { checkObjFaceIndices
 }  // namespace
 
 MeshReader cgalObjReader() {
-  return {"obj", {".obj"}, nullptr, checkObjFile, readObj, diagnoseObj};
+  return {"obj", {".obj"}, nullptr, checkObjFile, readWithCgal<CgalFormat::Obj>, diagnoseObj};
 }
-MeshReader cgalOffReader() { return {"off", {".off"}, nullptr, checkOffFile, readOff, nullptr}; }
+MeshReader cgalOffReader() {
+  return {"off", {".off"}, nullptr, checkOffFile, readWithCgal<CgalFormat::Off>, nullptr};
+}
 MeshReader cgalStlReader() {
-  return {"stl", {".stl"}, nullptr, checkBinaryStlFinite, readStl, nullptr};
+  return {"stl", {".stl"}, nullptr, checkBinaryStlFinite, readWithCgal<CgalFormat::Stl>, nullptr};
 }
-MeshReader cgalPlyReader() { return {"ply", {".ply"}, nullptr, checkPlyFile, readPly, nullptr}; }
+MeshReader cgalPlyReader() {
+  return {"ply", {".ply"}, nullptr, checkPlyFile, readWithCgal<CgalFormat::Ply>, nullptr};
+}
 
 }  // namespace softpath::geometry
