@@ -20,6 +20,14 @@ constexpr double kMaxCoordinate = 1e12;
 // Robot mass: node masses, their moments and mass-weighted centroids overflow near 1e308 / N;
 // 1e12 leaves room for any unit (a tonne in milligrams is 1e9).
 constexpr double kMaxMass = 1e12;
+// And from below: a lumped node mass is the mass times the node's share of the area, which
+// underflows to zero for a mass near 1e-308 (a milligram in tonnes is 1e-9).
+constexpr double kMinMass = 1e-12;
+// The robot's extent: triangle areas and volumes are its square and cube, which underflow below
+// about 1e-150, and positions in the workspace lose the robot's scale to rounding when the
+// robot is far smaller than the coordinates (a nanometre in metres is 1e-9).
+constexpr double kMinRobotExtent = 1e-9;
+constexpr double kMinRobotToWorkspace = 1e-9;
 
 // Throws InputError unless `path` is a regular file of at most max_bytes. `what` names the file's
 // role in the message ("config file", "mesh file", "result.json").

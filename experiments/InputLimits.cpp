@@ -1,5 +1,6 @@
 #include "experiments/InputLimits.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -59,6 +60,21 @@ double obstacleTriangles(const core::ExperimentConfig& cfg, const core::Obstacle
   return 0;
 }
 
+// The robot's largest extent against kMinRobotExtent, and against the workspace's largest
+// coordinate (kMinRobotToWorkspace).
+void checkRobotExtent(const core::ExperimentConfig& cfg, const core::TriangleMesh& robot) {
+  if (robot.V.rows() == 0) return;
+  const double extent = (robot.V.colwise().maxCoeff() - robot.V.colwise().minCoeff()).maxCoeff();
+  const double reach =
+      std::max(cfg.workspace.min.cwiseAbs().maxCoeff(), cfg.workspace.max.cwiseAbs().maxCoeff());
+  const double limit = std::max(core::kMinRobotExtent, core::kMinRobotToWorkspace * reach);
+  if (extent >= limit) return;
+  throw core::InputError(cfg.where("robot.shape") + ": the robot is " + num(extent) +
+                         " across, below the limit of " + num(limit) +
+                         " (1e-9, and 1e-9 of the workspace's largest coordinate): its areas and "
+                         "positions would be lost to rounding; use a smaller length unit");
+}
+
 }  // namespace
 
 void checkConfigSize(const core::ExperimentConfig& cfg) {
@@ -96,6 +112,10 @@ void checkConfigMagnitudes(const core::ExperimentConfig& cfg) {
   checkPoint(cfg, "workspace", cfg.workspace.max);
   checkPoint(cfg, "robot.start", cfg.robot.start);
   checkPoint(cfg, "robot.goal", cfg.robot.goal);
+  if (cfg.robot.mass < core::kMinMass)
+    throw core::InputError(cfg.where("robot.mass") + ": " + num(cfg.robot.mass) +
+                           " is below the limit of 1e-12 (node masses would underflow); use a "
+                           "smaller mass unit");
   // Within the limit the extent (at most 2e12) and its volume (8e36) are finite.
 }
 
@@ -111,6 +131,7 @@ void checkSceneMagnitudes(const core::ExperimentConfig& cfg, const SceneParts& s
   if (!(largestCoordinate(scene.robot) <= core::kMaxCoordinate))
     throw core::InputError(cfg.where("robot.shape") + ": the robot reaches a coordinate of " +
                            num(largestCoordinate(scene.robot)) + ", beyond the limit of 1e12");
+  checkRobotExtent(cfg, scene.robot);
 }
 
 void checkRobotFitsWorkspace(const core::ExperimentConfig& cfg,

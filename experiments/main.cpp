@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -143,7 +144,10 @@ int cmdView(const std::string& dir, bool serve, int port) {
   if (!serve) return 0;
   catchStopSignals(false);  // so that Ctrl-C wakes the server from waiting for a connection
   experiments::serveFile(html, port, &g_interrupted);
-  return 0;
+  // Serving ends only by a signal; like every interrupted command it exits 1 (viewer.html is
+  // complete: it was written before serving began).
+  std::fprintf(stderr, "interrupted: stopped serving %s\n", html.string().c_str());
+  return 1;
 }
 
 int cmdValidate(const std::string& config_path) {
@@ -229,6 +233,26 @@ void checkSubcommand(CLI::App& app, int argc, char** argv) {
                          " (softpath --help)");
 }
 
+// CLI11's own message ("config is required", "The following argument was not expected: b"),
+// with the error: prefix of every other message and the subcommand whose --help tells more.
+std::string parseErrorMessage(CLI::App& app, int argc, char** argv, const CLI::ParseError& e) {
+  std::string what = e.what();
+  if (!what.empty()) what[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(what[0])));
+  std::string sub;
+  if (argc >= 2)
+    for (const CLI::App* s : app.get_subcommands({}))
+      if (s->get_name() == argv[1]) sub = s->get_name();
+  if (sub.empty()) return what + " (softpath --help lists the subcommands)";
+  return "softpath " + sub + ": " + what + " (softpath " + sub + " --help)";
+}
+
+// An --out or out_dir given as the empty string names no directory (the default is used only
+// when the option is absent).
+void checkOutGiven(const CLI::App* sub, const std::string& name, const std::string& out) {
+  if (sub->parsed() && sub->count(name) > 0 && out.empty())
+    throw core::InputError(name + " '': an empty path names no directory");
+}
+
 int main(int argc, char** argv) {
   const sigset_t stop = stopSignals();
   sigprocmask(SIG_BLOCK, &stop, nullptr);
@@ -306,12 +330,17 @@ int main(int argc, char** argv) {
   try {
     checkSubcommand(app, argc, argv);
     app.parse(argc, argv);
+    checkOutGiven(run, "--out", out);
+    checkOutGiven(sweep, "--out", out);
+    checkOutGiven(view, "out_dir", out);
+    checkOutGiven(figures, "out_dir", out);
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help
+    std::fprintf(stderr, "error: %s\n", parseErrorMessage(app, argc, argv, e).c_str());
+    return 2;
   }
   try {
     if (run->parsed()) {

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <string>
-#include <tuple>
 
 #include "core/Error.h"
 
@@ -13,25 +12,32 @@ namespace softpath::geometry::detail {
 
 namespace {
 
+// A box's entry in one cell of its level. The cell's coordinates are packed into one key, 21 bits
+// each (wrapping): two cells that share a key only bring extra candidates, which the exact box
+// test drops, so the packing costs no pair and halves the entries against three int64.
 struct Entry {
-  std::int64_t i, j, k;
+  std::uint64_t key;
   int id;
-  auto key() const { return std::tie(i, j, k, id); }
-  bool operator<(const Entry& o) const { return key() < o.key(); }
+  bool operator<(const Entry& o) const { return key != o.key ? key < o.key : id < o.id; }
 };
 
 std::int64_t cellOf(double x, double origin, double cell) {
   return static_cast<std::int64_t>(std::floor((x - origin) / cell));
 }
 
+std::uint64_t cellKey(std::int64_t i, std::int64_t j, std::int64_t k) {
+  constexpr std::uint64_t kMask = (std::uint64_t{1} << 21) - 1;
+  return (static_cast<std::uint64_t>(i) & kMask) | ((static_cast<std::uint64_t>(j) & kMask) << 21) |
+         ((static_cast<std::uint64_t>(k) & kMask) << 42);
+}
+
 }  // namespace
 
-std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Vector3d>& lo,
-                                                     const std::vector<Eigen::Vector3d>& hi,
-                                                     double tol, std::size_t max_pairs) {
-  std::vector<std::pair<int, int>> pairs;
+void forEachOverlappingBoxPair(const std::vector<Eigen::Vector3d>& lo,
+                               const std::vector<Eigen::Vector3d>& hi, double tol,
+                               std::size_t max_pairs, const std::function<void(int, int)>& visit) {
   const int n = static_cast<int>(lo.size());
-  if (n < 2) return pairs;
+  if (n < 2) return;
   // Level 0 has cells of the median box size; level L cells 2^L times that, the first at least
   // as large as the box (grown by tol), so that a box meets at most two cells along each axis.
   std::vector<double> ext(n);
@@ -60,13 +66,14 @@ std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Ve
            j <= cellOf(hi[b].y(), origin.y(), cell); ++j)
         for (std::int64_t i = cellOf(lo[b].x(), origin.x(), cell);
              i <= cellOf(hi[b].x(), origin.x(), cell); ++i)
-          grid[L].push_back({i, j, k, b});
+          grid[L].push_back({cellKey(i, j, k), b});
   }
   for (auto& g : grid) std::sort(g.begin(), g.end());
 
   // Each box looks in its own level (for partners of a higher index) and in the coarser ones (for
   // all): every pair is found once, from the side of its finer box.
   std::vector<int> seen(n, -1);
+  std::size_t visited = 0;
   for (int a = 0; a < n; ++a) {
     const Eigen::Vector3d qlo = lo[a].array() - tol, qhi = hi[a].array() + tol;
     for (int L = level[a]; L < kLevels; ++L) {
@@ -79,23 +86,31 @@ std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Ve
              j <= cellOf(qhi.y(), origin.y(), cell); ++j)
           for (std::int64_t i = cellOf(qlo.x(), origin.x(), cell);
                i <= cellOf(qhi.x(), origin.x(), cell); ++i)
-            for (auto it = std::lower_bound(g.begin(), g.end(), Entry{i, j, k, -1});
-                 it != g.end() && it->i == i && it->j == j && it->k == k; ++it) {
+            for (auto it = std::lower_bound(g.begin(), g.end(), Entry{cellKey(i, j, k), -1});
+                 it != g.end() && it->key == cellKey(i, j, k); ++it) {
               const int b = it->id;
               if (b == a || seen[b] == a || (level[b] == level[a] && b < a)) continue;
               seen[b] = a;
               if ((lo[a].array() > hi[b].array() + tol).any() ||
                   (lo[b].array() > hi[a].array() + tol).any())
                 continue;
-              pairs.emplace_back(std::min(a, b), std::max(a, b));
-              if (pairs.size() > max_pairs)
+              if (++visited > max_pairs)
                 throw core::InputError(
                     "obstacles: more than " + std::to_string(max_pairs) +
                     " pairs of obstacle triangles overlap, the limit: the obstacles overlap too "
                     "much (merge overlapping ones into one closed mesh, or use coarser ones)");
+              visit(std::min(a, b), std::max(a, b));
             }
     }
   }
+}
+
+std::vector<std::pair<int, int>> overlappingBoxPairs(const std::vector<Eigen::Vector3d>& lo,
+                                                     const std::vector<Eigen::Vector3d>& hi,
+                                                     double tol, std::size_t max_pairs) {
+  std::vector<std::pair<int, int>> pairs;
+  forEachOverlappingBoxPair(lo, hi, tol, max_pairs,
+                            [&](int a, int b) { pairs.emplace_back(a, b); });
   std::sort(pairs.begin(), pairs.end());
   return pairs;
 }

@@ -118,26 +118,23 @@ bool edgesPaired(const core::TriangleMesh& mesh, const std::vector<int>& weld) {
 // along which overlapping or touching parts meet. A single closed surface without
 // self-intersections has none.
 std::vector<Crease> findCreases(const core::TriangleMesh& mesh, const std::vector<Tri>& tris,
-                                const std::vector<int>& weld, double touch_tol, double margin,
-                                ObstacleGrid& grid) {
+                                const std::vector<int>& weld, double touch_tol, double min_length) {
   std::vector<Crease> creases;
-  const int ncells = grid.numCells();
-  grid.crease_start.assign(ncells + 1, 0);
-  grid.crease_items.clear();
   if (tris.empty()) return creases;
   const auto& F = mesh.F;
-  const double ztol = touch_tol, min_length = 1e-9 * grid.h;
-  // Candidate pairs: triangles whose boxes overlap (intersecting triangles always do), in
-  // increasing (ti, tj) order, found by boxes rather than by the grid's cells (BoxPairs.h).
+  const double ztol = touch_tol;
+  // Candidate pairs: triangles whose boxes overlap (intersecting triangles always do), found by
+  // boxes rather than by the grid's cells (BoxPairs.h).
   std::vector<Vec3> los(tris.size()), his(tris.size());
   for (std::size_t t = 0; t < tris.size(); ++t) los[t] = tris[t].lo, his[t] = tris[t].hi;
-  for (const auto& [ti, tj] : overlappingBoxPairs(los, his, ztol, kMaxCandidatePairs)) {
-    bool adjacent = false;
-    for (int x = 0; x < 3 && !adjacent; ++x)
-      for (int y = 0; y < 3 && !adjacent; ++y) adjacent = weld[F(ti, x)] == weld[F(tj, y)];
-    if (adjacent) continue;
+  // Each candidate is tested as it is found (no list of them); the creases are then put in
+  // (tri_a, tri_b) order, independent of the order of the search.
+  forEachOverlappingBoxPair(los, his, ztol, kMaxCandidatePairs, [&](int ti, int tj) {
+    for (int x = 0; x < 3; ++x)
+      for (int y = 0; y < 3; ++y)
+        if (weld[F(ti, x)] == weld[F(tj, y)]) return;  // adjacent: they meet at a vertex
     const auto seg = triangleIntersection(tris[ti], tris[tj], ztol, min_length);
-    if (!seg) continue;
+    if (!seg) return;
     Crease cr;
     cr.p0 = seg->first;
     cr.p1 = seg->second;
@@ -151,8 +148,19 @@ std::vector<Crease> findCreases(const core::TriangleMesh& mesh, const std::vecto
           "obstacles: they intersect one another along more than " + std::to_string(kMaxCreases) +
           " segments, the limit: merge overlapping obstacles into one closed mesh, or use "
           "coarser ones");
-  }
-  // Bucket creases like triangles: every cell whose inflated box their bounding box reaches.
+  });
+  std::sort(creases.begin(), creases.end(), [](const Crease& a, const Crease& b) {
+    return std::pair(a.tri_a, a.tri_b) < std::pair(b.tri_a, b.tri_b);
+  });
+  return creases;
+}
+
+void bucketCreases(const std::vector<Crease>& creases, double margin, ObstacleGrid& grid) {
+  const int ncells = grid.numCells();
+  grid.crease_start.assign(ncells + 1, 0);
+  grid.crease_items.clear();
+  if (creases.empty()) return;
+  // Every cell whose inflated box a crease's bounding box reaches, as for the triangles.
   const double inflate = margin + 1e-9 * grid.h;
   auto visitCells = [&](const Crease& cr, auto&& f) {
     const Vec3 a = cr.p0.cwiseMin(cr.p1).array() - inflate,
@@ -170,7 +178,6 @@ std::vector<Crease> findCreases(const core::TriangleMesh& mesh, const std::vecto
   std::vector<int> fill(start.begin(), start.end() - 1);
   for (int c = 0; c < static_cast<int>(creases.size()); ++c)
     visitCells(creases[c], [&](int cell) { grid.crease_items[fill[cell]++] = c; });
-  return creases;
 }
 
 void findSharpFeatures(const core::TriangleMesh& mesh, const std::vector<Tri>& tris,

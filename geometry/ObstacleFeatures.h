@@ -47,11 +47,14 @@ void weldVertices(const core::TriangleMesh& mesh, std::vector<int>& weld, std::v
 // Closed: every directed edge (i, j) of the welded faces is matched by as many (j, i).
 bool edgesPaired(const core::TriangleMesh& mesh, const std::vector<int>& weld);
 
-// Intersection segments of triangles that share no vertex (after welding), found through the
-// grid's cell lists; also fills the grid's crease lists (every cell within margin).
+// Intersection segments, at least min_length long, of triangles that share no vertex (after
+// welding), in (tri_a, tri_b) order. Run before the grid is built: overlapping obstacles that
+// the limits refuse are refused before the grid's cell lists take time and memory.
 std::vector<Crease> findCreases(const core::TriangleMesh& mesh, const std::vector<Tri>& tris,
-                                const std::vector<int>& weld, double touch_tol, double margin,
-                                ObstacleGrid& grid);
+                                const std::vector<int>& weld, double touch_tol, double min_length);
+
+// Fills the grid's crease lists: every cell within margin of a crease.
+void bucketCreases(const std::vector<Crease>& creases, double margin, ObstacleGrid& grid);
 
 // Sharp edges (isSharpDihedral, boundary, other than two faces, or two faces of the same
 // direction) and, sorted and unique, their end vertices.

@@ -25,6 +25,18 @@ constexpr std::int64_t kMaxListEntries = std::int64_t{1} << 28;
 
 }  // namespace
 
+double ObstacleGrid::cellSizeFor(const Eigen::AlignedBox3d& box, double cell_size, double margin) {
+  double h = cell_size;
+  for (;;) {
+    const Vec3 extent = box.sizes() + 2 * Vec3::Constant(h + margin);
+    const double cells = std::max(1.0, std::ceil(extent.x() / h)) *
+                         std::max(1.0, std::ceil(extent.y() / h)) *
+                         std::max(1.0, std::ceil(extent.z() / h));
+    if (cells <= static_cast<double>(kMaxCells)) return h;
+    h *= std::cbrt(cells / static_cast<double>(kMaxCells)) * 1.01;
+  }
+}
+
 void ObstacleGrid::build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d& box,
                          double cell_size, double margin, bool closed) {
   if (tris.empty()) {
@@ -36,21 +48,12 @@ void ObstacleGrid::build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d
     wind.clear();
     return;
   }
-  h = cell_size;
-  for (;;) {
-    lo = box.min() - Vec3::Constant(h + margin);
-    const Vec3 extent = box.sizes() + 2 * Vec3::Constant(h + margin);
-    const double cx = std::max(1.0, std::ceil(extent.x() / h));
-    const double cy = std::max(1.0, std::ceil(extent.y() / h));
-    const double cz = std::max(1.0, std::ceil(extent.z() / h));
-    if (cx * cy * cz <= static_cast<double>(kMaxCells)) {
-      nx = static_cast<int>(cx);
-      ny = static_cast<int>(cy);
-      nz = static_cast<int>(cz);
-      break;
-    }
-    h *= std::cbrt(cx * cy * cz / static_cast<double>(kMaxCells)) * 1.01;
-  }
+  h = cellSizeFor(box, cell_size, margin);
+  lo = box.min() - Vec3::Constant(h + margin);
+  const Vec3 extent = box.sizes() + 2 * Vec3::Constant(h + margin);
+  nx = static_cast<int>(std::max(1.0, std::ceil(extent.x() / h)));
+  ny = static_cast<int>(std::max(1.0, std::ceil(extent.y() / h)));
+  nz = static_cast<int>(std::max(1.0, std::ceil(extent.z() / h)));
   inv_h = 1 / h;
   const int ncells = numCells();
 

@@ -26,6 +26,9 @@ struct ObstacleGrid {
   // Lays the grid over `box` grown by a cell and `margin`, lists the triangles, and computes the
   // winding numbers (for a closed set; an open set gets winding numbers that mean nothing).
   // Throws core::InputError when the lists would be absurdly large.
+  // The cell size build() uses: cell_size, grown until the grid over box (plus a cell and the
+  // margin on every side) has at most kMaxCells cells.
+  static double cellSizeFor(const Eigen::AlignedBox3d& box, double cell_size, double margin);
   void build(const std::vector<Tri>& tris, const Eigen::AlignedBox3d& box, double cell_size,
              double margin, bool closed);
 

@@ -300,10 +300,12 @@ void ObstacleSet::finalize(double cell_size, double margin) {
   detail::weldVertices(m.mesh, weld, rep);
   m.is_closed = detail::edgesPaired(m.mesh, weld);
 
+  const double h = detail::ObstacleGrid::cellSizeFor(m.box, cell_size, margin);
+  m.creases = detail::findCreases(m.mesh, m.tris, weld, m.touch_tol, 1e-9 * h);
   m.grid.build(m.tris, m.box, cell_size, margin, m.is_closed);
   m.exit_eps = 1e-7 * m.grid.h;
   m.tiny = 1e-9 * m.grid.h;
-  m.creases = detail::findCreases(m.mesh, m.tris, weld, m.touch_tol, margin, m.grid);
+  detail::bucketCreases(m.creases, margin, m.grid);
   detail::findSharpFeatures(m.mesh, m.tris, weld, rep, m.sharp_edges, m.sharp_vertices);
   m.buildBvh();
   m.finalized = true;

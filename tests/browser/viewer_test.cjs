@@ -278,7 +278,8 @@ async function main() {
       await browser.close();
     }
 
-    // --serve on a free port: the same page over HTTP, and Ctrl-C ends it with exit 0.
+    // --serve on a free port: the same page over HTTP, and Ctrl-C ends it with exit 1, as every
+    // interrupted command does (viewer.html was complete before serving began).
     const server = spawn(opt.softpath, ['view', out, '--serve', '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
     const url = await new Promise((resolve, reject) => {
       let text = '';
@@ -297,7 +298,7 @@ async function main() {
       server.on('exit', (c) => resolve(c));
       server.kill('SIGINT');
     });
-    check(code === 0, 'Ctrl-C ends view --serve with exit 0', `exit ${code}`);
+    check(code === 1, 'Ctrl-C ends view --serve with exit 1', `exit ${code}`);
 
     // figures: the chosen frames and the sequence, at the size asked for, the robot moved.
     const fig = softpath(['figures', out, '--frames', '0,-1', '--size', '480x320'], { allowFail: true });

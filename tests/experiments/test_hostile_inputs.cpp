@@ -83,6 +83,15 @@ std::string deepObjects(int n) {
   return s + std::string(n, '}');
 }
 
+// n spheres of 80 triangles, 0.001 apart: every one intersects every other.
+std::string overlappingSpheres(int n) {
+  std::string list = "obstacles:\n";
+  for (int i = 0; i < n; ++i)
+    list += "  - sphere: {center: [3, 3, " + std::to_string(0.001 * i) +
+            "], radius: 0.5, subdivisions: 1}\n";
+  return replaced("obstacles:\n", list);
+}
+
 std::vector<Case> cases() {
   const std::vector<std::pair<std::string, std::string>> config = {{"config.yaml", kConfig}};
   return {
@@ -428,6 +437,52 @@ std::vector<Case> cases() {
        "validate config.yaml",
        2,
        {"robot.shape", "limit of 200000"}},
+      // ---- third round: found by a battery outside the repo ----
+      {"RobotMassThatUnderflows",
+       "",
+       config,
+       "run config.yaml --out out --quiet --set robot.mass=5e-324",
+       2,
+       {"robot.mass", "below the limit of 1e-12"}},
+      {"RobotRadiusThatUnderflows",
+       "",
+       {{"config.yaml",
+         replaced("radius: 0.5, subdivisions: 1", "radius: 1e-200, subdivisions: 1")}},
+       "validate config.yaml",
+       2,
+       {"config.yaml:8", "robot.shape", "below the limit"}},
+      {"RobotFarSmallerThanItsWorkspaceOther",
+       "",
+       config,
+       "run config.yaml --out out --quiet --set robot.shape.icosphere.radius=0.01 "
+       "--set 'workspace.max=[4, 4, 1e11]'",
+       2,
+       {"robot.shape", "below the limit of 100"}},
+      {"ThousandOverlappingSpheresRefusedWithinTheMemoryLimit",
+       "",
+       {{"config.yaml", overlappingSpheres(1000)}},
+       "validate config.yaml",
+       2,
+       {"obstacles", "the limit", "merge overlapping obstacles"}},
+      {"MissingConfigArgumentHasTheErrorPrefix",
+       "",
+       config,
+       "run",
+       2,
+       {"error: softpath run: config is required", "softpath run --help"}},
+      {"UnexpectedArgumentOther",
+       "",
+       config,
+       "scenes extra",
+       2,
+       {"error: softpath scenes:", "extra"}},
+      {"EmptyOutPath",
+       "",
+       config,
+       "run config.yaml --out '' --quiet",
+       2,
+       {"--out ''", "empty path"}},
+      {"ViewOfAnEmptyPathOther", "", config, "view ''", 2, {"out_dir ''", "empty path"}},
       // ---- I/O failures ----
       {"FileSizeLimitWhileWriting",
        "",

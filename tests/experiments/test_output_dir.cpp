@@ -212,7 +212,7 @@ TEST(Signals, ViewServeEndsOnSighupAndSigtermAsOnCtrlC) {
     ASSERT_EQ(kill(pid, sig), 0);
     const int status = waitOrKill(pid, std::chrono::seconds(30));
     ASSERT_TRUE(WIFEXITED(status)) << "signal " << sig << " killed it: " << WTERMSIG(status);
-    EXPECT_EQ(WEXITSTATUS(status), 0) << readFile(log);
+    EXPECT_EQ(WEXITSTATUS(status), 1) << readFile(log);
     EXPECT_NE(readFile(out / "viewer.html").find("</html>"), std::string::npos);
   }
 }
