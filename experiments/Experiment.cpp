@@ -218,8 +218,13 @@ namespace {
 class RunRecorder final : public planning::PathQueryObserver {
  public:
   RunRecorder(OutputWriter& out, const core::SpringNetwork& robot, int frames_every, bool progress,
-              const Eigen::Vector3d& goal)
-      : out_(out), robot_(robot), frames_every_(frames_every), progress_(progress), goal_(goal) {}
+              const Eigen::Vector3d& goal, double exact_V0)
+      : out_(out),
+        robot_(robot),
+        frames_every_(frames_every),
+        progress_(progress),
+        goal_(goal),
+        exact_V0_(exact_V0) {}
 
   void onPath(const std::vector<int>& ids) override { paths.push_back(ids); }
   void onPrune(int, int, const std::string&) override { ++prunes; }
@@ -228,7 +233,7 @@ class RunRecorder final : public planning::PathQueryObserver {
     if (frames_every_ > 0 && r.step % frames_every_ == 0) {
       out_.writeFrame(r.step, robot_.surface(X));
       last_frame = r.step;
-      frames.push_back(X);
+      measureExactVolume(X);
     }
     if (progress_ && Clock::now() - last_print_ > std::chrono::milliseconds(200)) {
       last_print_ = Clock::now();
@@ -241,9 +246,18 @@ class RunRecorder final : public planning::PathQueryObserver {
     if (progress_) std::fprintf(stdout, "\r%80s\r", "");
   }
 
+  // The prism volume the run used, checked with CGAL's exact volume on every frame written (at
+  // the frame, not kept for later: a long run writes more frames than memory holds); it costs
+  // less than writing the frame.
+  void measureExactVolume(const Eigen::VectorXd& X) {
+    const double V = geometry::exactVolume(robot_.surface(X));
+    max_volume_error_exact = std::max(max_volume_error_exact, std::abs(V - exact_V0_) / exact_V0_);
+    ++measured_frames;
+  }
+
   std::vector<std::vector<int>> paths;
-  std::vector<Eigen::VectorXd> frames;  // positions of the frames written during the run
-  int prunes = 0, last_frame = -1;
+  int prunes = 0, last_frame = -1, measured_frames = 0;
+  double max_volume_error_exact = 0;
 
  private:
   OutputWriter& out_;
@@ -251,6 +265,7 @@ class RunRecorder final : public planning::PathQueryObserver {
   int frames_every_;
   bool progress_;
   Eigen::Vector3d goal_;
+  double exact_V0_;
   Clock::time_point last_print_ = Clock::now();
 };
 
@@ -344,8 +359,9 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   });
   auto volume_method = solvers::VolumeMethod::create(cfg.volume);
   path_query.setVolumeMethod(volume_method.get());
-  RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal);
   const Eigen::VectorXd X0 = robot.restPositions();
+  RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal,
+                       geometry::exactVolume(robot.surface(X0)));
   planning::StepRecord first;
   first.step = 0;
   first.centroid = robot.centroid(X0);
@@ -361,17 +377,11 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   // The last step is always a frame.
   if (cfg.output.frames_every > 0 && r.steps > 0 && recorder.last_frame != r.steps) {
     out.writeFrame(r.steps, robot.surface(r.X));
-    recorder.frames.push_back(r.X);
+    recorder.measureExactVolume(r.X);
   }
-  // The prism volume the run used, checked with CGAL's exact volume on the written frames (the
-  // final state alone without frames), after the run so that it costs no step time.
-  if (recorder.frames.empty()) recorder.frames.push_back(r.X);
-  const double exact_V0 = geometry::exactVolume(robot.surface(X0));
-  double max_volume_error_exact = 0;
-  for (const Eigen::VectorXd& X : recorder.frames)
-    max_volume_error_exact =
-        std::max(max_volume_error_exact,
-                 std::abs(geometry::exactVolume(robot.surface(X)) - exact_V0) / exact_V0);
+  // Without frames, the final state alone.
+  if (recorder.measured_frames == 0) recorder.measureExactVolume(r.X);
+  const double max_volume_error_exact = recorder.max_volume_error_exact;
   out.flush();
   out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
 
