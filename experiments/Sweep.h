@@ -33,8 +33,11 @@ struct SweepPlan {
 // file, the key and its line, or the run id.
 // A sweep holds at most this many runs (docs/failure-modes.md#limits).
 constexpr std::uint64_t kMaxSweepRuns = 100000;
-// With `stop`: checking the runs' configs ends with core::Interrupted once *stop is set.
-SweepPlan loadSweep(const std::string& path, const std::atomic<bool>* stop = nullptr);
+// With `stop`: checking the runs' configs ends with core::Interrupted once *stop is set. With
+// `progress`: a "checking runs K / N" line on stdout while they are checked (a large sweep takes
+// a while: about 0.4 ms a run).
+SweepPlan loadSweep(const std::string& path, const std::atomic<bool>* stop = nullptr,
+                    bool progress = false);
 
 struct Shard {
   int index = 1;  // 1-based

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -172,7 +173,7 @@ std::string shortenId(const std::string& id, const std::string& raw) {
 }  // namespace
 
 // ------------------------------------------------------------------------------------ loading
-SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop) {
+SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop, bool progress) {
   Source src{sweep_path};
   std::error_code ec;
   const std::string text =
@@ -431,18 +432,32 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
 
   // Every run's config, in-process: a bad combination stops the sweep before anything runs.
   std::size_t checked = 0;
+  auto last_print = std::chrono::steady_clock::now();
+  auto clearProgress = [&] {
+    if (progress) std::printf("\r%60s\r", ""), std::fflush(stdout);
+  };
   for (const auto& r : plan.runs) {
-    if (stop && stop->load())
+    if (stop && stop->load()) {
+      clearProgress();
       throw core::Interrupted(sweep_path + ": interrupted while checking its runs (" +
                               std::to_string(checked) + " of " + std::to_string(plan.runs.size()) +
                               " checked); nothing ran");
+    }
+    if (progress &&
+        std::chrono::steady_clock::now() - last_print > std::chrono::milliseconds(200)) {
+      last_print = std::chrono::steady_clock::now();
+      std::printf("\r  checking runs %zu / %zu   ", checked, plan.runs.size());
+      std::fflush(stdout);
+    }
     ++checked;
     try {
       loadConfig(r.base_path, r.overrides);
     } catch (const InputError& e) {
+      clearProgress();
       throw InputError(sweep_path + ": run " + r.id + ": " + e.what());
     }
   }
+  clearProgress();
   return plan;
 }
 

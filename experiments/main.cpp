@@ -121,9 +121,10 @@ int cmdSweep(const std::string& sweep_path, const std::string& out, const std::s
   opt.jobs = jobs;
   catchStopSignals(
       false);  // so that Ctrl-C ends the checking of the runs and wakes the wait for them
-  const experiments::SweepPlan plan = experiments::loadSweep(sweep_path, &g_interrupted);
-  opt.out_dir = out;
   opt.progress = !quiet && isatty(STDOUT_FILENO);
+  const experiments::SweepPlan plan =
+      experiments::loadSweep(sweep_path, &g_interrupted, opt.progress);
+  opt.out_dir = out;
   opt.interrupt = &g_interrupted;
   const experiments::SweepSummary s = experiments::runSweep(plan, opt);
   std::printf("%s\n", s.line.c_str());
