@@ -121,4 +121,22 @@ const FieldTable<OutputConfig>& outputFields() {
   return table;
 }
 
+const FieldTable<RobotConfig>& robotFields() {
+  static const FieldTable<RobotConfig> table{
+      "robot",
+      "The robot section (`robot.start` and `robot.goal` are required).",
+      {
+          required(vectorField<RobotConfig>(
+              "start", &RobotConfig::start, "L",
+              "Centroid of the robot at the start; inside the workspace.")),
+          required(
+              vectorField<RobotConfig>("goal", &RobotConfig::goal, "L",
+                                       "Centroid of the robot at the goal; inside the workspace.")),
+          numberField<RobotConfig>("mass", &RobotConfig::mass, Bound::Positive, "kg",
+                                   "Total mass, spread over the nodes by lumped area; at most "
+                                   "1e12 (mass-weighted sums overflow beyond)."),
+      }};
+  return table;
+}
+
 }  // namespace softpath::core

@@ -1,16 +1,21 @@
 #pragma once
-// One row per config key of a flat config section: its name, the member it fills, its bounds,
-// unit and doc line. The default is the member's initial value in core/Config.h. The config
+// One row per config key of a config section: its name, the member it fills, its bounds, unit
+// and doc line. The default is the member's initial value in core/Config.h. The config
 // loader's schema, parsing, `--set` paths, JSON/YAML output and the key tables of
 // docs/config-reference.md are generated from these rows (experiments/ConfigLoader), and library
 // callers check a hand-made section against the same bounds (checkFields). Each section's table
-// lives in the layer that owns the section: core (robot.springs, robot.pressure, robot.limits,
-// output), solvers (volume, contact), planning (roadmap, simulation).
+// lives in the layer that owns the section: core (robot, robot.springs, robot.pressure,
+// robot.limits, output), geometry (the obstacle kinds, the robot shapes), solvers (volume,
+// contact), planning (workspace, roadmap, simulation), experiments (the top level). Sections
+// that hold one of several alternatives (an obstacle, robot.shape) are a table per alternative,
+// listed once in experiments/ConfigAlternatives.cpp.
 #include <climits>
 #include <functional>
 #include <string>
 #include <variant>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include "core/Config.h"
 
@@ -20,15 +25,18 @@ enum class Bound { Any, Positive, NonNegative, OpenUnit };
 
 template <class S>
 struct Field {
-  using Member = std::variant<double S::*, int S::*, bool S::*, std::string S::*>;
+  using Member =
+      std::variant<double S::*, int S::*, bool S::*, std::string S::*, Eigen::Vector3d S::*>;
   std::string name;
   Member member;
   Bound bound = Bound::Any;                           // numbers
   bool allow_auto = false;                            // numbers: the word auto (kAuto) too
   long long lo = 0, hi = INT_MAX;                     // integers
   std::function<std::vector<std::string>()> choices;  // strings: the accepted names, in order
-  std::string unit;  // for the reference: "L", "s", "1/s²", ...; empty: none
-  std::string doc;   // the reference's meaning column
+  std::string unit;       // for the reference: "L", "s", "1/s²", ...; empty: none
+  std::string doc;        // the reference's meaning column
+  bool required = false;  // the key must be given; no default
+  bool file = false;      // strings: a file path, relative to the config's folder; it must exist
 };
 
 // A flat section: its dotted path, a one-line doc for its own row, and its keys.
@@ -37,6 +45,7 @@ struct FieldTable {
   std::string path;  // e.g. "robot.springs"
   std::string doc;
   std::vector<Field<S>> fields;
+  bool required = false;  // the section must be given
 };
 
 template <class S>
@@ -60,6 +69,28 @@ Field<S> choiceField(std::string name, std::string S::*m,
                      std::function<std::vector<std::string>()> choices, std::string doc) {
   return {std::move(name),    m,  Bound::Any,    false, 0, INT_MAX,
           std::move(choices), "", std::move(doc)};
+}
+
+template <class S>
+Field<S> vectorField(std::string name, Eigen::Vector3d S::*m, std::string unit, std::string doc) {
+  return {std::move(name), m, Bound::Any, false, 0, INT_MAX, {}, std::move(unit), std::move(doc)};
+}
+template <class S>
+Field<S> stringField(std::string name, std::string S::*m, std::string doc) {
+  return {std::move(name), m, Bound::Any, false, 0, INT_MAX, {}, "", std::move(doc)};
+}
+// A mesh file: the loader resolves it against the config's folder and checks that it exists.
+template <class S>
+Field<S> fileField(std::string name, std::string S::*m, std::string doc) {
+  Field<S> f = stringField(std::move(name), m, std::move(doc));
+  f.file = true;
+  return f;
+}
+// The same row, for a key that must be given.
+template <class S>
+Field<S> required(Field<S> f) {
+  f.required = true;
+  return f;
 }
 
 // True when v is within b.
@@ -107,5 +138,7 @@ const FieldTable<SpringsConfig>& springsFields();
 const FieldTable<PressureConfig>& pressureFields();
 const FieldTable<LimitsConfig>& limitsFields();
 const FieldTable<OutputConfig>& outputFields();
+// robot's own keys (start, goal, mass); its subsections have tables of their own.
+const FieldTable<RobotConfig>& robotFields();
 
 }  // namespace softpath::core

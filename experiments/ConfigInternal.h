@@ -190,9 +190,12 @@ class Section {
   YAML::Node loc_;
 };
 
-// Reads every key of a table-driven section (core/ConfigFields.h) into `obj`.
+// Reads every key of a table-driven section (core/ConfigFields.h) into `obj`; the required keys
+// are checked first, so that a missing one is told before a malformed other.
 template <class S>
 void parseFields(const Section& s, S& obj, const core::FieldTable<S>& table) {
+  for (const core::Field<S>& f : table.fields)
+    if (f.required) s.require(f.name);
   for (const core::Field<S>& f : table.fields) {
     if (auto m = std::get_if<double S::*>(&f.member)) {
       if (f.allow_auto)
@@ -203,9 +206,13 @@ void parseFields(const Section& s, S& obj, const core::FieldTable<S>& table) {
       s.integer(f.name, obj.*(*mi), f.lo, f.hi);
     } else if (auto mb = std::get_if<bool S::*>(&f.member)) {
       s.boolean(f.name, obj.*(*mb));
+    } else if (auto mv = std::get_if<Eigen::Vector3d S::*>(&f.member)) {
+      s.vec3(f.name, obj.*(*mv));
     } else if (auto ms = std::get_if<std::string S::*>(&f.member)) {
       if (f.choices) {
         s.choice(f.name, obj.*(*ms), f.choices());
+      } else if (f.file) {
+        s.mesh(f.name, obj.*(*ms));
       } else if (s.has(f.name)) {
         obj.*(*ms) = toString(s.ctx(), s.at(f.name), s.path(f.name), s.where(f.name));
       }
@@ -213,13 +220,20 @@ void parseFields(const Section& s, S& obj, const core::FieldTable<S>& table) {
   }
 }
 
+// The keys of a table-driven section as the schema's leaves.
+template <class S>
+std::vector<KeySpec> tableLeaves(const core::FieldTable<S>& table) {
+  std::vector<KeySpec> leaves;
+  for (const auto& f : table.fields) leaves.push_back({f.name, {}, false});
+  return leaves;
+}
+
 // The schema node of a table-driven section: its last path component, with one leaf per key.
 template <class S>
 KeySpec tableSpec(const core::FieldTable<S>& table) {
   const std::size_t dot = table.path.rfind('.');
-  KeySpec spec{dot == std::string::npos ? table.path : table.path.substr(dot + 1), {}, false};
-  for (const auto& f : table.fields) spec.children.push_back({f.name, {}, false});
-  return spec;
+  return {dot == std::string::npos ? table.path : table.path.substr(dot + 1), tableLeaves(table),
+          false};
 }
 
 // A table-driven section as JSON, keys in table order; auto values as the string "auto".
@@ -234,6 +248,9 @@ OrderedJson tableJson(const S& obj, const core::FieldTable<S>& table) {
       j[f.name] = obj.*(*mi);
     } else if (auto mb = std::get_if<bool S::*>(&f.member)) {
       j[f.name] = obj.*(*mb);
+    } else if (auto mv = std::get_if<Eigen::Vector3d S::*>(&f.member)) {
+      const Eigen::Vector3d& v = obj.*(*mv);
+      j[f.name] = OrderedJson::array({v.x(), v.y(), v.z()});
     } else if (auto ms = std::get_if<std::string S::*>(&f.member)) {
       j[f.name] = obj.*(*ms);
     }

@@ -21,6 +21,8 @@
 
 #include "core/Error.h"
 #include "core/InputLimits.h"
+#include "experiments/ConfigAlternatives.h"
+#include "experiments/ConfigFields.h"
 #include "experiments/YamlLimits.h"
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
@@ -56,92 +58,47 @@ void checkInWorkspace(const Ctx& ctx, const Section& robot, const std::string& k
   }
 }
 
-// Keeps generated meshes to a size that fits in memory and time (a typo such as 24000 segments
-// would otherwise look like a hang).
-constexpr long long kMaxSegments = 1000;
+// The solid is only closed and non-self-intersecting when rim < cavity < outer and the floor and
+// the rim lip fit in the height.
+void checkCup(const Ctx& ctx, const Section& c, const core::CupObstacleConfig& cup) {
+  auto fail = [&](const char* key, const std::string& msg) {
+    failAt(ctx, c.path(key), c.has(key) ? c.where(key) : c.node(), msg);
+  };
+  if (!(cup.rim_radius < cup.cavity_radius))
+    fail("rim_radius", "must be less than cavity_radius = " + fmt(cup.cavity_radius) +
+                           " (the opening is narrower than the cavity), got " +
+                           fmt(cup.rim_radius));
+  if (!(cup.cavity_radius < cup.outer_radius))
+    fail("cavity_radius", "must be less than outer_radius = " + fmt(cup.outer_radius) + ", got " +
+                              fmt(cup.cavity_radius));
+  if (!(2.0 * cup.wall < cup.height))
+    fail("wall", "must be less than half the height = " + fmt(cup.height / 2) +
+                     " (room for the floor and the rim lip), got " + fmt(cup.wall));
+}
 
 core::ObstacleConfig parseObstacle(const Ctx& ctx, const YAML::Node& item,
                                    const std::string& path) {
   const Section s(ctx, item, path);
   core::ObstacleConfig o;
-  const std::string kind = s.oneOf({"mesh", "sphere", "box", "cup"});
-  if (kind != "mesh")
-    for (const char* k : {"scale", "translate", "rotate_deg"})
-      if (s.has(k))
-        failAt(ctx, s.path(k), s.where(k), "only applies to mesh obstacles, this is a " + kind);
-  if (kind == "mesh") {
-    o.kind = core::ObstacleConfig::Kind::Mesh;
-    s.mesh("mesh", o.mesh.mesh);
-    s.number("scale", o.mesh.scale, Bound::Positive);
-    s.vec3("translate", o.mesh.translate);
-    s.vec3("rotate_deg", o.mesh.rotate_deg);
-  } else if (kind == "sphere") {
-    o.kind = core::ObstacleConfig::Kind::Sphere;
-    const Section sp = s.sub("sphere");
-    sp.vec3("center", o.sphere.center);
-    sp.number("radius", o.sphere.radius, Bound::Positive);
-    sp.integer("subdivisions", o.sphere.subdivisions, 0, 6);
-  } else if (kind == "box") {
-    o.kind = core::ObstacleConfig::Kind::Box;
+  parseAlternative(s, obstacleAlternatives(), o);
+  if (o.kind == core::ObstacleConfig::Kind::Box) {
     const Section b = s.sub("box");
-    b.vec3("min", o.box.min);
-    b.vec3("max", o.box.max);
     checkBox(ctx, b, o.box.min, o.box.max);
-  } else {
-    o.kind = core::ObstacleConfig::Kind::Cup;
-    const Section c = s.sub("cup");
-    auto& cup = o.cup;
-    c.vec3("base_center", cup.base_center);
-    c.number("outer_radius", cup.outer_radius, Bound::Positive);
-    c.number("rim_radius", cup.rim_radius, Bound::Positive);
-    c.number("cavity_radius", cup.cavity_radius, Bound::Positive);
-    c.number("height", cup.height, Bound::Positive);
-    c.number("wall", cup.wall, Bound::Positive);
-    c.integer("segments", cup.segments, 3, kMaxSegments);
-    // The solid is only closed and non-self-intersecting when rim < cavity < outer and the
-    // floor and the rim lip fit in the height.
-    auto fail = [&](const char* key, const std::string& msg) {
-      failAt(ctx, c.path(key), c.has(key) ? c.where(key) : c.node(), msg);
-    };
-    if (!(cup.rim_radius < cup.cavity_radius))
-      fail("rim_radius", "must be less than cavity_radius = " + fmt(cup.cavity_radius) +
-                             " (the opening is narrower than the cavity), got " +
-                             fmt(cup.rim_radius));
-    if (!(cup.cavity_radius < cup.outer_radius))
-      fail("cavity_radius", "must be less than outer_radius = " + fmt(cup.outer_radius) + ", got " +
-                                fmt(cup.cavity_radius));
-    if (!(2.0 * cup.wall < cup.height))
-      fail("wall", "must be less than half the height = " + fmt(cup.height / 2) +
-                       " (room for the floor and the rim lip), got " + fmt(cup.wall));
+  } else if (o.kind == core::ObstacleConfig::Kind::Cup) {
+    checkCup(ctx, s.sub("cup"), o.cup);
   }
   return o;
 }
 
 void parseShape(const Ctx& ctx, const Section& s, core::RobotShapeConfig& shape) {
-  const std::string kind = s.oneOf({"icosphere", "cylinder", "mesh"});
-  if (kind == "icosphere") {
-    shape.kind = core::RobotShapeConfig::Kind::Icosphere;
-    const Section ico = s.sub("icosphere");
-    ico.number("radius", shape.radius, Bound::Positive);
-    ico.integer("subdivisions", shape.subdivisions, 0, 6);
-  } else if (kind == "cylinder") {
-    shape.kind = core::RobotShapeConfig::Kind::Cylinder;
-    const Section cyl = s.sub("cylinder");
-    cyl.number("radius", shape.radius, Bound::Positive);
-    cyl.number("length", shape.length, Bound::Positive);
-    cyl.integer("segments", shape.segments, 3, kMaxSegments);
-    cyl.integer("rings", shape.rings, 2, kMaxSegments);
-    cyl.vec3("axis", shape.axis);
-    cyl.boolean("round_ends", shape.round_ends);
-    if (shape.round_ends && shape.length < 2.0 * shape.radius)
-      failAt(ctx, cyl.path("length"), cyl.where("length"),
-             "must be at least twice the radius with round_ends: true");
-    if (shape.axis.norm() == 0.0)
-      failAt(ctx, cyl.path("axis"), cyl.where("axis"), "must not be the zero vector");
-  } else {
-    shape.kind = core::RobotShapeConfig::Kind::Mesh;
-    s.mesh("mesh", shape.mesh);
-  }
+  parseAlternative(s, shapeAlternatives(), shape);
+  if (shape.kind != core::RobotShapeConfig::Kind::Cylinder) return;
+  const Section cyl = s.sub("cylinder");
+  if (shape.round_ends && shape.length < 2.0 * shape.radius)
+    failAt(ctx, cyl.path("length"), cyl.where("length"),
+           "must be at least twice the radius with round_ends: true");
+  if (shape.axis.norm() == 0.0)
+    failAt(ctx, cyl.path("axis"), cyl.where("axis"), "must not be the zero vector");
 }
 
 // A name becomes the output folder out/<name>, so only portable file-name characters.
@@ -255,17 +212,12 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   cfg.base_dir = ctx.base_dir.string();
   const Section top(ctx, root, "");
 
-  top.require("name");
-  cfg.name = toString(ctx, top.at("name"), "name", top.where("name"));
+  parseFields(top, cfg, topLevelFields());
   checkName(ctx, top, cfg.name);
-  top.integer("seed", cfg.seed, 0);
 
-  top.require("workspace");
+  if (planning::workspaceFields().required) top.require("workspace");
   const Section ws = top.sub("workspace");
-  ws.require("min");
-  ws.require("max");
-  ws.vec3("min", cfg.workspace.min);
-  ws.vec3("max", cfg.workspace.max);
+  parseFields(ws, cfg.workspace, planning::workspaceFields());
   checkBox(ctx, ws, cfg.workspace.min, cfg.workspace.max);
 
   if (top.has("obstacles")) {
@@ -277,13 +229,9 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
   const Section robot = top.sub("robot");
   auto& r = cfg.robot;
   if (robot.has("shape")) parseShape(ctx, robot.sub("shape"), r.shape);
-  robot.require("start");
-  robot.require("goal");
-  robot.vec3("start", r.start);
-  robot.vec3("goal", r.goal);
+  parseFields(robot, r, core::robotFields());
   checkInWorkspace(ctx, robot, "start", r.start, cfg.workspace);
   checkInWorkspace(ctx, robot, "goal", r.goal, cfg.workspace);
-  robot.number("mass", r.mass, Bound::Positive);
   if (r.mass > core::kMaxMass)
     failAt(ctx, robot.path("mass"), robot.where("mass"),
            "must be at most 1e12 (mass-weighted sums overflow beyond), got " + fmt(r.mass));

@@ -11,54 +11,38 @@
 #include "core/ConfigFields.h"
 #include "core/Error.h"
 #include "core/Files.h"
+#include "experiments/ConfigAlternatives.h"
+#include "experiments/ConfigFields.h"
 #include "experiments/ConfigInternal.h"
+#include "experiments/ConfigTableRows.h"
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
 
 namespace softpath::experiments {
 namespace {
 
-std::string integerType(long long lo, long long hi) {
-  if (hi == INT_MAX && lo == 1) return "integer > 0";
-  if (hi == INT_MAX && lo == 0) return "integer ≥ 0";
-  return "integer " + std::to_string(lo) + " .. " + std::to_string(hi);
-}
-
-std::string code(const std::string& s) { return "`" + s + "`"; }
-
-// A default as the page writes it: names, numbers and booleans in code spans.
-std::string defaultText(const config_detail::OrderedJson& v) {
-  return code(v.is_string() ? v.get<std::string>() : v.dump());
-}
+using config_detail::alternativeRows;
+using config_detail::kTableHeader;
+using config_detail::sectionRow;
+using config_detail::tableRows;
 
 template <class S>
 std::string table(const core::FieldTable<S>& t) {
-  // The defaults as the loader writes them back (core/Config.h's initial values).
-  const config_detail::OrderedJson defaults = config_detail::tableJson(S{}, t);
-  std::string out = "| key | type | default | meaning |\n|---|---|---|---|\n";
-  out += "| " + code(t.path) + " | map | | " + t.doc + " |\n";
-  for (const core::Field<S>& f : t.fields) {
-    std::string type;
-    const std::string unit = f.unit.empty() ? "" : " [" + f.unit + "]";
-    if (std::holds_alternative<double S::*>(f.member)) {
-      type = core::boundWords(f.bound).reference + unit + (f.allow_auto ? " or `auto`" : "");
-    } else if (std::holds_alternative<int S::*>(f.member)) {
-      type = integerType(f.lo, f.hi) + unit;
-    } else if (std::holds_alternative<bool S::*>(f.member)) {
-      type = "boolean";
-    } else if (f.choices) {
-      for (const auto& name : f.choices()) type += (type.empty() ? "" : " \\| ") + code(name);
-    } else {
-      type = "string";
-    }
-    out += "| " + code(t.path + "." + f.name) + " | " + type + " | " +
-           defaultText(defaults[f.name]) + " | " + f.doc + " |\n";
-  }
-  return out;
+  return kTableHeader + tableRows(t);
 }
 
 const std::map<std::string, std::function<std::string()>>& generators() {
   static const std::map<std::string, std::function<std::string()>> g = {
+      {"top level", [] { return kTableHeader + tableRows(topLevelFields(), false); }},
+      {"workspace", [] { return table(planning::workspaceFields()); }},
+      {"obstacles",
+       [] {
+         return kTableHeader + sectionRow("obstacles", "list", "`[]`", "The obstacles.") +
+                alternativeRows(config_detail::obstacleAlternatives());
+       }},
+      {"robot", [] { return table(core::robotFields()); }},
+      {"robot.shape",
+       [] { return kTableHeader + alternativeRows(config_detail::shapeAlternatives()); }},
       {"robot.springs", [] { return table(core::springsFields()); }},
       {"robot.pressure", [] { return table(core::pressureFields()); }},
       {"robot.limits", [] { return table(core::limitsFields()); }},
@@ -76,8 +60,9 @@ const char* const kEnd = "<!-- end generated -->";
 }  // namespace
 
 std::vector<std::string> referenceSections() {
-  return {"robot.springs", "robot.pressure", "robot.limits", "roadmap",
-          "simulation",    "volume",         "contact",      "output"};
+  return {"top level",     "workspace",      "obstacles",    "robot",   "robot.shape",
+          "robot.springs", "robot.pressure", "robot.limits", "roadmap", "simulation",
+          "volume",        "contact",        "output"};
 }
 
 std::string referenceTable(const std::string& path) {

@@ -2,6 +2,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "experiments/ConfigAlternatives.h"
+#include "experiments/ConfigFields.h"
 #include "experiments/ConfigInternal.h"
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
@@ -55,7 +57,6 @@ std::optional<std::string> didYouMean(const std::string& word,
 namespace config_detail {
 namespace {
 
-KeySpec leaf(std::string name) { return {std::move(name), {}, false}; }
 KeySpec section(std::string name, std::vector<KeySpec> children) {
   return {std::move(name), std::move(children), false};
 }
@@ -66,26 +67,23 @@ KeySpec listOf(std::string name, std::vector<KeySpec> item_keys) {
 }  // namespace
 
 const KeySpec& schema() {
-  static const KeySpec root = section(
-      "", {leaf("name"), leaf("seed"), section("workspace", {leaf("min"), leaf("max")}),
-           listOf("obstacles",
-                  {leaf("mesh"), leaf("scale"), leaf("translate"), leaf("rotate_deg"),
-                   section("sphere", {leaf("center"), leaf("radius"), leaf("subdivisions")}),
-                   section("box", {leaf("min"), leaf("max")}),
-                   section("cup", {leaf("base_center"), leaf("outer_radius"), leaf("rim_radius"),
-                                   leaf("cavity_radius"), leaf("height"), leaf("wall"),
-                                   leaf("segments")})}),
-           section("robot",
-                   {section("shape",
-                            {section("icosphere", {leaf("radius"), leaf("subdivisions")}),
-                             section("cylinder", {leaf("radius"), leaf("length"), leaf("segments"),
-                                                  leaf("rings"), leaf("axis"), leaf("round_ends")}),
-                             leaf("mesh")}),
-                    leaf("start"), leaf("goal"), leaf("mass"), tableSpec(core::springsFields()),
-                    tableSpec(core::pressureFields()), tableSpec(core::limitsFields())}),
-           tableSpec(planning::roadmapFields()), tableSpec(planning::simulationFields()),
-           tableSpec(solvers::volumeFields()), tableSpec(solvers::contactFields()),
-           tableSpec(core::outputFields())});
+  static const KeySpec root = [] {
+    std::vector<KeySpec> top = tableLeaves(topLevelFields());
+    top.push_back(tableSpec(planning::workspaceFields()));
+    top.push_back(listOf("obstacles", alternativesSpec(obstacleAlternatives())));
+    std::vector<KeySpec> robot = {section("shape", alternativesSpec(shapeAlternatives()))};
+    for (KeySpec& leaf : tableLeaves(core::robotFields())) robot.push_back(std::move(leaf));
+    robot.push_back(tableSpec(core::springsFields()));
+    robot.push_back(tableSpec(core::pressureFields()));
+    robot.push_back(tableSpec(core::limitsFields()));
+    top.push_back(section("robot", std::move(robot)));
+    top.push_back(tableSpec(planning::roadmapFields()));
+    top.push_back(tableSpec(planning::simulationFields()));
+    top.push_back(tableSpec(solvers::volumeFields()));
+    top.push_back(tableSpec(solvers::contactFields()));
+    top.push_back(tableSpec(core::outputFields()));
+    return section("", std::move(top));
+  }();
   return root;
 }
 

@@ -27,6 +27,22 @@ std::vector<std::string> linearSolverChoices() {
 }
 }  // namespace
 
+const FieldTable<core::WorkspaceConfig>& workspaceFields() {
+  using core::WorkspaceConfig;
+  static const FieldTable<WorkspaceConfig> table{
+      "workspace",
+      "The box in which the roadmap samples milestones.",
+      {
+          core::required(core::vectorField<WorkspaceConfig>("min", &WorkspaceConfig::min, "L",
+                                                            "Lower corner.")),
+          core::required(core::vectorField<WorkspaceConfig>(
+              "max", &WorkspaceConfig::max, "L",
+              "Upper corner; greater than `workspace.min` in every coordinate.")),
+      },
+      true};
+  return table;
+}
+
 const FieldTable<RoadmapConfig>& roadmapFields() {
   static const FieldTable<RoadmapConfig> table{
       "roadmap",

@@ -12,6 +12,7 @@
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
 #include "experiments/ConfigReference.h"
+#include "geometry/ConfigFields.h"
 #include "planning/ConfigFields.h"
 #include "planning/MilestoneSamplers.h"
 #include "planning/RoadmapBuilder.h"
@@ -133,6 +134,41 @@ TEST(ConfigFields, LibraryCallersGetTheLoadersBounds) {
   core::VolumeConfig vol;
   vol.tolerance = 1.5;
   EXPECT_THROW(core::checkFields(vol, solvers::volumeFields()), core::InputError);
+}
+
+// The structured sections come from their tables too: every key of every obstacle kind and robot
+// shape is read, written back under its alternative (a mesh obstacle's keys in the item itself)
+// and has its row on the page.
+TEST(ConfigFields, EveryAlternativeKeyIsReadWrittenAndDocumented) {
+  const std::string mesh = std::string(SOFTPATH_SOURCE_DIR) + "/tests/fuzz/corpus/obj/tetra.obj";
+  const std::string text = kConfig + "obstacles:\n  - sphere: {radius: 0.25}\n" +
+                           "  - box: {min: [2, 2, 2], max: [3, 3, 4]}\n" +
+                           "  - cup: {base_center: [-3, -3, 0]}\n" + "  - mesh: '" + mesh +
+                           "'\n    scale: 0.5\n";
+  const nlohmann::json j =
+      configToJson(parseConfig(text, "t.yaml", ".", {"robot.shape.cylinder.length=2.5"}));
+  const std::string doc = page();
+  auto expectAll = [&](const nlohmann::json& at, const auto& table, const std::string& path) {
+    for (const auto& f : table.fields) {
+      EXPECT_TRUE(at.contains(f.name)) << path << "." << f.name << " not written back";
+      EXPECT_FALSE(rowOf(doc, path + "." + f.name).empty()) << path << "." << f.name;
+    }
+  };
+  expectAll(j["obstacles"][0]["sphere"], geometry::sphereObstacleFields(), "obstacles[].sphere");
+  expectAll(j["obstacles"][1]["box"], geometry::boxObstacleFields(), "obstacles[].box");
+  expectAll(j["obstacles"][2]["cup"], geometry::cupObstacleFields(), "obstacles[].cup");
+  expectAll(j["obstacles"][3], geometry::meshObstacleFields(), "obstacles[]");
+  expectAll(j["robot"]["shape"]["cylinder"], geometry::cylinderShapeFields(),
+            "robot.shape.cylinder");
+  expectAll(j["robot"], core::robotFields(), "robot");
+  expectAll(j["workspace"], planning::workspaceFields(), "workspace");
+  EXPECT_EQ(j["obstacles"][0]["sphere"]["radius"].get<double>(), 0.25);
+  EXPECT_EQ(j["obstacles"][3]["scale"].get<double>(), 0.5);
+  EXPECT_EQ(j["robot"]["shape"]["cylinder"]["length"].get<double>(), 2.5);
+  EXPECT_EQ(j["obstacles"][0].size(), 1u) << "a sphere holds only its own map";
+  // A mesh obstacle's own keys belong to mesh obstacles only.
+  EXPECT_THROW(parseConfig(kConfig + "obstacles:\n  - sphere: {}\n    scale: 2\n", "t.yaml", "."),
+               core::InputError);
 }
 
 }  // namespace

@@ -1,0 +1,45 @@
+#include "experiments/ConfigAlternatives.h"
+
+#include "geometry/ConfigFields.h"
+
+namespace softpath::experiments::config_detail {
+
+const Alternatives<core::ObstacleConfig>& obstacleAlternatives() {
+  using O = core::ObstacleConfig;
+  static const Alternatives<O> alts{
+      "obstacles[]",
+      "obstacles",
+      "–",
+      "One obstacle: exactly one of the four kinds below.",
+      {
+          alternative<O>("mesh", O::Kind::Mesh, geometry::meshObstacleFields(), true,
+                         [](auto& o) -> auto& { return o.mesh; }),
+          alternative<O>("sphere", O::Kind::Sphere, geometry::sphereObstacleFields(), false,
+                         [](auto& o) -> auto& { return o.sphere; }),
+          alternative<O>("box", O::Kind::Box, geometry::boxObstacleFields(), false,
+                         [](auto& o) -> auto& { return o.box; }),
+          alternative<O>("cup", O::Kind::Cup, geometry::cupObstacleFields(), false,
+                         [](auto& o) -> auto& { return o.cup; }),
+      }};
+  return alts;
+}
+
+const Alternatives<core::RobotShapeConfig>& shapeAlternatives() {
+  using R = core::RobotShapeConfig;
+  auto whole = [](auto& r) -> auto& { return r; };
+  static const Alternatives<R> alts{
+      "robot.shape",
+      "shapes",
+      "icosphere",
+      "The shape alternative.",
+      {
+          alternative<R>("icosphere", R::Kind::Icosphere, geometry::icosphereShapeFields(), false,
+                         whole),
+          alternative<R>("cylinder", R::Kind::Cylinder, geometry::cylinderShapeFields(), false,
+                         whole),
+          alternative<R>("mesh", R::Kind::Mesh, geometry::meshShapeFields(), true, whole),
+      }};
+  return alts;
+}
+
+}  // namespace softpath::experiments::config_detail

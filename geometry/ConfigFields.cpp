@@ -1,0 +1,133 @@
+#include "geometry/ConfigFields.h"
+
+namespace softpath::geometry {
+
+using core::Bound;
+using core::BoxObstacleConfig;
+using core::CupObstacleConfig;
+using core::FieldTable;
+using core::MeshObstacleConfig;
+using core::RobotShapeConfig;
+using core::SphereObstacleConfig;
+
+const FieldTable<MeshObstacleConfig>& meshObstacleFields() {
+  using M = MeshObstacleConfig;
+  static const FieldTable<M> table{
+      "obstacles[]",
+      "One obstacle: exactly one of `mesh`, `sphere`, `box`, `cup`.",
+      {
+          core::fileField<M>("mesh", &M::mesh, "A triangle mesh file (OBJ, OFF, STL or PLY)."),
+          core::numberField<M>("scale", &M::scale, Bound::Positive, "",
+                               "Uniform scale applied to the mesh (mesh obstacles only)."),
+          core::vectorField<M>(
+              "translate", &M::translate, "L",
+              "Translation applied after scaling and rotation (mesh obstacles only)."),
+          core::vectorField<M>("rotate_deg", &M::rotate_deg, "degrees",
+                               "XYZ Euler angles of the rotation (mesh obstacles only)."),
+      }};
+  return table;
+}
+
+const FieldTable<SphereObstacleConfig>& sphereObstacleFields() {
+  using S = SphereObstacleConfig;
+  static const FieldTable<S> table{
+      "obstacles[].sphere",
+      "An icosphere obstacle.",
+      {
+          core::vectorField<S>("center", &S::center, "L", "Centre."),
+          core::numberField<S>("radius", &S::radius, Bound::Positive, "L", "Radius."),
+          core::integerField<S>("subdivisions", &S::subdivisions, 0, 6,
+                                "Icosahedron subdivisions: 20·4^s faces."),
+      }};
+  return table;
+}
+
+const FieldTable<BoxObstacleConfig>& boxObstacleFields() {
+  using B = BoxObstacleConfig;
+  static const FieldTable<B> table{
+      "obstacles[].box",
+      "An axis-aligned box obstacle.",
+      {
+          core::vectorField<B>("min", &B::min, "L", "Lower corner."),
+          core::vectorField<B>("max", &B::max, "L",
+                               "Upper corner; greater than `min` in every coordinate."),
+      }};
+  return table;
+}
+
+const FieldTable<CupObstacleConfig>& cupObstacleFields() {
+  using C = CupObstacleConfig;
+  static const FieldTable<C> table{
+      "obstacles[].cup",
+      "A cup: a closed solid of revolution about +z whose rim is narrower than its cavity.",
+      {
+          core::vectorField<C>("base_center", &C::base_center, "L", "Centre of the bottom face."),
+          core::numberField<C>("outer_radius", &C::outer_radius, Bound::Positive, "L",
+                               "Outer radius of the wall."),
+          core::numberField<C>("rim_radius", &C::rim_radius, Bound::Positive, "L",
+                               "Inner radius of the opening; less than `cavity_radius`."),
+          core::numberField<C>(
+              "cavity_radius", &C::cavity_radius, Bound::Positive, "L",
+              "Inner radius of the cavity below the rim; less than `outer_radius`."),
+          core::numberField<C>("height", &C::height, Bound::Positive, "L", "Total height."),
+          core::numberField<C>(
+              "wall", &C::wall, Bound::Positive, "L",
+              "Floor thickness and scale of the rim lip height; less than half the height."),
+          core::integerField<C>("segments", &C::segments, 3, kMaxSegments,
+                                "Segments around the axis (12 faces per segment)."),
+      }};
+  return table;
+}
+
+const FieldTable<RobotShapeConfig>& icosphereShapeFields() {
+  using R = RobotShapeConfig;
+  static const FieldTable<R> table{
+      "robot.shape.icosphere",
+      "A subdivided icosahedron projected on a sphere.",
+      {
+          core::numberField<R>("radius", &R::radius, Bound::Positive, "L", "Radius; this is R."),
+          core::integerField<R>("subdivisions", &R::subdivisions, 0, 6,
+                                "Subdivisions: 20·4^s faces."),
+      }};
+  return table;
+}
+
+const FieldTable<RobotShapeConfig>& cylinderShapeFields() {
+  using R = RobotShapeConfig;
+  static const FieldTable<R> table{
+      "robot.shape.cylinder",
+      "A closed cylinder with fanned end caps, centred on its centroid.",
+      {
+          core::numberField<R>("radius", &R::radius, Bound::Positive, "L", "Radius; this is R."),
+          core::numberField<R>("length", &R::length, Bound::Positive, "L",
+                               "Length along the axis."),
+          core::integerField<R>("segments", &R::segments, 3, kMaxSegments,
+                                "Vertices around each ring."),
+          core::integerField<R>("rings", &R::rings, 2, kMaxSegments,
+                                "Vertex rings along the length."),
+          core::booleanField<R>(
+              "round_ends", &R::round_ends,
+              "Hemispherical ends instead of flat caps: the same mesh (same vertex and face "
+              "counts) laid out as a capsule of the same overall length (needs length ≥ 2 "
+              "radius). A flat end pressed against an opening narrower than itself only crushes "
+              "its rim; a round end is pushed into the middle of the opening."),
+          core::vectorField<R>("axis", &R::axis, "",
+                               "Direction of the axis (any length, not zero)."),
+      }};
+  return table;
+}
+
+const FieldTable<RobotShapeConfig>& meshShapeFields() {
+  using R = RobotShapeConfig;
+  static const FieldTable<R> table{
+      "robot.shape",
+      "The rest shape: exactly one of `icosphere`, `cylinder`, `mesh` (default: an icosphere).",
+      {
+          core::fileField<R>(
+              "mesh", &R::mesh,
+              "A closed, outward-oriented triangle mesh file (OBJ, OFF, STL or PLY)."),
+      }};
+  return table;
+}
+
+}  // namespace softpath::geometry
