@@ -12,14 +12,18 @@ const Alternatives<core::ObstacleConfig>& obstacleAlternatives() {
       "–",
       "One obstacle: exactly one of the four kinds below.",
       {
-          alternative<O>("mesh", O::Kind::Mesh, geometry::meshObstacleFields(), true,
-                         [](auto& o) -> auto& { return o.mesh; }),
-          alternative<O>("sphere", O::Kind::Sphere, geometry::sphereObstacleFields(), false,
-                         [](auto& o) -> auto& { return o.sphere; }),
-          alternative<O>("box", O::Kind::Box, geometry::boxObstacleFields(), false,
-                         [](auto& o) -> auto& { return o.box; }),
-          alternative<O>("cup", O::Kind::Cup, geometry::cupObstacleFields(), false,
-                         [](auto& o) -> auto& { return o.cup; }),
+          alternative<O>(
+              "mesh", O::Kind::Mesh, geometry::meshObstacleFields(), true,
+              [](auto& o) -> auto& { return o.mesh; }),
+          alternative<O>(
+              "sphere", O::Kind::Sphere, geometry::sphereObstacleFields(), false,
+              [](auto& o) -> auto& { return o.sphere; }),
+          alternative<O>(
+              "box", O::Kind::Box, geometry::boxObstacleFields(), false,
+              [](auto& o) -> auto& { return o.box; }),
+          alternative<O>(
+              "cup", O::Kind::Cup, geometry::cupObstacleFields(), false,
+              [](auto& o) -> auto& { return o.cup; }),
       }};
   return alts;
 }

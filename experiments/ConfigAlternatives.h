@@ -15,20 +15,20 @@ namespace softpath::experiments::config_detail {
 
 template <class P>
 struct Alternative {
-  std::string name;  // the key that selects it
+  std::string name;   // the key that selects it
   bool flat = false;  // its keys sit in the section itself rather than in a map under `name`
-  std::vector<KeySpec> spec;  // the schema's children of the section that it adds
+  std::vector<KeySpec> spec;      // the schema's children of the section that it adds
   std::vector<std::string> keys;  // flat: its keys
   std::function<void(const Section&, P&)> parse;  // sets the kind and reads the keys
   std::function<bool(const P&)> chosen;
   std::function<void(const P&, OrderedJson&)> json;  // adds its keys to the section's JSON
-  std::function<std::string()> rows;  // its rows of the reference
+  std::function<std::string()> rows;                 // its rows of the reference
 };
 
 template <class P>
 struct Alternatives {
-  std::string path;  // "obstacles[]", "robot.shape"
-  std::string noun;  // "obstacles": "only applies to mesh obstacles"
+  std::string path;          // "obstacles[]", "robot.shape"
+  std::string noun;          // "obstacles": "only applies to mesh obstacles"
   std::string default_text;  // the reference's default column for the section
   std::string doc;
   std::vector<Alternative<P>> list;
@@ -37,8 +37,8 @@ struct Alternatives {
 // An alternative whose keys are `table`'s, held in `part(P&)` (a generic lambda, so that it serves
 // const and non-const P alike).
 template <class P, class S, class Part>
-Alternative<P> alternative(std::string name, typename P::Kind kind, const core::FieldTable<S>& table,
-                           bool flat, Part part) {
+Alternative<P> alternative(std::string name, typename P::Kind kind,
+                           const core::FieldTable<S>& table, bool flat, Part part) {
   Alternative<P> a;
   a.name = name;
   a.flat = flat;

@@ -36,8 +36,8 @@ inline std::string defaultText(const OrderedJson& v) {
 // The row of a section itself: "| `path` | map | <default> | doc |".
 inline std::string sectionRow(const std::string& path, const std::string& type,
                               const std::string& default_text, const std::string& doc) {
-  return "| " + code(path) + " | " + type + " | " + (default_text.empty() ? "" : default_text + " ") +
-         "| " + doc + " |\n";
+  return "| " + code(path) + " | " + type + " | " +
+         (default_text.empty() ? "" : default_text + " ") + "| " + doc + " |\n";
 }
 
 // One row per key of `t`, after the row of the section itself unless `with_section_row` is false.
