@@ -186,7 +186,11 @@ std::vector<std::pair<int, fs::path>> listFrames(const fs::path& dir) {
   std::vector<std::pair<int, fs::path>> frames;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return frames;
-  for (const auto& e : fs::directory_iterator(dir)) {
+  fs::directory_iterator it(dir, ec), end;
+  if (ec) throw core::InputError(dir.string() + ": cannot list the frames: " + ec.message());
+  for (; it != end; it.increment(ec)) {
+    if (ec) throw core::InputError(dir.string() + ": cannot list the frames: " + ec.message());
+    const fs::directory_entry& e = *it;
     const std::string name = e.path().filename().string();
     if (name.size() < 11 || name.rfind("frame_", 0) != 0 || e.path().extension() != ".obj")
       continue;
@@ -194,7 +198,12 @@ std::vector<std::pair<int, fs::path>> listFrames(const fs::path& dir) {
     if (digits.empty() ||
         !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
       continue;
-    frames.emplace_back(std::stoi(digits), e.path());
+    // A run's steps are at most simulation.max_steps <= 2147483647: ten digits.
+    if (digits.size() > 10 || std::stoll(digits) > std::numeric_limits<int>::max())
+      throw core::InputError(e.path().string() + ": step " + digits +
+                             " is beyond any run's steps (at most 2147483647): not a frame of "
+                             "softpath run");
+    frames.emplace_back(static_cast<int>(std::stoll(digits)), e.path());
   }
   std::sort(frames.begin(), frames.end());
   return frames;
