@@ -300,6 +300,124 @@ std::string unconnectedRoadmapLine(const core::ExperimentConfig& cfg,
   return line;
 }
 
+// Step 1: the roadmap for a point robot, start and goal included. An interrupt or the wall-clock
+// budget ends a long roadmap build too; the path query then stops before its first step and
+// reports which.
+planning::RoadmapQuery buildRoadmap(const PreparedExperiment& e, const RunOptions& options,
+                                    Clock::time_point t_total, planning::Roadmap& roadmap) {
+  const core::ExperimentConfig& cfg = e.config;
+  auto builder = planning::RoadmapBuilder::create(cfg.roadmap.planner);
+  auto stop = [&] {
+    return (options.interrupt && options.interrupt->load()) ||
+           secondsSince(t_total) > cfg.simulation.max_wall_s;
+  };
+  core::RoadmapConfig roadmap_cfg = cfg.roadmap;
+  roadmap_cfg.sampler_distance = e.resolved.sampler_distance;
+  roadmap_cfg.retract_distance = e.resolved.retract_distance;
+  roadmap_cfg.squeeze_radius = e.resolved.squeeze_radius;
+  return builder->build(e.obstacles, cfg.workspace, roadmap_cfg, cfg.robot.start, cfg.robot.goal,
+                        static_cast<std::uint32_t>(cfg.seed), roadmap, stop);
+}
+
+// The rest state as step 0 of the log (and frame 0).
+void recordRestState(OutputWriter& out, const PreparedExperiment& e,
+                     const solvers::RobotDynamics& dynamics, const Eigen::VectorXd& X0,
+                     int start_milestone) {
+  const core::SpringNetwork& robot = *e.robot;
+  planning::StepRecord first;
+  first.step = 0;
+  first.centroid = robot.centroid(X0);
+  first.volume = robot.restVolume();
+  first.energy = dynamics.potentialEnergy(X0);
+  first.min_clearance = std::numeric_limits<double>::infinity();
+  first.target_milestone = start_milestone;
+  out.logStep(first);
+  if (e.config.output.frames_every > 0) out.writeFrame(0, robot.surface(X0));
+}
+
+// What result.json holds besides the config's own sections.
+struct RunTimes {
+  double roadmap_s = 0, total_s = 0;
+};
+
+nlohmann::json resultJson(const PreparedExperiment& e, const planning::Roadmap& roadmap,
+                          const planning::RoadmapQuery& query, const planning::PathQueryOutcome& r,
+                          double max_volume_error_exact, const RunTimes& times) {
+  const core::ExperimentConfig& cfg = e.config;
+  const core::SpringNetwork& robot = *e.robot;
+  nlohmann::json j;
+  j["name"] = cfg.name;
+  j["success"] = r.success;
+  j["stopped"] = planning::toString(r.stopped);
+  j["stop_reason"] = r.stop_reason;
+  j["seed"] = cfg.seed;
+  j["obstacle_triangles"] = e.obstacles.numTriangles();
+  j["robot_triangles"] = robot.faces().rows();
+  j["robot_nodes"] = robot.numNodes();
+  j["robot_springs"] = static_cast<int>(robot.springs().size());
+  j["timing"] = {{"roadmap_s", times.roadmap_s},
+                 {"path_estimation_s", r.path_estimation_s},
+                 {"simulation_s", r.simulation_s},
+                 {"steps", r.steps},
+                 {"mean_step_s", r.steps > 0 ? r.simulation_s / r.steps : 0.0},
+                 {"total_s", times.total_s},
+                 {"integrator_s", r.integrator_s},
+                 {"contact_s", r.contact_s},
+                 {"volume_s", r.volume_s},
+                 {"volume_iterations", r.volume_iterations},
+                 {"factorizations", r.factorizations},
+                 {"solver_iterations", r.solver_iterations}};
+  nlohmann::json ms = nlohmann::json::array();
+  double length = 0;
+  for (std::size_t k = 0; k < r.followed.size(); ++k) {
+    const Eigen::Vector3d p = roadmap.milestone(r.followed[k]).position;
+    ms.push_back(toJson(p));
+    if (k > 0) length += (p - roadmap.milestone(r.followed[k - 1]).position).norm();
+  }
+  j["path"] = {{"milestones", ms},
+               {"length", length},
+               {"replans", r.replans},
+               {"gentle_retries", r.gentle_retries},
+               {"restores", r.restores},
+               {"pruned_links", roadmap.numPruned()},
+               {"prune_reasons", r.prune_reasons}};
+  j["physics"] = {{"max_volume_error", r.max_volume_error},
+                  {"max_volume_error_exact", max_volume_error_exact},
+                  {"max_strain", r.max_strain},
+                  {"max_penetration", r.max_penetration},
+                  {"final_goal_distance", r.final_goal_distance},
+                  {"max_pressure_change", r.max_pressure_change},
+                  {"simulated_time", r.simulated_time}};
+  j["roadmap"] = roadmapJson(roadmap, query);
+  j["resolved"] = e.resolved.toJson();
+  j["warnings"] = e.warnings;
+  j["config"] = configToJson(cfg);
+  return j;
+}
+
+// The run's line on the terminal, with the stop reason and an unconnected roadmap on lines of
+// their own.
+std::string summaryLine(const core::ExperimentConfig& cfg, const RunOptions& options,
+                        const planning::Roadmap& roadmap, const planning::RoadmapQuery& query,
+                        const planning::PathQueryOutcome& r, const RunTimes& times) {
+  char line[512];
+  std::snprintf(
+      line, sizeof line,
+      "%s: %s (%s) steps %d, sim %.3f s, mean step %.3f ms, roadmap %.3f s, total %.3f s, replans "
+      "%d, "
+      "max volume error %.4f, max strain %.3f, max penetration %.2g, goal distance %.3g -> %s",
+      cfg.name.c_str(), r.success ? "success" : "failed", planning::toString(r.stopped).c_str(),
+      r.steps, r.simulated_time, 1e3 * (r.steps > 0 ? r.simulation_s / r.steps : 0.0),
+      times.roadmap_s, times.total_s, r.replans, r.max_volume_error, r.max_strain,
+      r.max_penetration, r.final_goal_distance, options.out_dir.c_str());
+  std::string out = line;
+  if (!r.stop_reason.empty())
+    out += "\n" + cfg.name + ": " + planning::toString(r.stopped) + " at " + r.stop_reason;
+  if (!query.connected && !query.stopped)
+    out += "\n" + cfg.name + ": " + unconnectedRoadmapLine(cfg, roadmap, query);
+  return out;
+}
+
 }  // namespace
 
 RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
@@ -310,24 +428,11 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   out.writeMesh("rest.obj", robot.surface(robot.restPositions()));
   out.writeMesh("scene.obj", e.obstacles.merged());
 
-  // 1. Roadmap for a point robot, start and goal included.
+  RunTimes times;
   const auto t_roadmap = Clock::now();
   planning::Roadmap roadmap;
-  auto builder = planning::RoadmapBuilder::create(cfg.roadmap.planner);
-  // An interrupt or the wall-clock budget ends a long roadmap build too; the path query below
-  // then stops before its first step and reports which.
-  auto stop = [&] {
-    return (options.interrupt && options.interrupt->load()) ||
-           secondsSince(t_total) > cfg.simulation.max_wall_s;
-  };
-  core::RoadmapConfig roadmap_cfg = cfg.roadmap;
-  roadmap_cfg.sampler_distance = e.resolved.sampler_distance;
-  roadmap_cfg.retract_distance = e.resolved.retract_distance;
-  roadmap_cfg.squeeze_radius = e.resolved.squeeze_radius;
-  const planning::RoadmapQuery query =
-      builder->build(e.obstacles, cfg.workspace, roadmap_cfg, cfg.robot.start, cfg.robot.goal,
-                     static_cast<std::uint32_t>(cfg.seed), roadmap, stop);
-  const double roadmap_s = secondsSince(t_roadmap);
+  const planning::RoadmapQuery query = buildRoadmap(e, options, t_total, roadmap);
+  times.roadmap_s = secondsSince(t_roadmap);
 
   // 2-3. Path estimate and path query (the constraint-based simulation).
   solvers::RobotDynamics dynamics(robot, *e.gas, cfg.robot.springs.damping);
@@ -362,15 +467,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   const Eigen::VectorXd X0 = robot.restPositions();
   RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal,
                        geometry::exactVolume(robot.surface(X0)));
-  planning::StepRecord first;
-  first.step = 0;
-  first.centroid = robot.centroid(X0);
-  first.volume = robot.restVolume();
-  first.energy = dynamics.potentialEnergy(X0);
-  first.min_clearance = std::numeric_limits<double>::infinity();
-  first.target_milestone = query.start;
-  out.logStep(first);
-  if (cfg.output.frames_every > 0) out.writeFrame(0, robot.surface(X0));
+  recordRestState(out, e, dynamics, X0, query.start);
   const planning::PathQueryOutcome r =
       path_query.run(X0, Eigen::VectorXd::Zero(X0.size()), &recorder, options.interrupt);
   recorder.finishProgress();
@@ -381,79 +478,18 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   }
   // Without frames, the final state alone.
   if (recorder.measured_frames == 0) recorder.measureExactVolume(r.X);
-  const double max_volume_error_exact = recorder.max_volume_error_exact;
   out.flush();
   out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
 
-  nlohmann::json j;
-  j["name"] = cfg.name;
-  j["success"] = r.success;
-  j["stopped"] = planning::toString(r.stopped);
-  j["stop_reason"] = r.stop_reason;
-  j["seed"] = cfg.seed;
-  j["obstacle_triangles"] = e.obstacles.numTriangles();
-  j["robot_triangles"] = robot.faces().rows();
-  j["robot_nodes"] = robot.numNodes();
-  j["robot_springs"] = static_cast<int>(robot.springs().size());
-  const double total_s = secondsSince(t_total);
-  j["timing"] = {{"roadmap_s", roadmap_s},
-                 {"path_estimation_s", r.path_estimation_s},
-                 {"simulation_s", r.simulation_s},
-                 {"steps", r.steps},
-                 {"mean_step_s", r.steps > 0 ? r.simulation_s / r.steps : 0.0},
-                 {"total_s", total_s},
-                 {"integrator_s", r.integrator_s},
-                 {"contact_s", r.contact_s},
-                 {"volume_s", r.volume_s},
-                 {"volume_iterations", r.volume_iterations},
-                 {"factorizations", r.factorizations},
-                 {"solver_iterations", r.solver_iterations}};
-  nlohmann::json ms = nlohmann::json::array();
-  double length = 0;
-  for (std::size_t k = 0; k < r.followed.size(); ++k) {
-    const Eigen::Vector3d p = roadmap.milestone(r.followed[k]).position;
-    ms.push_back(toJson(p));
-    if (k > 0) length += (p - roadmap.milestone(r.followed[k - 1]).position).norm();
-  }
-  j["path"] = {{"milestones", ms},
-               {"length", length},
-               {"replans", r.replans},
-               {"gentle_retries", r.gentle_retries},
-               {"restores", r.restores},
-               {"pruned_links", roadmap.numPruned()},
-               {"prune_reasons", r.prune_reasons}};
-  j["physics"] = {{"max_volume_error", r.max_volume_error},
-                  {"max_volume_error_exact", max_volume_error_exact},
-                  {"max_strain", r.max_strain},
-                  {"max_penetration", r.max_penetration},
-                  {"final_goal_distance", r.final_goal_distance},
-                  {"max_pressure_change", r.max_pressure_change},
-                  {"simulated_time", r.simulated_time}};
-  j["roadmap"] = roadmapJson(roadmap, query);
-  j["resolved"] = e.resolved.toJson();
-  j["warnings"] = e.warnings;
-  j["config"] = configToJson(cfg);
+  times.total_s = secondsSince(t_total);
+  const nlohmann::json j = resultJson(e, roadmap, query, r, recorder.max_volume_error_exact, times);
   out.writeResult(j);
   out.commit();
 
   RunSummary s;
   s.exit_code = r.success ? 0 : 1;
   s.result = j;
-  char line[512];
-  std::snprintf(
-      line, sizeof line,
-      "%s: %s (%s) steps %d, sim %.3f s, mean step %.3f ms, roadmap %.3f s, total %.3f s, replans "
-      "%d, "
-      "max volume error %.4f, max strain %.3f, max penetration %.2g, goal distance %.3g -> %s",
-      cfg.name.c_str(), r.success ? "success" : "failed", planning::toString(r.stopped).c_str(),
-      r.steps, r.simulated_time, 1e3 * (r.steps > 0 ? r.simulation_s / r.steps : 0.0), roadmap_s,
-      total_s, r.replans, r.max_volume_error, r.max_strain, r.max_penetration,
-      r.final_goal_distance, options.out_dir.c_str());
-  s.line = line;
-  if (!r.stop_reason.empty())
-    s.line += "\n" + cfg.name + ": " + planning::toString(r.stopped) + " at " + r.stop_reason;
-  if (!query.connected && !query.stopped)
-    s.line += "\n" + cfg.name + ": " + unconnectedRoadmapLine(cfg, roadmap, query);
+  s.line = summaryLine(cfg, options, roadmap, query, r, times);
   return s;
 }
 

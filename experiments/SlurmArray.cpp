@@ -340,7 +340,11 @@ std::string slurmArrayScript(const SweepPlan& plan, const std::string& sweep_fil
   return s.str();
 }
 
-int slurmSweep(const SlurmSweepRequest& req) {
+namespace {
+
+// Checks the options of --slurm and --merge before anything is read: bad input of either kind
+// writes and submits nothing. Returns sbatch's path when a job is to be submitted.
+std::string checkSlurmRequest(const SlurmSweepRequest& req) {
   const SlurmOptions& o = req.slurm;
   // Options first, then the sweep file: bad input of either kind writes and submits nothing.
   if (!o.submit && !o.merge) {
@@ -393,34 +397,35 @@ int slurmSweep(const SlurmSweepRequest& req) {
           "script "
           "without submitting it");
   }
+  return sbatch;
+}
 
-  const SweepPlan plan = loadSweep(req.sweep_file);
-  const fs::path out =
-      fs::absolute(req.out_dir.empty() ? fs::path("out") / plan.name : fs::path(req.out_dir))
-          .lexically_normal();
-  const std::string sweep_abs = fs::absolute(req.sweep_file).lexically_normal().string();
+// --merge: gathers the shards' runs of `out` into one table.
+int mergeRequested(const SweepPlan& plan, const SlurmSweepRequest& req, const fs::path& out,
+                   const std::optional<Json>& record) {
+  const SlurmOptions& o = req.slurm;
   const int run_count = static_cast<int>(plan.runs.size());
-  const std::optional<Json> record = readRecord(out);
+  std::error_code ec;
+  if (!fs::is_directory(out / "runs", ec))
+    throw InputError(out.string() +
+                     ": no runs to merge (nothing ran into this directory yet: submit the sweep "
+                     "with --slurm, or run it, with --out " +
+                     out.string() + ")");
+  int shards = o.shards;
+  if (shards < 0 && record && record->contains("shards") && (*record)["shards"].is_number_integer())
+    shards = (*record)["shards"].get<int>();
+  if (shards < 0) shards = 1;
+  if (shards > run_count)
+    throw InputError("--shards " + std::to_string(shards) + ": the sweep has " +
+                     std::to_string(run_count) + " runs, so at most " + std::to_string(run_count) +
+                     " shards");
+  return mergeShards(plan, req.sweep_file, out, shards);
+}
 
-  if (o.merge) {
-    std::error_code ec;
-    if (!fs::is_directory(out / "runs", ec))
-      throw InputError(out.string() +
-                       ": no runs to merge (nothing ran into this directory yet: submit the sweep "
-                       "with --slurm, or run it, with --out " +
-                       out.string() + ")");
-    int shards = o.shards;
-    if (shards < 0 && record && record->contains("shards") &&
-        (*record)["shards"].is_number_integer())
-      shards = (*record)["shards"].get<int>();
-    if (shards < 0) shards = 1;
-    if (shards > run_count)
-      throw InputError("--shards " + std::to_string(shards) + ": the sweep has " +
-                       std::to_string(run_count) + " runs, so at most " +
-                       std::to_string(run_count) + " shards");
-    return mergeShards(plan, req.sweep_file, out, shards);
-  }
-
+// The array's shard count: --shards, else the first submission's, else one per run (at most
+// 1000).
+int arrayShards(const SweepPlan& plan, const SlurmOptions& o, const std::optional<Json>& record) {
+  const int run_count = static_cast<int>(plan.runs.size());
   int shards = o.shards;
   if (shards < 0) {
     // The same sweep submitted again keeps the shards of the first submission.
@@ -434,18 +439,55 @@ int slurmSweep(const SlurmSweepRequest& req) {
     throw InputError("--shards " + std::to_string(shards) + ": the sweep has " +
                      std::to_string(run_count) + " runs, so at most " + std::to_string(run_count) +
                      " array tasks");
+  return shards;
+}
 
-  if (!o.dry_run && record) {
-    const std::string job = record->value("job_id", "");
-    const std::vector<std::string> active = activeTasks(job);
-    if (!active.empty())
-      throw InputError(
-          out.string() + ": job " + job + " still has " + std::to_string(active.size()) +
-          " array task" + (active.size() == 1 ? "" : "s") + " queued or running there (" +
-          describeTasks(active) + "); wait for " + (active.size() == 1 ? "it" : "them") +
-          " (squeue -j " + job + ") or cancel the job (scancel " + job +
-          "), then submit again: only the missing runs will run");
-  }
+// A job of the same sweep still queued or running there would run the same runs twice.
+void refuseWhileActive(const fs::path& out, const std::optional<Json>& record) {
+  if (!record) return;
+  const std::string job = record->value("job_id", "");
+  const std::vector<std::string> active = activeTasks(job);
+  if (!active.empty())
+    throw InputError(out.string() + ": job " + job + " still has " + std::to_string(active.size()) +
+                     " array task" + (active.size() == 1 ? "" : "s") +
+                     " queued or running there (" + describeTasks(active) + "); wait for " +
+                     (active.size() == 1 ? "it" : "them") + " (squeue -j " + job +
+                     ") or cancel the job (scancel " + job +
+                     "), then submit again: only the missing runs will run");
+}
+
+// Submits the script; the job id sbatch gives.
+std::string submitScript(const std::string& sbatch, const fs::path& script_path) {
+  const Captured sub = capture({sbatch, "--parsable", script_path.string()});
+  // --parsable prints "<job id>" or "<job id>;<cluster>".
+  const std::string first = trim(sub.output.substr(0, sub.output.find('\n')));
+  const std::string job_id = first.substr(0, first.find(';'));
+  const bool numeric = !job_id.empty() && std::all_of(job_id.begin(), job_id.end(), [](char c) {
+    return std::isdigit(static_cast<unsigned char>(c));
+  });
+  if (sub.code != 0 || !numeric)
+    throw InputError("sbatch " + script_path.string() + " failed (exit code " +
+                     std::to_string(sub.code) + "): " + trim(sub.output));
+  return job_id;
+}
+
+}  // namespace
+
+int slurmSweep(const SlurmSweepRequest& req) {
+  const SlurmOptions& o = req.slurm;
+  const std::string sbatch = checkSlurmRequest(req);
+  const SweepPlan plan = loadSweep(req.sweep_file);
+  const fs::path out =
+      fs::absolute(req.out_dir.empty() ? fs::path("out") / plan.name : fs::path(req.out_dir))
+          .lexically_normal();
+  const std::string sweep_abs = fs::absolute(req.sweep_file).lexically_normal().string();
+  const int run_count = static_cast<int>(plan.runs.size());
+  const std::optional<Json> record = readRecord(out);
+
+  if (o.merge) return mergeRequested(plan, req, out, record);
+
+  const int shards = arrayShards(plan, o, record);
+  if (!o.dry_run) refuseWhileActive(out, record);
 
   // A rerun submits only the shards that still have runs to do; a finished sweep is merged.
   const std::vector<int> tasks = incompleteShards(plan, out.string(), shards);
@@ -474,17 +516,7 @@ int slurmSweep(const SlurmSweepRequest& req) {
                   fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
                   fs::perm_options::add, ec);
 
-  const Captured sub = capture({sbatch, "--parsable", script_path.string()});
-  // --parsable prints "<job id>" or "<job id>;<cluster>".
-  const std::string first = trim(sub.output.substr(0, sub.output.find('\n')));
-  const std::string job_id = first.substr(0, first.find(';'));
-  const bool numeric = !job_id.empty() && std::all_of(job_id.begin(), job_id.end(), [](char c) {
-    return std::isdigit(static_cast<unsigned char>(c));
-  });
-  if (sub.code != 0 || !numeric)
-    throw InputError("sbatch " + script_path.string() + " failed (exit code " +
-                     std::to_string(sub.code) + "): " + trim(sub.output));
-
+  const std::string job_id = submitScript(sbatch, script_path);
   Json rec;
   rec["job_id"] = job_id;
   rec["shards"] = shards;

@@ -129,6 +129,178 @@ SweepRunState sweepRunState(const SweepPlan& plan, const SweepRun& run,
 }
 
 // ------------------------------------------------------------------------------------ running
+namespace {
+
+// The runs of this shard that are not complete yet; counts the complete ones in `sum`.
+std::vector<std::size_t> runsToDo(const SweepPlan& plan, const SweepOptions& options,
+                                  const fs::path& runs_dir, SweepSummary& sum) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
+    if (static_cast<int>(i % static_cast<std::size_t>(options.shard.count)) !=
+        options.shard.index - 1)
+      continue;
+    ++sum.total;
+    const fs::path dir = runs_dir / plan.runs[i].id;
+    if (isComplete(plan, plan.runs[i], dir)) {
+      ++sum.skipped;
+      (readDone(dir)->exit_code == 0 ? sum.succeeded : sum.failed)++;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  return todo;
+}
+
+// A finished run's exit code and how it ended, from waitpid's status.
+std::pair<int, std::string> exitOf(int status) {
+  if (WIFEXITED(status)) {
+    const int code = WEXITSTATUS(status);
+    return {code, "exit code " + std::to_string(code)};
+  }
+  const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  // 128 + signal: the shell's convention.
+  return {128 + sig,
+          std::string("killed by signal ") + std::to_string(sig) + " (" + strsignal(sig) + ")"};
+}
+
+// The run's one line.
+std::string sweepLine(const SweepPlan& plan, const SweepOptions& options, const SweepSummary& sum,
+                      bool stopping, int incomplete, const fs::path& out) {
+  std::ostringstream line;
+  line << "sweep " << plan.name << ": " << sum.total << " runs";
+  if (options.shard.count > 1)
+    line << " in shard " << options.shard.index << "/" << options.shard.count << " of "
+         << plan.runs.size();
+  line << ", " << sum.executed << " executed, " << sum.skipped << " skipped as complete";
+  if (stopping) line << ", " << incomplete << " left by the interrupt";
+  line << ": " << sum.succeeded << " reached the goal, " << sum.failed << " failed honestly, "
+       << sum.errors << " errors";
+  line << " -> " << (out / "results.csv").string() << " (" << sum.rows << " rows)";
+  return line.str();
+}
+
+// Runs the plan's `todo` runs, options.jobs at a time, and counts them in `sum`.
+class SweepLoop {
+ public:
+  SweepLoop(const SweepPlan& plan, const SweepOptions& options, std::string exe, fs::path runs_dir,
+            SweepSummary& sum)
+      : plan_(plan),
+        options_(options),
+        exe_(std::move(exe)),
+        runs_dir_(std::move(runs_dir)),
+        sum_(sum) {}
+
+  void run(const std::vector<std::size_t>& todo) {
+    std::size_t next = 0;
+    progress(0);
+    while (true) {
+      if (interrupted() && !stopping_) {
+        stopping_ = true;
+        for (const auto& [pid, r] : running_)
+          kill(pid, SIGTERM);  // ends the run cleanly, with what it has
+      }
+      while (!stopping_ && running_.size() < static_cast<std::size_t>(options_.jobs) &&
+             next < todo.size())
+        start(todo[next++]);
+      if (running_.empty()) break;
+      int status = 0;
+      const pid_t pid = waitpid(-1, &status, 0);
+      if (pid < 0) {
+        if (errno == EINTR) continue;  // a signal: the loop head sees the interrupt
+        break;                         // no children left (ECHILD)
+      }
+      finish(pid, status);
+    }
+    incomplete_ += static_cast<int>(todo.size() - next);
+    if (options_.progress) std::printf("\r\033[K");
+  }
+
+  bool stopping() const { return stopping_; }
+  int incomplete() const { return incomplete_; }
+
+ private:
+  bool interrupted() const { return options_.interrupt && options_.interrupt->load(); }
+
+  void progress(int running) const {
+    if (!options_.progress) return;
+    std::printf("\r\033[K%s: %d/%d runs done, %d running, %d failed honestly, %d errors",
+                plan_.name.c_str(), sum_.executed + sum_.skipped, sum_.total, running, sum_.failed,
+                sum_.errors);
+    std::fflush(stdout);
+  }
+
+  void report(const std::string& msg) const {
+    if (options_.progress) std::printf("\r\033[K");
+    std::fprintf(stderr, "%s\n", msg.c_str());
+  }
+
+  void start(std::size_t i) {
+    const SweepRun& run = plan_.runs[i];
+    const pid_t pid = spawnRun(exe_, plan_, run, runs_dir_ / run.id);
+    if (pid < 0) {
+      ++sum_.executed;
+      ++sum_.errors;
+      sum_.error_runs.push_back(run.id);
+      core::writeFileAtomically((runs_dir_ / run.id / "done").string(),
+                                "{\"exit_code\": 127, \"wall_s\": 0}\n");
+      report("run " + run.id + ": cannot start " + exe_);
+      return;
+    }
+    running_[pid] = Running{i, std::chrono::steady_clock::now()};
+    progress(static_cast<int>(running_.size()));
+  }
+
+  void finish(pid_t pid, int status) {
+    auto it = running_.find(pid);
+    if (it == running_.end()) return;
+    const SweepRun& run = plan_.runs[it->second.run];
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
+    running_.erase(it);
+    const fs::path dir = runs_dir_ / run.id;
+    const auto [code, how] = exitOf(status);
+    // After an interrupt a run that stopped early is not a measurement: no `done`, so it runs
+    // again.
+    if (stopping_) {
+      const auto result = readJson(dir / "result.json");
+      const bool whole = (code == 0 || code == 1) && result && result->is_object() &&
+                         result->value("stopped", "") != "interrupted";
+      if (!whole) {
+        ++incomplete_;
+        return;
+      }
+    }
+    Json done;
+    done["exit_code"] = code;
+    done["wall_s"] = wall;
+    core::writeFileAtomically((dir / "done").string(), done.dump() + "\n");
+    ++sum_.executed;
+    if (code == 0) {
+      ++sum_.succeeded;
+    } else if (code == 1) {
+      ++sum_.failed;
+    } else {
+      ++sum_.errors;
+      sum_.error_runs.push_back(run.id);
+      const std::string last = lastLogLine(dir / "run.log");
+      report("run " + run.id + ": " + how + " (" + (dir / "run.log").string() + ")" +
+             (last.empty() ? "" : ": " + last));
+    }
+    progress(static_cast<int>(running_.size()));
+  }
+
+  const SweepPlan& plan_;
+  const SweepOptions& options_;
+  const std::string exe_;
+  const fs::path runs_dir_;
+  SweepSummary& sum_;
+  std::map<pid_t, Running> running_;
+  bool stopping_ = false;
+  int incomplete_ = 0;  // runs left unfinished by an interrupt
+};
+
+}  // namespace
+
 SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   if (options.jobs < 1)
     throw InputError("--jobs " + std::to_string(options.jobs) + ": must be at least 1");
@@ -145,130 +317,12 @@ SweepSummary runSweep(const SweepPlan& plan, const SweepOptions& options) {
   const std::string started_at = core::localTimestamp();
 
   SweepSummary sum;
-  std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    if (static_cast<int>(i % static_cast<std::size_t>(options.shard.count)) !=
-        options.shard.index - 1)
-      continue;
-    ++sum.total;
-    const fs::path dir = runs_dir / plan.runs[i].id;
-    if (isComplete(plan, plan.runs[i], dir)) {
-      ++sum.skipped;
-      (readDone(dir)->exit_code == 0 ? sum.succeeded : sum.failed)++;
-    } else {
-      todo.push_back(i);
-    }
-  }
-
-  auto interrupted = [&] { return options.interrupt && options.interrupt->load(); };
-  auto progress = [&](int running) {
-    if (!options.progress) return;
-    std::printf("\r\033[K%s: %d/%d runs done, %d running, %d failed honestly, %d errors",
-                plan.name.c_str(), sum.executed + sum.skipped, sum.total, running, sum.failed,
-                sum.errors);
-    std::fflush(stdout);
-  };
-  auto report = [&](const std::string& msg) {
-    if (options.progress) std::printf("\r\033[K");
-    std::fprintf(stderr, "%s\n", msg.c_str());
-  };
-
-  std::map<pid_t, Running> running;
-  std::size_t next = 0;
-  bool stopping = false;
-  int incomplete = 0;
-  progress(0);
-  while (true) {
-    if (interrupted() && !stopping) {
-      stopping = true;
-      for (const auto& [pid, r] : running)
-        kill(pid, SIGTERM);  // ends the run cleanly, with what it has
-    }
-    while (!stopping && running.size() < static_cast<std::size_t>(options.jobs) &&
-           next < todo.size()) {
-      const std::size_t i = todo[next++];
-      const pid_t pid = spawnRun(exe, plan, plan.runs[i], runs_dir / plan.runs[i].id);
-      if (pid < 0) {
-        ++sum.executed;
-        ++sum.errors;
-        sum.error_runs.push_back(plan.runs[i].id);
-        core::writeFileAtomically((runs_dir / plan.runs[i].id / "done").string(),
-                                  "{\"exit_code\": 127, \"wall_s\": 0}\n");
-        report("run " + plan.runs[i].id + ": cannot start " + exe);
-        continue;
-      }
-      running[pid] = Running{i, std::chrono::steady_clock::now()};
-      progress(static_cast<int>(running.size()));
-    }
-    if (running.empty()) break;
-    int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;  // a signal: the loop head sees the interrupt
-      break;                         // no children left (ECHILD)
-    }
-    auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const SweepRun& run = plan.runs[it->second.run];
-    const double wall =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - it->second.start).count();
-    running.erase(it);
-    const fs::path dir = runs_dir / run.id;
-    int code = 0;
-    std::string how;
-    if (WIFEXITED(status)) {
-      code = WEXITSTATUS(status);
-      how = "exit code " + std::to_string(code);
-    } else {
-      const int sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-      code = 128 + sig;  // the shell's convention
-      how = std::string("killed by signal ") + std::to_string(sig) + " (" + strsignal(sig) + ")";
-    }
-    // After an interrupt a run that stopped early is not a measurement: no `done`, so it runs
-    // again.
-    if (stopping) {
-      const auto result = readJson(dir / "result.json");
-      const bool whole = (code == 0 || code == 1) && result && result->is_object() &&
-                         result->value("stopped", "") != "interrupted";
-      if (!whole) {
-        ++incomplete;
-        continue;
-      }
-    }
-    Json done;
-    done["exit_code"] = code;
-    done["wall_s"] = wall;
-    core::writeFileAtomically((dir / "done").string(), done.dump() + "\n");
-    ++sum.executed;
-    if (code == 0) {
-      ++sum.succeeded;
-    } else if (code == 1) {
-      ++sum.failed;
-    } else {
-      ++sum.errors;
-      sum.error_runs.push_back(run.id);
-      const std::string last = lastLogLine(dir / "run.log");
-      report("run " + run.id + ": " + how + " (" + (dir / "run.log").string() + ")" +
-             (last.empty() ? "" : ": " + last));
-    }
-    progress(static_cast<int>(running.size()));
-  }
-  incomplete += static_cast<int>(todo.size() - next);
-  if (options.progress) std::printf("\r\033[K");
-
+  const std::vector<std::size_t> todo = runsToDo(plan, options, runs_dir, sum);
+  SweepLoop loop(plan, options, exe, runs_dir, sum);
+  loop.run(todo);
   sum.rows = writeSweepTables(plan, out.string(), started_at);
-  sum.exit_code = sum.errors > 0 || (stopping && incomplete > 0) ? 1 : 0;
-  std::ostringstream line;
-  line << "sweep " << plan.name << ": " << sum.total << " runs";
-  if (options.shard.count > 1)
-    line << " in shard " << options.shard.index << "/" << options.shard.count << " of "
-         << plan.runs.size();
-  line << ", " << sum.executed << " executed, " << sum.skipped << " skipped as complete";
-  if (stopping) line << ", " << incomplete << " left by the interrupt";
-  line << ": " << sum.succeeded << " reached the goal, " << sum.failed << " failed honestly, "
-       << sum.errors << " errors";
-  line << " -> " << (out / "results.csv").string() << " (" << sum.rows << " rows)";
-  sum.line = line.str();
+  sum.exit_code = sum.errors > 0 || (loop.stopping() && loop.incomplete() > 0) ? 1 : 0;
+  sum.line = sweepLine(plan, options, sum, loop.stopping(), loop.incomplete(), out);
   return sum;
 }
 

@@ -208,40 +208,48 @@ std::string cpuInfo() {
          " logical cores\n";
 }
 
-std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows,
-                    const std::string& started_at) {
-  // One planner per combination without its seed; its runs are that combination's seeds and bases.
-  struct Planner {
-    std::vector<std::pair<std::string, std::string>> combo;
-    std::vector<const Row*> runs;
-  };
-  std::vector<Planner> planners;
+// The runs of a sweep as OMPL's benchmark log groups them: one planner per combination without its
+// seed, whose runs are that combination's seeds and bases.
+struct OmplPlanner {
+  std::vector<std::pair<std::string, std::string>> combo;
+  std::vector<const Row*> runs;
+};
+struct OmplRuns {
+  std::vector<OmplPlanner> planners;
+  // The values of the `stopped` enum: the known ones, any other a result names, then "error".
   std::vector<std::string> stops = {"goal",     "no_path",     "max_steps",
                                     "diverged", "interrupted", "max_wall"};
   double total_s = 0, time_limit = -1;
+};
+
+OmplRuns groupOmplRuns(const std::vector<Row>& rows) {
+  OmplRuns g;
   for (const auto& r : rows) {
     if (!r.done) continue;  // still running, or interrupted: not a measurement
-    total_s += r.done->wall_s;
+    g.total_s += r.done->wall_s;
     std::vector<std::pair<std::string, std::string>> combo;
     for (const auto& kv : r.parameters)
       if (kv.first != "seed") combo.push_back(kv);
-    auto it = std::find_if(planners.begin(), planners.end(),
-                           [&](const Planner& p) { return p.combo == combo; });
-    if (it == planners.end()) it = planners.insert(planners.end(), Planner{combo, {}});
+    auto it = std::find_if(g.planners.begin(), g.planners.end(),
+                           [&](const OmplPlanner& p) { return p.combo == combo; });
+    if (it == g.planners.end()) it = g.planners.insert(g.planners.end(), OmplPlanner{combo, {}});
     it->runs.push_back(&r);
     if (r.result) {
       if (const Json* s = path(*r.result, {"stopped"});
           s && s->is_string() &&
-          std::find(stops.begin(), stops.end(), s->get<std::string>()) == stops.end())
-        stops.push_back(s->get<std::string>());
+          std::find(g.stops.begin(), g.stops.end(), s->get<std::string>()) == g.stops.end())
+        g.stops.push_back(s->get<std::string>());
       if (const Json* w = path(*r.result, {"config", "simulation", "max_wall_s"});
           w && w->is_number())
-        time_limit = std::max(time_limit, w->get<double>());
+        g.time_limit = std::max(g.time_limit, w->get<double>());
     }
   }
-  stops.push_back("error");  // the run ended without a result (bad input, crash)
+  g.stops.push_back("error");  // the run ended without a result (bad input, crash)
+  return g;
+}
 
-  std::ostringstream out;
+void writeOmplHeader(std::ostringstream& out, const SweepPlan& plan, const std::vector<Row>& rows,
+                     const OmplRuns& g, const std::string& started_at) {
   out << "softpath version " << SOFTPATH_VERSION << "\n";
   out << "Experiment " << plan.name << "\n";
   out << "Running on " << hostName() << "\n";
@@ -254,68 +262,80 @@ std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows,
   out << "|>>>\n";
   out << "<<<|\n" << cpuInfo() << "|>>>\n";
   out << "0 is the random seed\n";  // each run has its own: the `seed` property
-  out << realText(time_limit) << " seconds per run\n";
+  out << realText(g.time_limit) << " seconds per run\n";
   out << "-1 MB per run\n";
-  bool uniform = !planners.empty();
-  for (const auto& p : planners) uniform = uniform && p.runs.size() == planners.front().runs.size();
-  if (uniform) out << planners.front().runs.size() << " runs per planner\n";
-  out << realText(total_s) << " seconds spent to collect the data\n";
+  bool uniform = !g.planners.empty();
+  for (const auto& p : g.planners)
+    uniform = uniform && p.runs.size() == g.planners.front().runs.size();
+  if (uniform) out << g.planners.front().runs.size() << " runs per planner\n";
+  out << realText(g.total_s) << " seconds spent to collect the data\n";
   out << "1 enum type\nstopped";
-  for (const auto& s : stops) out << "|" << s;
-  out << "\n" << planners.size() << " planners\n";
+  for (const auto& s : g.stops) out << "|" << s;
+  out << "\n" << g.planners.size() << " planners\n";
+}
 
+// The properties of each run, in the order omplRunValues gives them.
+constexpr const char* kOmplRunProperties[] = {"time REAL",
+                                              "solved BOOLEAN",
+                                              "stopped ENUM",
+                                              "seed INTEGER",
+                                              "exit_code INTEGER",
+                                              "simulation_time REAL",
+                                              "simulated_time REAL",
+                                              "steps INTEGER",
+                                              "mean_step_time REAL",
+                                              "replans INTEGER",
+                                              "path_length REAL",
+                                              "max_volume_error REAL",
+                                              "max_penetration REAL",
+                                              "max_strain REAL",
+                                              "final_goal_distance REAL"};
+
+std::vector<std::string> omplRunValues(const Row& r, const std::vector<std::string>& stops) {
+  static const Json kNone;
+  const Json& j = r.result ? *r.result : kNone;
+  std::string stopped_index = std::to_string(stops.size() - 1);
+  if (const Json* s = path(j, {"stopped"}); s && s->is_string())
+    stopped_index = std::to_string(std::find(stops.begin(), stops.end(), s->get<std::string>()) -
+                                   stops.begin());
+  const Json* success = path(j, {"success"});
+  const std::string* seed = lookup(r.parameters, "seed");
+  return {
+      realText(path(j, {"timing", "total_s"})),
+      success && success->is_boolean() ? (success->get<bool>() ? "1" : "0") : "",
+      stopped_index,
+      seed ? *seed : intText(path(j, {"seed"})),
+      std::to_string(r.done->exit_code),
+      realText(path(j, {"timing", "simulation_s"})),
+      realText(path(j, {"physics", "simulated_time"})),
+      intText(path(j, {"timing", "steps"})),
+      realText(path(j, {"timing", "mean_step_s"})),
+      intText(path(j, {"path", "replans"})),
+      realText(path(j, {"path", "length"})),
+      realText(path(j, {"physics", "max_volume_error"})),
+      realText(path(j, {"physics", "max_penetration"})),
+      realText(path(j, {"physics", "max_strain"})),
+      realText(path(j, {"physics", "final_goal_distance"})),
+  };
+}
+
+std::string omplLog(const SweepPlan& plan, const std::vector<Row>& rows,
+                    const std::string& started_at) {
+  const OmplRuns g = groupOmplRuns(rows);
+  std::ostringstream out;
+  writeOmplHeader(out, plan, rows, g, started_at);
   std::set<std::string> names;
-  for (const auto& p : planners) {
+  for (const auto& p : g.planners) {
     std::string name = plannerName(p.combo);
     for (int k = 2; !names.insert(name).second; ++k)
       name = plannerName(p.combo) + "_" + std::to_string(k);
     out << name << "\n" << p.combo.size() << " common properties\n";
     for (const auto& [k, v] : p.combo) out << k << " = " << v << "\n";
-    const char* props[] = {"time REAL",
-                           "solved BOOLEAN",
-                           "stopped ENUM",
-                           "seed INTEGER",
-                           "exit_code INTEGER",
-                           "simulation_time REAL",
-                           "simulated_time REAL",
-                           "steps INTEGER",
-                           "mean_step_time REAL",
-                           "replans INTEGER",
-                           "path_length REAL",
-                           "max_volume_error REAL",
-                           "max_penetration REAL",
-                           "max_strain REAL",
-                           "final_goal_distance REAL"};
-    out << std::size(props) << " properties for each run\n";
-    for (const char* prop : props) out << prop << "\n";
+    out << std::size(kOmplRunProperties) << " properties for each run\n";
+    for (const char* prop : kOmplRunProperties) out << prop << "\n";
     out << p.runs.size() << " runs\n";
     for (const Row* r : p.runs) {
-      static const Json kNone;
-      const Json& j = r->result ? *r->result : kNone;
-      std::string stopped_index = std::to_string(stops.size() - 1);
-      if (const Json* s = path(j, {"stopped"}); s && s->is_string())
-        stopped_index = std::to_string(
-            std::find(stops.begin(), stops.end(), s->get<std::string>()) - stops.begin());
-      const Json* success = path(j, {"success"});
-      const std::string* seed = lookup(r->parameters, "seed");
-      const std::vector<std::string> values = {
-          realText(path(j, {"timing", "total_s"})),
-          success && success->is_boolean() ? (success->get<bool>() ? "1" : "0") : "",
-          stopped_index,
-          seed ? *seed : intText(path(j, {"seed"})),
-          std::to_string(r->done->exit_code),
-          realText(path(j, {"timing", "simulation_s"})),
-          realText(path(j, {"physics", "simulated_time"})),
-          intText(path(j, {"timing", "steps"})),
-          realText(path(j, {"timing", "mean_step_s"})),
-          intText(path(j, {"path", "replans"})),
-          realText(path(j, {"path", "length"})),
-          realText(path(j, {"physics", "max_volume_error"})),
-          realText(path(j, {"physics", "max_penetration"})),
-          realText(path(j, {"physics", "max_strain"})),
-          realText(path(j, {"physics", "final_goal_distance"})),
-      };
-      for (const auto& v : values) out << v << "; ";
+      for (const auto& v : omplRunValues(*r, g.stops)) out << v << "; ";
       out << "\n";
     }
     out << ".\n";

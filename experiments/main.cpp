@@ -254,6 +254,108 @@ void checkOutGiven(const CLI::App* sub, const std::string& name, const std::stri
     throw core::InputError(name + " '': an empty path names no directory");
 }
 
+namespace {
+
+// The subcommands, their options and where the parser puts them.
+struct CommandLine {
+  std::string config_path, out, seed;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  std::string shard;
+  int jobs = 1;
+  experiments::SlurmOptions slurm;  // docs/cluster.md
+  bool serve = false;
+  int port = 8000;
+  std::string fig_frames = "0,25%,50%,75%,100%", fig_size = "1200x800";
+  bool write_reference = false;
+  CLI::App *run = nullptr, *validate = nullptr, *sweep = nullptr, *view = nullptr,
+           *figures = nullptr, *reference = nullptr;
+};
+
+void addRunCommands(CLI::App& app, CommandLine& c) {
+  c.run =
+      app.add_subcommand("run", "run one experiment: roadmap, path estimate, simulation, output");
+  c.run->add_option("config", c.config_path, "experiment config (YAML)")->required();
+  c.run->add_option("--out", c.out, "output directory (default out/<name>)");
+  c.run->add_option("--seed", c.seed,
+                    "random seed in [0, 2147483647] (overrides the config's seed)");
+  c.run->add_option("--set", c.sets,
+                    "override a config key: --set simulation.dt=0.001 (repeatable)");
+  c.run->add_flag("--quiet", c.quiet, "no progress line");
+
+  c.validate =
+      app.add_subcommand("validate", "load and check a config and its meshes; run nothing");
+  c.validate->add_option("config", c.config_path, "experiment config (YAML)")->required();
+
+  auto* sweep = c.sweep = app.add_subcommand(
+      "sweep", "run the cross product of parameter lists over base configs (docs/sweeps.md)");
+  sweep->add_option("sweep", c.config_path, "sweep file (YAML)")->required();
+  sweep->add_option("--out", c.out, "output directory (default out/<sweep name>)");
+  sweep->add_option("--shard", c.shard,
+                    "run only shard K of N: the runs i with i % N == K-1 (e.g. 2/4)");
+  sweep->add_option("--jobs", c.jobs, "runs at once (default 1)");
+  sweep->add_flag("--quiet", c.quiet, "no progress line");
+  sweep->add_flag("--slurm", c.slurm.submit,
+                  "submit the sweep to Slurm as a job array, one task per shard");
+  sweep->add_flag("--merge", c.slurm.merge,
+                  "merge the shards' runs in --out into one table, report missing ones");
+  sweep->add_option("--shards", c.slurm.shards,
+                    "array tasks for --slurm (default one per run, at most 1000)");
+  sweep->add_option("--partition", c.slurm.partition, "Slurm partition for --slurm");
+  sweep->add_option("--time", c.slurm.time,
+                    "Slurm time limit per array task for --slurm (e.g. 2:00:00)");
+  sweep->add_option("--array-parallel", c.slurm.array_parallel,
+                    "at most M array tasks at once for --slurm");
+  sweep->add_flag("--dry-run", c.slurm.dry_run, "print the --slurm job script, submit nothing");
+
+  app.add_subcommand("scenes", "list the built-in experiment configs");
+}
+
+void addOutputCommands(CLI::App& app, CommandLine& c) {
+  c.view = app.add_subcommand(
+      "view", "write OUT_DIR/viewer.html, a self-contained viewer of a run (docs/viewer.md)");
+  c.view->add_option("out_dir", c.out, "a run's output directory")->required();
+  c.view->add_flag("--serve", c.serve, "also serve viewer.html on 127.0.0.1 until Ctrl-C");
+  c.view->add_option("--port", c.port, "port for --serve (0: any free port; default 8000)");
+
+  c.figures = app.add_subcommand(
+      "figures", "render PNG snapshots of a run through headless Chromium (docs/viewer.md)");
+  c.figures->add_option("out_dir", c.out, "a run's output directory")->required();
+  c.figures->add_option(
+      "--frames", c.fig_frames,
+      "frame indices or percentages along the frames (default 0,25%,50%,75%,100%)");
+  c.figures->add_option("--size", c.fig_size, "image size WIDTHxHEIGHT (default 1200x800)");
+
+  // Hidden (no help text): docs/config-reference.md's generated tables, checked or rewritten.
+  c.reference = app.add_subcommand("config-reference", "");
+  c.reference->add_option("page", c.config_path, "the config reference page")->required();
+  c.reference->add_flag("--write", c.write_reference, "regenerate its tables");
+}
+
+// Runs the parsed subcommand; its exit code.
+int runCommand(CommandLine& c) {
+  if (c.run->parsed()) {
+    watchStopSignals();
+    return cmdRun(c.config_path, c.out, c.seed, c.sets, c.quiet);
+  }
+  if (!(c.sweep->parsed() && !c.slurm.any()) && !c.view->parsed() && !c.figures->parsed())
+    defaultStopSignals();
+  if (c.validate->parsed()) return cmdValidate(c.config_path);
+  if (c.sweep->parsed() && c.slurm.any())
+    return experiments::slurmSweep({c.config_path, c.out, c.shard, c.jobs, "", c.slurm});
+  if (c.sweep->parsed()) return cmdSweep(c.config_path, c.out, c.shard, c.jobs, c.quiet);
+  if (c.view->parsed()) return cmdView(c.out, c.serve, c.port);
+  if (c.figures->parsed()) {
+    catchStopSignals(false);  // so that a signal wakes the wait for the renderer
+    return experiments::writeFigures(c.out, c.fig_frames, c.fig_size, &g_interrupted);
+  }
+  if (c.reference->parsed())
+    return experiments::configReferenceCommand(c.config_path, c.write_reference);
+  return cmdScenes();
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   const sigset_t stop = stopSignals();
   sigprocmask(SIG_BLOCK, &stop, nullptr);
@@ -263,78 +365,16 @@ int main(int argc, char** argv) {
   std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"softpath: constraint-based motion planning of deformable robots"};
   app.require_subcommand(1);
-  std::string config_path, out;
-  std::string seed;
-  std::vector<std::string> sets;
-  bool quiet = false;
-
-  auto* run =
-      app.add_subcommand("run", "run one experiment: roadmap, path estimate, simulation, output");
-  run->add_option("config", config_path, "experiment config (YAML)")->required();
-  run->add_option("--out", out, "output directory (default out/<name>)");
-  run->add_option("--seed", seed, "random seed in [0, 2147483647] (overrides the config's seed)");
-  run->add_option("--set", sets, "override a config key: --set simulation.dt=0.001 (repeatable)");
-  run->add_flag("--quiet", quiet, "no progress line");
-
-  auto* validate =
-      app.add_subcommand("validate", "load and check a config and its meshes; run nothing");
-  validate->add_option("config", config_path, "experiment config (YAML)")->required();
-
-  std::string shard;
-  int jobs = 1;
-  auto* sweep = app.add_subcommand(
-      "sweep", "run the cross product of parameter lists over base configs (docs/sweeps.md)");
-  sweep->add_option("sweep", config_path, "sweep file (YAML)")->required();
-  sweep->add_option("--out", out, "output directory (default out/<sweep name>)");
-  sweep->add_option("--shard", shard,
-                    "run only shard K of N: the runs i with i % N == K-1 (e.g. 2/4)");
-  sweep->add_option("--jobs", jobs, "runs at once (default 1)");
-  sweep->add_flag("--quiet", quiet, "no progress line");
-  experiments::SlurmOptions slurm;  // docs/cluster.md
-  sweep->add_flag("--slurm", slurm.submit,
-                  "submit the sweep to Slurm as a job array, one task per shard");
-  sweep->add_flag("--merge", slurm.merge,
-                  "merge the shards' runs in --out into one table, report missing ones");
-  sweep->add_option("--shards", slurm.shards,
-                    "array tasks for --slurm (default one per run, at most 1000)");
-  sweep->add_option("--partition", slurm.partition, "Slurm partition for --slurm");
-  sweep->add_option("--time", slurm.time,
-                    "Slurm time limit per array task for --slurm (e.g. 2:00:00)");
-  sweep->add_option("--array-parallel", slurm.array_parallel,
-                    "at most M array tasks at once for --slurm");
-  sweep->add_flag("--dry-run", slurm.dry_run, "print the --slurm job script, submit nothing");
-
-  app.add_subcommand("scenes", "list the built-in experiment configs");
-
-  bool serve = false;
-  int port = 8000;
-  auto* view = app.add_subcommand(
-      "view", "write OUT_DIR/viewer.html, a self-contained viewer of a run (docs/viewer.md)");
-  view->add_option("out_dir", out, "a run's output directory")->required();
-  view->add_flag("--serve", serve, "also serve viewer.html on 127.0.0.1 until Ctrl-C");
-  view->add_option("--port", port, "port for --serve (0: any free port; default 8000)");
-
-  std::string fig_frames = "0,25%,50%,75%,100%", fig_size = "1200x800";
-  auto* figures = app.add_subcommand(
-      "figures", "render PNG snapshots of a run through headless Chromium (docs/viewer.md)");
-  figures->add_option("out_dir", out, "a run's output directory")->required();
-  figures->add_option("--frames", fig_frames,
-                      "frame indices or percentages along the frames (default 0,25%,50%,75%,100%)");
-  figures->add_option("--size", fig_size, "image size WIDTHxHEIGHT (default 1200x800)");
-
-  // Hidden (no help text): docs/config-reference.md's generated tables, checked or rewritten.
-  bool write_reference = false;
-  auto* reference = app.add_subcommand("config-reference", "");
-  reference->add_option("page", config_path, "the config reference page")->required();
-  reference->add_flag("--write", write_reference, "regenerate its tables");
-
+  CommandLine c;
+  addRunCommands(app, c);
+  addOutputCommands(app, c);
   try {
     checkSubcommand(app, argc, argv);
     app.parse(argc, argv);
-    checkOutGiven(run, "--out", out);
-    checkOutGiven(sweep, "--out", out);
-    checkOutGiven(view, "out_dir", out);
-    checkOutGiven(figures, "out_dir", out);
+    checkOutGiven(c.run, "--out", c.out);
+    checkOutGiven(c.sweep, "--out", c.out);
+    checkOutGiven(c.view, "out_dir", c.out);
+    checkOutGiven(c.figures, "out_dir", c.out);
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
@@ -344,24 +384,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (run->parsed()) {
-      watchStopSignals();
-      return cmdRun(config_path, out, seed, sets, quiet);
-    }
-    if (!(sweep->parsed() && !slurm.any()) && !view->parsed() && !figures->parsed())
-      defaultStopSignals();
-    if (validate->parsed()) return cmdValidate(config_path);
-    if (sweep->parsed() && slurm.any())
-      return experiments::slurmSweep({config_path, out, shard, jobs, "", slurm});
-    if (sweep->parsed()) return cmdSweep(config_path, out, shard, jobs, quiet);
-    if (view->parsed()) return cmdView(out, serve, port);
-    if (figures->parsed()) {
-      catchStopSignals(false);  // so that a signal wakes the wait for the renderer
-      return experiments::writeFigures(out, fig_frames, fig_size, &g_interrupted);
-    }
-    if (reference->parsed())
-      return experiments::configReferenceCommand(config_path, write_reference);
-    return cmdScenes();
+    return runCommand(c);
   } catch (const core::InputError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return 2;
