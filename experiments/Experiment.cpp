@@ -122,6 +122,64 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
   return p;
 }
 
+namespace {
+
+// The auto values that scale with the robot (docs/config-reference.md, Conventions), from its
+// characteristic radius R.
+void resolveAutoLengths(PreparedExperiment& e) {
+  const core::ExperimentConfig& cfg = e.config;
+  const double R = e.resolved.radius;
+  const core::SimulationConfig& s = cfg.simulation;
+  e.resolved.goal_tolerance = orAuto(s.goal_tolerance, 0.1 * R);
+  e.resolved.contact_tolerance = orAuto(cfg.contact.tolerance, 0.01 * R);
+  e.resolved.lookahead = orAuto(s.lookahead, R);
+  e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
+  e.resolved.atol = orAuto(s.atol, s.rtol * R);
+  e.resolved.centering_distance = orAuto(cfg.roadmap.centering_distance, 3.0 * R);
+  e.resolved.prune_radius = orAuto(s.prune_radius, 1.5 * R);
+  // Passages that matter are about the robot's width; beyond the centring distance obstacles
+  // no longer push the path, so milestones need no more clearance than that.
+  e.resolved.sampler_distance = orAuto(cfg.roadmap.sampler_distance, 2.0 * R);
+  e.resolved.retract_distance = orAuto(cfg.roadmap.retract_distance, e.resolved.centering_distance);
+  // A passage is narrow for the robot when it is narrower than the robot's thinnest width (the
+  // radius of a capsule, not the larger radius of the ball of its volume).
+  e.resolved.squeeze_radius = orAuto(cfg.roadmap.squeeze_radius, e.robot->halfThickness());
+}
+
+// Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
+// (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
+double explicitDtLimit(const core::SpringNetwork& robot) {
+  Eigen::VectorXd ksum = Eigen::VectorXd::Zero(robot.numNodes());
+  for (const auto& sp : robot.springs()) ksum[sp.i] += sp.stiffness, ksum[sp.j] += sp.stiffness;
+  double w2 = 0;
+  for (int i = 0; i < robot.numNodes(); ++i) w2 = std::max(w2, 4.0 * ksum[i] / robot.masses()[i]);
+  return 2.0 / std::sqrt(w2);
+}
+
+// Start and goal in free space, and the robot placed at the start overlapping no obstacle.
+void checkStartPlacement(PreparedExperiment& e) {
+  const core::ExperimentConfig& cfg = e.config;
+  const core::RobotConfig& rc = cfg.robot;
+  planning::checkQueryPoint(e.obstacles, cfg.workspace, rc.start, cfg.where("robot.start"),
+                            "move the start into free space");
+  planning::checkQueryPoint(e.obstacles, cfg.workspace, rc.goal, cfg.where("robot.goal"),
+                            "move the goal into free space");
+  const Eigen::VectorXd& X0 = e.robot->restPositions();
+  for (int i = 0; i < e.robot->numNodes(); ++i)
+    if (e.obstacles.isInside(X0.segment<3>(3 * i)))
+      throw core::InputError(
+          cfg.where("robot.start") + ": the robot placed at " + vec(rc.start) +
+          " overlaps an obstacle (node " + std::to_string(i) +
+          " is inside); move the start farther from the obstacles or make the robot smaller");
+  const Eigen::AlignedBox3d ws(cfg.workspace.min, cfg.workspace.max);
+  if (!ws.contains(
+          e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().minCoeff()) ||
+      !ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().maxCoeff()))
+    e.warnings.push_back("robot.start: the robot at the start reaches outside the workspace");
+}
+
+}  // namespace
+
 PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   PreparedExperiment e;
   e.config = cfg;
@@ -159,31 +217,9 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
                                          e.robot->restVolume())
           : rc.pressure.nRT;
   e.gas = std::make_unique<core::PressureModel>(e.resolved.nRT, e.robot->restVolume());
-  const core::SimulationConfig& s = cfg.simulation;
-  e.resolved.goal_tolerance = orAuto(s.goal_tolerance, 0.1 * R);
-  e.resolved.contact_tolerance = orAuto(cfg.contact.tolerance, 0.01 * R);
-  e.resolved.lookahead = orAuto(s.lookahead, R);
-  e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
-  e.resolved.atol = orAuto(s.atol, s.rtol * R);
-  e.resolved.centering_distance = orAuto(cfg.roadmap.centering_distance, 3.0 * R);
-  e.resolved.prune_radius = orAuto(s.prune_radius, 1.5 * R);
-  // Passages that matter are about the robot's width; beyond the centring distance obstacles
-  // no longer push the path, so milestones need no more clearance than that.
-  e.resolved.sampler_distance = orAuto(cfg.roadmap.sampler_distance, 2.0 * R);
-  e.resolved.retract_distance = orAuto(cfg.roadmap.retract_distance, e.resolved.centering_distance);
-  // A passage is narrow for the robot when it is narrower than the robot's thinnest width (the
-  // radius of a capsule, not the larger radius of the ball of its volume).
-  e.resolved.squeeze_radius = orAuto(cfg.roadmap.squeeze_radius, e.robot->halfThickness());
-
-  // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i
-  // (Gershgorin), plus the gas; the estimate is conservative by about a factor of two.
-  Eigen::VectorXd ksum = Eigen::VectorXd::Zero(e.robot->numNodes());
-  for (const auto& sp : e.robot->springs()) ksum[sp.i] += sp.stiffness, ksum[sp.j] += sp.stiffness;
-  double w2 = 0;
-  for (int i = 0; i < e.robot->numNodes(); ++i)
-    w2 = std::max(w2, 4.0 * ksum[i] / e.robot->masses()[i]);
-  e.resolved.explicit_dt_limit = 2.0 / std::sqrt(w2);
-  if (s.integrator == "explicit") checkExplicitStability(e, cfg);
+  resolveAutoLengths(e);
+  e.resolved.explicit_dt_limit = explicitDtLimit(*e.robot);
+  if (cfg.simulation.integrator == "explicit") checkExplicitStability(e, cfg);
 
   for (std::size_t i = 0; i < e.scene.obstacles.size(); ++i) e.obstacles.add(e.scene.obstacles[i]);
   const double margin =
@@ -193,22 +229,7 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
     e.warnings.push_back(
         "obstacles are not all closed: inside tests fall back to surface distance");
 
-  planning::checkQueryPoint(e.obstacles, cfg.workspace, rc.start, cfg.where("robot.start"),
-                            "move the start into free space");
-  planning::checkQueryPoint(e.obstacles, cfg.workspace, rc.goal, cfg.where("robot.goal"),
-                            "move the goal into free space");
-  const Eigen::VectorXd& X0 = e.robot->restPositions();
-  for (int i = 0; i < e.robot->numNodes(); ++i)
-    if (e.obstacles.isInside(X0.segment<3>(3 * i)))
-      throw core::InputError(
-          cfg.where("robot.start") + ": the robot placed at " + vec(rc.start) +
-          " overlaps an obstacle (node " + std::to_string(i) +
-          " is inside); move the start farther from the obstacles or make the robot smaller");
-  const Eigen::AlignedBox3d ws(cfg.workspace.min, cfg.workspace.max);
-  if (!ws.contains(
-          e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().minCoeff()) ||
-      !ws.contains(e.robot->restPositions().reshaped(3, e.robot->numNodes()).rowwise().maxCoeff()))
-    e.warnings.push_back("robot.start: the robot at the start reaches outside the workspace");
+  checkStartPlacement(e);
   return e;
 }
 

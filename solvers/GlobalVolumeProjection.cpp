@@ -122,20 +122,16 @@ double objectiveCallback(unsigned n, const double* x, double* grad, void* data) 
   return p.objective(Eigen::Map<const Eigen::VectorXd>(x, n), g);
 }
 
-void volumeCallback(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                    void* data) {
+// NLopt's vector-constraint callback for one of the problem's constraint sets.
+template <void (ProjectionProblem::*constraints)(const Eigen::Ref<const Eigen::VectorXd>&,
+                                                 Eigen::Ref<Eigen::VectorXd>,
+                                                 Eigen::Ref<ProjectionProblem::Jacobian>) const>
+void constraintCallback(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                        void* data) {
   const auto& p = *static_cast<const ProjectionProblem*>(data);
   Eigen::Map<ProjectionProblem::Jacobian> J(grad, grad ? m : 0, grad ? n : 0);
-  p.volumeConstraints(Eigen::Map<const Eigen::VectorXd>(x, n),
-                      Eigen::Map<Eigen::VectorXd>(result, m), J);
-}
-
-void contactCallback(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                     void* data) {
-  const auto& p = *static_cast<const ProjectionProblem*>(data);
-  Eigen::Map<ProjectionProblem::Jacobian> J(grad, grad ? m : 0, grad ? n : 0);
-  p.contactConstraints(Eigen::Map<const Eigen::VectorXd>(x, n),
-                       Eigen::Map<Eigen::VectorXd>(result, m), J);
+  (p.*constraints)(Eigen::Map<const Eigen::VectorXd>(x, n), Eigen::Map<Eigen::VectorXd>(result, m),
+                   J);
 }
 
 std::string format(const char* fmt, double a, double b) {
@@ -176,11 +172,11 @@ class GlobalNlopt final : public VolumeMethod {
       opt.set_local_optimizer(local);
     }
     opt.set_min_objective(objectiveCallback, &problem);
-    opt.add_inequality_mconstraint(volumeCallback, &problem,
-                                   std::vector<double>(2, kVolumeSlack * eps_));
+    opt.add_inequality_mconstraint(constraintCallback<&ProjectionProblem::volumeConstraints>,
+                                   &problem, std::vector<double>(2, kVolumeSlack * eps_));
     if (!contacts.empty())
-      opt.add_inequality_mconstraint(contactCallback, &problem,
-                                     std::vector<double>(contacts.size(), kContactSlack));
+      opt.add_inequality_mconstraint(constraintCallback<&ProjectionProblem::contactConstraints>,
+                                     &problem, std::vector<double>(contacts.size(), kContactSlack));
     std::vector<double> x(X.data(), X.data() + n), lower(n), upper(n);
     for (unsigned i = 0; i < n; ++i)
       lower[i] = X[i] - kTrustRadius * R, upper[i] = X[i] + kTrustRadius * R;
