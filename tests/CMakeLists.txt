@@ -26,6 +26,13 @@ softpath_layer_tests(scenario softpath_experiments)
 # The fuzz targets' seed corpora and crash regressions (tests/fuzz/regressions/), replayed.
 softpath_layer_tests(fuzz softpath_experiments)
 
+# The independent frame check (support/FrameCheck.h) over finished runs' output directories, for
+# the contact measurements of docs/contact.md: `softpath_frame_check OUT_DIR...`.
+add_executable(softpath_frame_check support/frame_check_main.cpp)
+target_link_libraries(softpath_frame_check PRIVATE nlohmann_json::nlohmann_json softpath_warnings)
+target_include_directories(softpath_frame_check PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(softpath_frame_check PRIVATE SOFTPATH_BINARY="$<TARGET_FILE:softpath>")
+
 find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(bench_sources)

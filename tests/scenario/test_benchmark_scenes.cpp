@@ -14,7 +14,9 @@ using namespace softpath::test_support;
 
 namespace {
 
-void runScene(const std::string& name, int seed) {
+// edge_tolerances: the scene's deepest edge chord, in contact tolerances, over every written frame
+// of seeds 1-10 (docs/contact.md), rounded up; 1 where it is within the tolerance.
+void runScene(const std::string& name, int seed, double edge_tolerances = 1.0) {
   SCOPED_TRACE(name + " seed " + std::to_string(seed));
   const std::string config =
       std::string(SOFTPATH_SOURCE_DIR) + "/experiments/benchmark/scenes/" + name + ".yaml";
@@ -22,16 +24,16 @@ void runScene(const std::string& name, int seed) {
   ASSERT_EQ(
       runSoftpath("run " + config + " --seed " + std::to_string(seed) + " --out " + out.string()),
       0);
-  // The nodes are checked in every frame; obstacle corners pressed into the skin are contact's
-  // business (the clutter's box corners reach several contact tolerances).
-  checkReachedGoal(out, {-1, -1, false});
+  // The simulator's own measure counts obstacle corners pressed into the skin (the clutter's box
+  // corners reach several contact tolerances there); the frame check's obstacle vertices do not.
+  checkReachedGoal(out, {-1, -1, false, 1.0, edge_tolerances});
   fs::remove_all(out);
 }
 
 }  // namespace
 
 TEST(BenchmarkScene, CapsuleRoundTheLDuctsCorner) {
-  for (int seed : {1, 2}) runScene("duct_l", seed);
+  for (int seed : {1, 2}) runScene("duct_l", seed, 10.0);  // edge chords at the corner: 9
 }
 
 TEST(BenchmarkScene, CapsuleThroughBoxClutter) { runScene("clutter", 1); }

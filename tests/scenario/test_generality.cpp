@@ -56,7 +56,8 @@ TEST(Generality, TheTunnelNeedsTheAdaptiveDriveAtTheDefaultGain) {
   ASSERT_EQ(runSoftpath("run " + config("tunnel") + " --out " + adaptive.string() +
                         " --set output.frames_every=200"),
             0);
-  const nlohmann::json r = checkReachedGoal(adaptive, {720, 108});
+  const nlohmann::json r =
+      checkReachedGoal(adaptive, {720, 108, true, 1.0, 12.0});  // as the Tunnel
   EXPECT_EQ(r["path"]["replans"], 0);
   fs::remove_all(adaptive);
 }
@@ -89,9 +90,8 @@ TEST(Generality, AFailedFirstLinkIsBackedOutOfAndTheGoalReachedAnotherWay) {
   ASSERT_EQ(runSoftpath("run " + (dir / "hole_or_gap.yaml").string() + " --out " + out.string() +
                         " --set roadmap.squeeze_weight=0"),
             0);
-  // Obstacle edges pressed into the skin at the hole are contact's business; the nodes are
-  // checked in every frame.
-  const nlohmann::json r = checkReachedGoal(out, {320, -1, false});
+  // Obstacle edges pressed into the skin at the hole: 1.35 tolerances deep.
+  const nlohmann::json r = checkReachedGoal(out, {320, -1, false, 1.0, 2.0});
   const auto& path = r["path"];
   EXPECT_GE(path["restores"].get<int>(), 1);
   EXPECT_GE(path["replans"].get<int>(), 1);
