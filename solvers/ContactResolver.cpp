@@ -41,7 +41,7 @@ struct ContactResolver::Impl {
   const geometry::ObstacleSet& obstacles;
   const core::SpringNetwork& robot;
   double cell = 0, inv_cell = 0, push = 0, margin = 0;
-  // Static obstacle feature points (sharp vertices and samples along sharp edges), hashed by cell.
+  // Static obstacle feature points (every vertex and samples along sharp edges), hashed by cell.
   std::vector<Eigen::Vector3d> features;
   std::unordered_map<std::int64_t, std::vector<int>> feature_grid;
   // Convex sharp obstacle edges, each with the outward normals of its two faces, for the rounded
@@ -75,10 +75,10 @@ struct ContactResolver::Impl {
     margin = std::max(2.0 * tol, cell);  // nodes this close look for obstacle features
     fillet = kFilletFraction * cell;
     if (!o.empty()) {
-      std::vector<int> verts;
+      std::vector<int> sharp_vertices;
       std::vector<std::pair<int, int>> edges;
-      o.sharpFeaturesIn(o.bounds(), verts, edges);
-      buildFeatures(verts, edges);
+      o.sharpFeaturesIn(o.bounds(), sharp_vertices, edges);
+      buildFeatures(edges);
       buildConvexEdges(edges);
     }
     buildTopology();
@@ -88,10 +88,19 @@ struct ContactResolver::Impl {
     feature_nodes.resize(features.size());
   }
 
-  // Feature points: the sharp vertices, and points along the sharp edges at half a cell.
-  void buildFeatures(const std::vector<int>& verts, const std::vector<std::pair<int, int>>& edges) {
+  // Feature points: every obstacle vertex (once per position), and points along the sharp edges
+  // at half a cell. The vertices of smooth obstacles count too: a robot face pressed on a finely
+  // tessellated sphere lies across the sphere's vertices, which it would otherwise swallow by the
+  // cap's height (0.029 in Many Spheres, three contact tolerances) while every node stays outside.
+  void buildFeatures(const std::vector<std::pair<int, int>>& edges) {
     const auto& mesh = obstacles.merged();
-    for (int v : verts) features.push_back(mesh.vertex(v));
+    features.reserve(mesh.numVertices());
+    for (int v = 0; v < mesh.numVertices(); ++v) features.push_back(mesh.vertex(v));
+    std::sort(features.begin(), features.end(),
+              [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+                return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+              });
+    features.erase(std::unique(features.begin(), features.end()), features.end());
     const double spacing = 0.5 * cell;
     for (const auto& [a, b] : edges) {
       const Eigen::Vector3d pa = mesh.vertex(a), pb = mesh.vertex(b);

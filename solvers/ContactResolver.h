@@ -6,7 +6,7 @@
 //  2. any node still inside an obstacle is projected to the nearest surface point through which
 //     it leaves every part; nodes inside or within contact.tolerance lose the normal velocity
 //     component that points into the obstacle (frictionless contact);
-//  3. obstacle features: sharp obstacle vertices, and points sampled along sharp edges at half
+//  3. obstacle features: every obstacle vertex, and points sampled along sharp edges at half
 //     the robot's edge length, that poke through a robot face push that face's nodes back
 //     (weighted by barycentric coordinates), so that obstacle edges cannot cut between nodes.
 #include <Eigen/Core>

@@ -39,8 +39,9 @@ TEST(FrameCheck, BallAboveABlockIsClean) {
 }
 
 // A post 0.2 wide pokes 0.3 up through the floor of a box robot [0, 2]^3 clear of its corners
-// and of its floor's diagonal: no robot node is inside it, but its four top corners are 0.3 deep in the robot and its four
-// upright edges cross the robot's floor, the chords inside 0.15 deep at their middles.
+// and of its floor's diagonal: no robot node is inside it, but its four top corners are 0.3 deep in
+// the robot and its four upright edges cross the robot's floor, the chords inside 0.15 deep at
+// their middles.
 TEST(FrameCheck, FindsObstacleVerticesAndEdgesInsideTheRobot) {
   const SceneIndex scene(boxMesh({0.4, 1.0, -1}, {0.6, 1.2, 0.3}), 0.5);
   const FrameContacts c = checkFrame(scene, boxMesh({0, 0, 0}, {2, 2, 2}), kTolerance);

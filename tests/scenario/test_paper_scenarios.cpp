@@ -29,8 +29,8 @@ TEST(PaperScenario, ManySpheresBallSqueezesAcrossTheScreenOfSpheres) {
     ASSERT_EQ(runSoftpath("run " + config("many_spheres") + " --seed " + std::to_string(seed) +
                           " --out " + out.string() + " --set output.frames_every=20"),
               0);
-    // Sphere vertices inside the ball: 2.97 tolerances; edge chords: 2.66.
-    const nlohmann::json r = checkReachedGoal(out, {320, 3200, true, 3.5, 3.0});
+    // Edge chords over the spheres, between their vertices: 1.6 tolerances.
+    const nlohmann::json r = checkReachedGoal(out, {320, 3200, true, 1.0, 2.0});
     // It had to squeeze: no gap between the spheres is as wide as the ball.
     EXPECT_GT(r["physics"]["max_strain"].get<double>(), 0.05);
     fs::remove_all(out);

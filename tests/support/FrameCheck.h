@@ -180,8 +180,7 @@ struct FrameContacts {
 inline std::vector<std::pair<int, int>> uniqueEdges(const Mesh& m) {
   std::set<std::pair<int, int>> edges;
   for (const auto& t : m.f)
-    for (int k = 0; k < 3; ++k)
-      edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
+    for (int k = 0; k < 3; ++k) edges.insert(std::minmax(t[k], t[(k + 1) % 3]));
   return {edges.begin(), edges.end()};
 }
 
@@ -190,8 +189,8 @@ inline double meanEdgeLength(const Mesh& m, const std::vector<std::pair<int, int
   for (auto [a, b] : edges) {
     const Point& p = m.v[a];
     const Point& q = m.v[b];
-    total += std::sqrt(std::pow(p[0] - q[0], 2) + std::pow(p[1] - q[1], 2) +
-                       std::pow(p[2] - q[2], 2));
+    total +=
+        std::sqrt(std::pow(p[0] - q[0], 2) + std::pow(p[1] - q[1], 2) + std::pow(p[2] - q[2], 2));
   }
   return edges.empty() ? 1.0 : total / static_cast<double>(edges.size());
 }
