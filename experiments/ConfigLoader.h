@@ -2,7 +2,6 @@
 // Experiment config files (docs/config-reference.md): YAML -> core::ExperimentConfig,
 // every key validated, and back to JSON/YAML with every default spelled out, so that a run can be
 // repeated from the config stored in its result.json.
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,11 +24,7 @@ core::ExperimentConfig parseConfig(const std::string& yaml_text, const std::stri
                                    const std::string& base_dir,
                                    const std::vector<std::string>& overrides = {});
 
-// The fully resolved config in the YAML key structure of the config file; auto values are the
-// string "auto". Loading it back (JSON is valid YAML) gives the same config.
-nlohmann::json configToJson(const core::ExperimentConfig& cfg);
-
-// configToJson as a YAML document, keys in the order of the config reference.
+// The resolved config as a YAML document (configToJson in experiments/JsonForms.h), keys in the order of the config reference.
 std::string configToYaml(const core::ExperimentConfig& cfg);
 
 // Every dotted key path, sections included, in reference order. Keys of list items are written

@@ -5,6 +5,7 @@
 #include "experiments/ConfigAlternatives.h"
 #include "experiments/ConfigFields.h"
 #include "experiments/ConfigInternal.h"
+#include "experiments/JsonForms.h"
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
 

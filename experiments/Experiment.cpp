@@ -13,6 +13,7 @@
 #include "core/Volume.h"
 #include "experiments/ConfigLoader.h"
 #include "experiments/InputLimits.h"
+#include "experiments/JsonForms.h"
 #include "experiments/OutputWriter.h"
 #include "geometry/ExactVolume.h"
 #include "planning/RoadmapBuilder.h"
@@ -79,21 +80,21 @@ void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig&
 
 }  // namespace
 
-nlohmann::json ResolvedParameters::toJson() const {
-  return {{"radius", radius},
-          {"edge_stiffness", edge_stiffness},
-          {"nRT", nRT},
-          {"goal_tolerance", goal_tolerance},
-          {"contact_tolerance", contact_tolerance},
-          {"lookahead", lookahead},
-          {"path_damping", path_damping},
-          {"explicit_dt_limit", explicit_dt_limit},
-          {"atol", atol},
-          {"centering_distance", centering_distance},
-          {"prune_radius", prune_radius},
-          {"sampler_distance", sampler_distance},
-          {"retract_distance", retract_distance},
-          {"squeeze_radius", squeeze_radius}};
+nlohmann::json resolvedToJson(const ResolvedParameters& r) {
+  return {{"radius", r.radius},
+          {"edge_stiffness", r.edge_stiffness},
+          {"nRT", r.nRT},
+          {"goal_tolerance", r.goal_tolerance},
+          {"contact_tolerance", r.contact_tolerance},
+          {"lookahead", r.lookahead},
+          {"path_damping", r.path_damping},
+          {"explicit_dt_limit", r.explicit_dt_limit},
+          {"atol", r.atol},
+          {"centering_distance", r.centering_distance},
+          {"prune_radius", r.prune_radius},
+          {"sampler_distance", r.sampler_distance},
+          {"retract_distance", r.retract_distance},
+          {"squeeze_radius", r.squeeze_radius}};
 }
 
 planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
@@ -239,13 +240,15 @@ namespace {
 class RunRecorder final : public planning::PathQueryObserver {
  public:
   RunRecorder(OutputWriter& out, const core::SpringNetwork& robot, int frames_every, bool progress,
-              const Eigen::Vector3d& goal, double exact_V0)
+              const Eigen::Vector3d& goal, double exact_V0,
+              const std::function<void(const planning::StepRecord&)>& on_step)
       : out_(out),
         robot_(robot),
         frames_every_(frames_every),
         progress_(progress),
         goal_(goal),
-        exact_V0_(exact_V0) {}
+        exact_V0_(exact_V0),
+        on_step_(on_step) {}
 
   void onPath(const std::vector<int>& ids) override { paths.push_back(ids); }
   void onPrune(int, int, const std::string&) override { ++prunes; }
@@ -262,6 +265,7 @@ class RunRecorder final : public planning::PathQueryObserver {
                    r.t, (r.centroid - goal_).norm(), prunes);
       std::fflush(stdout);
     }
+    if (on_step_) on_step_(r);
   }
   void finishProgress() const {
     if (progress_) std::fprintf(stdout, "\r%80s\r", "");
@@ -287,6 +291,7 @@ class RunRecorder final : public planning::PathQueryObserver {
   bool progress_;
   Eigen::Vector3d goal_;
   double exact_V0_;
+  const std::function<void(const planning::StepRecord&)>& on_step_;
   Clock::time_point last_print_ = Clock::now();
 };
 
@@ -410,7 +415,7 @@ nlohmann::json resultJson(const PreparedExperiment& e, const planning::Roadmap& 
                   {"max_pressure_change", r.max_pressure_change},
                   {"simulated_time", r.simulated_time}};
   j["roadmap"] = roadmapJson(roadmap, query);
-  j["resolved"] = e.resolved.toJson();
+  j["resolved"] = resolvedToJson(e.resolved);
   j["warnings"] = e.warnings;
   j["config"] = configToJson(cfg);
   return j;
@@ -487,7 +492,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   path_query.setVolumeMethod(volume_method.get());
   const Eigen::VectorXd X0 = robot.restPositions();
   RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal,
-                       geometry::exactVolume(robot.surface(X0)));
+                       geometry::exactVolume(robot.surface(X0)), options.on_step);
   recordRestState(out, e, dynamics, X0, query.start);
   const planning::PathQueryOutcome r =
       path_query.run(X0, Eigen::VectorXd::Zero(X0.size()), &recorder, options.interrupt);
@@ -509,7 +514,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
 
   RunSummary s;
   s.exit_code = r.success ? 0 : 1;
-  s.result = j;
+  s.result_json = j.dump();
   s.line = summaryLine(cfg, options, roadmap, query, r, times);
   return s;
 }

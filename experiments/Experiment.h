@@ -3,8 +3,8 @@
 // every "auto" parameter resolved against the robot's size and mass, and the start and goal
 // checked against the obstacles. Shared by `softpath run` and `softpath validate`.
 #include <atomic>
+#include <functional>
 #include <memory>
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "core/Config.h"
@@ -16,7 +16,8 @@
 
 namespace softpath::experiments {
 
-// The numbers the simulation actually uses, after "auto" is resolved (written to result.json).
+// The numbers the simulation actually uses, after "auto" is resolved (written to result.json;
+// resolvedToJson in experiments/JsonForms.h).
 struct ResolvedParameters {
   double radius = 0;          // characteristic radius R of the robot (sphere of its volume)
   double edge_stiffness = 0;  // springs.stiffness * mass
@@ -29,7 +30,6 @@ struct ResolvedParameters {
   double sampler_distance = 0;    // roadmap.sampler_distance
   double retract_distance = 0;    // roadmap.retract_distance
   double squeeze_radius = 0;      // roadmap.squeeze_radius (auto: the robot's half thickness)
-  nlohmann::json toJson() const;
 };
 
 struct PreparedExperiment {
@@ -50,11 +50,14 @@ struct RunOptions {
   std::string out_dir;
   bool progress = false;  // a progress line on the terminal
   const std::atomic<bool>* interrupt = nullptr;
+  // Called after each step's log row and frame are written, on the thread that runs; to stop the
+  // run, set *interrupt (it ends as a signal does: "interrupted", output written).
+  std::function<void(const planning::StepRecord&)> on_step;
 };
 
 struct RunSummary {
   int exit_code = 1;  // 0 goal reached, 1 honest failure
-  nlohmann::json result;
+  std::string result_json;  // result.json's text
   std::string line;  // one-line summary
 };
 

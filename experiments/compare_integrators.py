@@ -5,8 +5,14 @@ Runs every configuration of ROWS --reps times in interleaved order (the machine 
 noisy: only ratios within one run mean something) and prints docs/performance.md's table, medians,
 with explicit's row of the same stiffness as the baseline.
   experiments/compare_integrators.py --binary build/experiments/softpath [--reps 3] [--out DIR]
+With the Python module on PYTHONPATH (PYTHONPATH=build/python, docs/python.md) the runs are made
+in this process through it; without it, or with --cli, through the binary.
 """
 import argparse, json, os, pathlib, statistics, subprocess, sys
+try:
+    import softpath
+except ImportError:
+    softpath = None
 
 here = pathlib.Path(__file__).resolve().parent
 ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -16,9 +22,12 @@ ap.add_argument('--reps', type=int, default=3)
 ap.add_argument('--out', default='/tmp/softpath_compare_integrators', help='scratch output directory')
 ap.add_argument('--match', action='append', default=[],
                 help='run only the configurations whose name contains this (repeatable); explicit always runs')
+ap.add_argument('--cli', action='store_true', help='run through the binary even when the Python module imports')
 a = ap.parse_args()
+if a.cli:
+    softpath = None
 B, C = a.binary, a.config
-if not os.access(B, os.X_OK):
+if softpath is None and not os.access(B, os.X_OK):
     print(f'error: {B}: no softpath binary (build first, or pass --binary)', file=sys.stderr)
     sys.exit(2)
 if not os.path.isfile(C):
@@ -56,16 +65,21 @@ if a.match:
 res={i:[] for i in range(len(rows))}
 for rep in range(a.reps):
   for i,(k,name,sets) in enumerate(rows):
-    args=[B,'run',C,'--out',a.out,'--quiet','--set','output.frames_every=0','--set',f'robot.springs.stiffness={k}']
-    for s in sets: args+=['--set',s]
-    result=os.path.join(a.out,'result.json')
-    if os.path.exists(result): os.remove(result)
-    proc=subprocess.run(args,stdout=subprocess.DEVNULL,stderr=subprocess.PIPE,text=True)
-    if not os.path.exists(result):
+    overrides=['output.frames_every=0',f'robot.springs.stiffness={k}']+sets
+    if softpath is not None:
+      r=softpath.run(C,out=a.out,overrides=overrides).result
+    else:
+      args=[B,'run',C,'--out',a.out,'--quiet']
+      for s in overrides: args+=['--set',s]
+      result=os.path.join(a.out,'result.json')
+      if os.path.exists(result): os.remove(result)
+      proc=subprocess.run(args,stdout=subprocess.DEVNULL,stderr=subprocess.PIPE,text=True)
+      if not os.path.exists(result):
         print(f'error: {name} (stiffness {k}) wrote no result.json, exit code {proc.returncode}: {proc.stderr.strip()}',
               file=sys.stderr)
         sys.exit(1)
-    r=json.load(open(result)); t=r['timing']; p=r['physics']
+      r=json.load(open(result))
+    t=r['timing']; p=r['physics']
     res[i].append(dict(ok=r['stopped']=='goal',stopped=r['stopped'],steps=t['steps'],replans=r['path']['replans'],
       wps=t['simulation_s']/max(p['simulated_time'],1e-12),intms=1e3*t['integrator_s']/max(t['steps'],1),contms=1e3*t['contact_s']/max(t['steps'],1),
       strain=p['max_strain'],vol=p['max_volume_error'],pen=p['max_penetration']))

@@ -17,6 +17,7 @@
 #include "experiments/ConfigLoader.h"
 #include "experiments/ConfigReference.h"
 #include "experiments/Experiment.h"
+#include "experiments/JsonForms.h"
 #include "experiments/SelfExecutable.h"
 #include "experiments/SlurmArray.h"
 #include "experiments/StopSignals.h"
@@ -180,7 +181,7 @@ int cmdValidate(const std::string& config_path) {
       static_cast<int>(robot.springs().size()), robot.numEdgeSprings(), robot.restVolume(),
       geometry::exactVolume(robot.surface(robot.restPositions())), robot.characteristicRadius(),
       robot.totalMass());
-  std::printf("  resolved: %s\n", e.resolved.toJson().dump().c_str());
+  std::printf("  resolved: %s\n", experiments::resolvedToJson(e.resolved).dump().c_str());
   for (const auto& w : e.warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;
 }

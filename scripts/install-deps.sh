@@ -13,7 +13,8 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libcgal-dev libgmp-dev libmpfr-dev libompl-dev libboost-filesystem-dev libboost-serialization-dev \
   libboost-system-dev libboost-program-options-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy ompl-demos \
-  chromium chromium-driver clang clang-format libclang-rt-14-dev
+  chromium chromium-driver clang clang-format libclang-rt-14-dev \
+  pybind11-dev python3-dev python3-pytest libassimp-dev
 # Debian's nodejs and npm, unless a Node.js that carries its own npm is installed already (such
 # packages conflict with Debian's npm).
 if ! command -v npm >/dev/null 2>&1; then

@@ -8,7 +8,7 @@ function(softpath_layer_tests layer)
     return()
   endif()
   add_executable(${layer}_tests ${sources})
-  target_link_libraries(${layer}_tests PRIVATE ${ARGN} GTest::gtest_main softpath_warnings)
+  target_link_libraries(${layer}_tests PRIVATE ${ARGN} nlohmann_json::nlohmann_json GTest::gtest_main softpath_warnings)
   target_include_directories(${layer}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${layer}_tests PRIVATE
     SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -37,7 +37,7 @@ find_package(benchmark REQUIRED)
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(bench_sources)
   add_executable(softpath_bench ${bench_sources})
-  target_link_libraries(softpath_bench PRIVATE softpath_experiments benchmark::benchmark fcl softpath_warnings)
+  target_link_libraries(softpath_bench PRIVATE softpath_experiments nlohmann_json::nlohmann_json benchmark::benchmark fcl softpath_warnings)
   target_compile_definitions(softpath_bench PRIVATE SOFTPATH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_include_directories(softpath_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
@@ -103,4 +103,33 @@ else()
   add_test(NAME cluster_slurm_sweep
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm_sweep.sh $<TARGET_FILE:softpath> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cluster_slurm_sweep PROPERTIES LABELS cluster TIMEOUT 240 RESOURCE_LOCK slurm_ports)
+endif()
+
+# softpath as a library: install into a temporary prefix, compile every installed header alone,
+# build examples/consumer with find_package(softpath) against it and run Ball in Cup
+# (docs/library.md). Offline: the consumer finds only what is installed on the machine.
+set(softpath_consumer_flags "")
+if(SOFTPATH_SANITIZE)
+  set(softpath_consumer_flags "-fsanitize=address,undefined")
+endif()
+add_test(NAME install.consume
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/test_install_consume.sh ${CMAKE_COMMAND}
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} ${CMAKE_GENERATOR}
+                 "${softpath_consumer_flags}")
+set_tests_properties(install.consume PROPERTIES LABELS install TIMEOUT 600)
+
+# The Python module (label python, docs/python.md): Ball in Cup from Python against the CLI,
+# bad input, callbacks, Ctrl-C and the GIL, with PYTHONPATH at the build tree's package. With
+# SOFTPATH_PYTHON=ON but no pybind11 the test fails saying so rather than passing unseen; a
+# sanitizer build has no module (python/CMakeLists.txt).
+if(SOFTPATH_PYTHON_AVAILABLE)
+  add_test(NAME python.module
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+                   ${SOFTPATH_PYTHON_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_softpath.py
+                   --binary $<TARGET_FILE:softpath> --source ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python.module PROPERTIES LABELS python TIMEOUT 300)
+elseif(SOFTPATH_PYTHON AND NOT SOFTPATH_SANITIZE)
+  add_test(NAME python.module COMMAND sh -c
+    "echo 'python.module needs pybind11-dev and python3-dev: bash scripts/install-deps.sh, then reconfigure'; exit 1")
+  set_tests_properties(python.module PROPERTIES LABELS python)
 endif()

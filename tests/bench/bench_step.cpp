@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "experiments/ConfigLoader.h"
 #include "experiments/Experiment.h"
@@ -117,10 +118,10 @@ void BM_BallInCupRun(benchmark::State& state, std::vector<std::string> sets) {
   opt.out_dir = (std::filesystem::temp_directory_path() / "softpath_bench_run").string();
   double mean_step = 0, steps = 0;
   for (auto _ : state) {
-    const auto summary = experiments::runExperiment(e, opt);
-    mean_step = summary.result["timing"]["mean_step_s"];
-    steps = summary.result["timing"]["steps"];
-    if (!summary.result["success"].get<bool>())
+    const auto result = nlohmann::json::parse(experiments::runExperiment(e, opt).result_json);
+    mean_step = result["timing"]["mean_step_s"];
+    steps = result["timing"]["steps"];
+    if (!result["success"].get<bool>())
       state.SkipWithError("Ball in Cup did not reach the goal");
   }
   state.counters["mean_step_ms"] = 1e3 * mean_step;

@@ -74,6 +74,42 @@ function cursorColumns(png) {
   return cols;
 }
 
+// At a window size: every control of the side panel, the bar and the plots lies inside the window
+// horizontally (the side panel scrolls vertically) and shows its whole text (scrollWidth within
+// clientWidth), so that no label reads "obsta" or "roadr".
+async function checkLayout(browser, html, width, height) {
+  const context = await browser.newContext({ viewport: { width, height }, deviceScaleFactor: 1 });
+  try {
+    const page = await context.newPage();
+    await page.goto(pathToFileURL(html).href);
+    await page.waitForFunction(() => window.softpath && (window.softpath.ready || window.softpath.error), null, { timeout: 60000 });
+    const layout = await page.evaluate(() => {
+      const W = window.innerWidth;
+      const H = window.innerHeight;
+      const bad = [];
+      const name = (e) => `${e.tagName.toLowerCase()}${e.id ? '#' + e.id : ''} "${(e.textContent || e.value || '').trim().slice(0, 24)}"`;
+      const els = [...document.querySelectorAll('#side label, #side h2, #side select, #side input, #side td, #bar button, #bar select, #bar input, #frameLabel, .plot canvas')];
+      for (const e of els) {
+        const r = e.getBoundingClientRect();
+        if (r.width === 0 && r.height === 0) continue;
+        if (r.left < -0.5 || r.right > W + 0.5) bad.push(`${name(e)} spans x ${r.left.toFixed(0)}..${r.right.toFixed(0)} of ${W}`);
+        if (!e.closest('#side') && (r.top < -0.5 || r.bottom > H + 0.5)) bad.push(`${name(e)} spans y ${r.top.toFixed(0)}..${r.bottom.toFixed(0)} of ${H}`);
+        if (e.clientWidth > 0 && e.scrollWidth > e.clientWidth + 1) bad.push(`${name(e)} is cut: ${e.scrollWidth} px of text in ${e.clientWidth}`);
+      }
+      const side = document.getElementById('side');
+      if (side.scrollWidth > side.clientWidth + 1) bad.push(`the side panel overflows sideways (${side.scrollWidth} > ${side.clientWidth})`);
+      const view = document.getElementById('view').getBoundingClientRect();
+      return { bad, count: els.length, sideWidth: side.getBoundingClientRect().width, view: [view.width, view.height] };
+    });
+    check(layout.count > 20 && layout.bad.length === 0,
+      `at ${width}x${height} the ${layout.count} labels and controls are whole and inside the window (side panel ${layout.sideWidth.toFixed(0)} px, view ${layout.view.map((v) => v.toFixed(0)).join('x')})`,
+      layout.bad.slice(0, 8).join('\n'));
+    check(layout.view[0] >= 0.45 * width && layout.view[1] >= 0.4 * height, `at ${width}x${height} the 3D view keeps most of the window`);
+  } finally {
+    await context.close();
+  }
+}
+
 async function main() {
   const t0 = Date.now();
   const work = fs.mkdtempSync(path.join(os.tmpdir(), 'softpath-browser-'));
@@ -274,6 +310,8 @@ async function main() {
       check(de.inside > 100 && de.outside === 0, `per-spring strain colouring redraws the robot (${de.inside} pixels)`, `${de.outside} outside`);
 
       check(errors.length === 0, 'no console errors', errors.join('\n'));
+      // Small windows: 800x600 (the smallest supported), a laptop's 1366x768 and 1280x720.
+      for (const [w, h] of [[800, 600], [1366, 768], [1280, 720]]) await checkLayout(browser, html, w, h);
     } finally {
       await browser.close();
     }

@@ -11,6 +11,7 @@
 #include "core/ConfigFields.h"
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
+#include "experiments/JsonForms.h"
 #include "experiments/ConfigReference.h"
 #include "geometry/ConfigFields.h"
 #include "planning/ConfigFields.h"

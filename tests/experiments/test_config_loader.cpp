@@ -14,6 +14,7 @@
 
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
+#include "experiments/JsonForms.h"
 
 namespace fs = std::filesystem;
 using softpath::core::ExperimentConfig;
