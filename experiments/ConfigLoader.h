@@ -24,7 +24,8 @@ core::ExperimentConfig parseConfig(const std::string& yaml_text, const std::stri
                                    const std::string& base_dir,
                                    const std::vector<std::string>& overrides = {});
 
-// The resolved config as a YAML document (configToJson in experiments/JsonForms.h), keys in the order of the config reference.
+// The resolved config as a YAML document (configToJson in experiments/JsonForms.h), keys in the
+// order of the config reference.
 std::string configToYaml(const core::ExperimentConfig& cfg);
 
 // Every dotted key path, sections included, in reference order. Keys of list items are written

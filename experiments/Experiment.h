@@ -56,9 +56,9 @@ struct RunOptions {
 };
 
 struct RunSummary {
-  int exit_code = 1;  // 0 goal reached, 1 honest failure
+  int exit_code = 1;        // 0 goal reached, 1 honest failure
   std::string result_json;  // result.json's text
-  std::string line;  // one-line summary
+  std::string line;         // one-line summary
 };
 
 // Runs roadmap, path estimate, simulation; writes the output directory

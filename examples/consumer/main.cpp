@@ -16,8 +16,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    sx::PreparedExperiment experiment =
-        sx::prepareExperiment(sx::loadConfig(argv[1], std::vector<std::string>(argv + 3, argv + argc)));
+    sx::PreparedExperiment experiment = sx::prepareExperiment(
+        sx::loadConfig(argv[1], std::vector<std::string>(argv + 3, argv + argc)));
     sx::RunOptions options;
     options.out_dir = argv[2];
     int steps = 0;

@@ -121,8 +121,7 @@ void BM_BallInCupRun(benchmark::State& state, std::vector<std::string> sets) {
     const auto result = nlohmann::json::parse(experiments::runExperiment(e, opt).result_json);
     mean_step = result["timing"]["mean_step_s"];
     steps = result["timing"]["steps"];
-    if (!result["success"].get<bool>())
-      state.SkipWithError("Ball in Cup did not reach the goal");
+    if (!result["success"].get<bool>()) state.SkipWithError("Ball in Cup did not reach the goal");
   }
   state.counters["mean_step_ms"] = 1e3 * mean_step;
   state.counters["steps"] = steps;
