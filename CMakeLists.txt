@@ -14,6 +14,7 @@ option(SOFTPATH_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(SOFTPATH_BUILD_TESTS "Build the tests and benchmarks" ON)
 option(SOFTPATH_FUZZ "Build only the libFuzzer targets of tests/fuzz (requires clang)" OFF)
 option(SOFTPATH_PYTHON "Build the Python module (import softpath; needs pybind11-dev python3-dev)" ON)
+option(SOFTPATH_ASSIMP "Read COLLADA, glTF, 3DS, FBX, ... meshes through Assimp (needs libassimp-dev)" ON)
 option(SOFTPATH_WERROR "Treat compiler warnings in softpath's own code as errors (CI)" OFF)
 
 find_program(CCACHE_PROGRAM ccache)

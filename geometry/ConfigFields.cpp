@@ -16,7 +16,10 @@ const FieldTable<MeshObstacleConfig>& meshObstacleFields() {
       "obstacles[]",
       "One obstacle: exactly one of `mesh`, `sphere`, `box`, `cup`.",
       {
-          core::fileField<M>("mesh", &M::mesh, "A triangle mesh file (OBJ, OFF, STL or PLY)."),
+          core::fileField<M>("mesh", &M::mesh,
+                             "A triangle mesh file: OBJ, OFF, STL, PLY, or through Assimp COLLADA, "
+                             "glTF/GLB, 3DS, FBX and "
+                             "the rest it imports (usage.md#mesh-files)."),
           core::numberField<M>("scale", &M::scale, Bound::Positive, "",
                                "Uniform scale applied to the mesh (mesh obstacles only)."),
           core::vectorField<M>(
@@ -125,7 +128,9 @@ const FieldTable<RobotShapeConfig>& meshShapeFields() {
       {
           core::fileField<R>(
               "mesh", &R::mesh,
-              "A closed, outward-oriented triangle mesh file (OBJ, OFF, STL or PLY)."),
+              "A closed, outward-oriented triangle mesh file: OBJ, OFF, STL, PLY, or through "
+              "Assimp "
+              "COLLADA, glTF/GLB, 3DS, FBX and the rest it imports (usage.md#mesh-files)."),
       }};
   return table;
 }

@@ -28,6 +28,10 @@ void checkPlyFile(const std::string& path, std::uintmax_t fileSize);
 // std::map, where a NaN compares equal to everything and silently becomes some other vertex.
 void checkBinaryStlFinite(const std::string& path, std::uintmax_t fileSize);
 
+// A COLLADA or glTF (and GLB) file's declared counts, byte lengths and index lists against its
+// size, before Assimp allocates by them (SceneFileChecks.cpp); other files pass.
+void checkSceneFile(const std::string& path, std::uintmax_t fileSize);
+
 // A vertex coordinate beyond +-core::kMaxCoordinate (InputLimits.h).
 void checkCoordinate(const std::string& path, std::size_t vertex, double x, double y, double z);
 

@@ -9,10 +9,8 @@ namespace softpath::geometry {
 
 const std::vector<MeshReader>& meshReaders() {
   static const std::vector<MeshReader> readers = {
-      cgalObjReader(),
-      cgalOffReader(),
-      cgalStlReader(),
-      cgalPlyReader(),
+      cgalObjReader(),       cgalOffReader(),    cgalStlReader(), cgalPlyReader(),
+      assimpColladaReader(), assimpGltfReader(), assimpReader(),
   };
   return readers;
 }

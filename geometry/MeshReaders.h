@@ -51,5 +51,8 @@ MeshReader cgalObjReader();  // CgalMeshReaders.cpp
 MeshReader cgalOffReader();
 MeshReader cgalStlReader();
 MeshReader cgalPlyReader();
+MeshReader assimpColladaReader();  // AssimpMeshReader.cpp (NoAssimpMeshReader.cpp without Assimp)
+MeshReader assimpGltfReader();
+MeshReader assimpReader();  // every other format Assimp imports
 
 }  // namespace softpath::geometry

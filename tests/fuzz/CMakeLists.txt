@@ -1,4 +1,5 @@
-# libFuzzer targets (SOFTPATH_FUZZ=ON, clang): the config loader, the mesh readers, the viewer's
+# libFuzzer targets (SOFTPATH_FUZZ=ON, clang): the config loader, the mesh readers (CGAL's four and
+# Assimp's COLLADA and GLB), the viewer's
 # JSON and OBJ readers and the sweep file, built
 # from their own sources over the layers they need (the loader's choice lists come from the
 # planning registries; the mesh readers are geometry's), under ASan and UBSan.
@@ -14,7 +15,7 @@ target_compile_definitions(softpath_fuzz_inputs PRIVATE SOFTPATH_SOURCE_DIR="${P
 target_include_directories(softpath_fuzz_inputs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(softpath_fuzz_inputs PUBLIC softpath_planning softpath_geometry softpath_core nlohmann_json::nlohmann_json
                       PRIVATE yaml-cpp CGAL::CGAL softpath_warnings)
-foreach(target config obj off stl ply viewer_json viewer_obj sweep)
+foreach(target config obj off stl ply dae glb viewer_json viewer_obj sweep)
   add_executable(fuzz_${target} ${CMAKE_CURRENT_SOURCE_DIR}/targets/fuzz_${target}.cpp)
   target_link_libraries(fuzz_${target} PRIVATE softpath_fuzz_inputs softpath_warnings)
   target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -12,8 +12,9 @@ namespace softpath::fuzz {
 // Returns true when the config was accepted, false on core::InputError.
 bool loadConfigBytes(const std::uint8_t* data, std::size_t size);
 
-// The bytes as a mesh file with extension `ext` (".obj", ".off", ".stl", ".ply"), read by
-// geometry::loadMesh as an obstacle and then as a robot. Returns true when both accepted it.
+// The bytes as a mesh file with extension `ext` (".obj", ".off", ".stl", ".ply", ".dae", ".glb"),
+// read by geometry::loadMesh as an obstacle and then as a robot. Returns true when both accepted
+// it.
 bool loadMeshBytes(const std::uint8_t* data, std::size_t size, const std::string& ext);
 
 // The bytes as a run's result.json (and again as its roadmap.json) for `softpath view`

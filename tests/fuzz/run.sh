@@ -11,7 +11,7 @@ seconds=${2:-30}
 runs=${3:--1}
 src=$(cd "$(dirname "$0")" && pwd)
 failed=()
-for target in config obj off stl ply viewer_json viewer_obj sweep; do
+for target in config obj off stl ply dae glb viewer_json viewer_obj sweep; do
   bin="$build/tests/fuzz/fuzz_$target"
   work="$build/fuzz-corpus/$target"
   artifacts="$build/fuzz-artifacts/$target"

@@ -83,6 +83,17 @@ TEST(FuzzRegressions, PlyInputsLoadOrFailCleanly) {
   EXPECT_TRUE(r.at("corpus/tetra_binary.ply"));
 }
 
+// COLLADA and binary glTF through Assimp (geometry/AssimpMeshReader.cpp): the tetrahedra are a
+// closed robot as well as an obstacle.
+TEST(FuzzRegressions, ColladaAndGlbInputsLoadOrFailCleanly) {
+  for (const char* target : {"dae", "glb"}) {
+    SCOPED_TRACE(target);
+    const auto r = replay(target);
+    ASSERT_GE(r.size(), 2u);
+    EXPECT_TRUE(r.at(std::string("corpus/tetra.") + target));
+  }
+}
+
 // Every input under regressions/ once crashed or hung a reader; all of them are bad input, so
 // each must now be refused with a clean error (a hang would stop this test: ctest's timeout).
 TEST(FuzzRegressions, EveryFormerCrashIsRefusedAsBadInput) {
