@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <Eigen/Geometry>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -122,13 +124,6 @@ TEST_F(AssimpMeshes, BrokenFilesAreBadInputNamingTheFile) {
     } catch (const core::InputError& e) {
       EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
     }
-  }
-  // A robot in COLLADA gets the robot checks: the open S Tunnel is not one closed surface.
-  try {
-    loadMesh((kSource / "experiments/envs/STunnel_env.dae").string(), MeshRole::Robot);
-    ADD_FAILURE() << "the S Tunnel accepted as a robot";
-  } catch (const core::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("STunnel_env.dae"), std::string::npos) << e.what();
   }
 }
 

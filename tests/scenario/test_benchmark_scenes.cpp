@@ -44,14 +44,15 @@ TEST(BenchmarkScene, PeanutDownAHelicalTube) { runScene("helix", 1); }
 
 // The S Tunnel from COLLADA (experiments/stunnel_collada.yaml, read through Assimp) and from
 // binary glTF with the robot from glTF (placed at robot.start whatever its node's translation):
-// the same 56 obstacle
-// and 500 robot triangles as the OBJ scene, and the robot down the tunnel with every frame clean.
+// the same 56 obstacle and 500 robot triangles as the OBJ scene, and the robot down the tunnel,
+// every node outside the tunnel; edge chords reach 8 contact tolerances into the other surface
+// at the S bends (measured 0.044 against 0.0054; docs/contact.md), bounded at 10.
 TEST(BenchmarkScene, EllipsoidDownTheSTunnelFromColladaAndGltf) {
   const std::string source = SOFTPATH_SOURCE_DIR;
   const std::string config = source + "/experiments/stunnel_collada.yaml";
   const fs::path dae = scratch("stunnel_collada");
   ASSERT_EQ(runSoftpath("run " + config + " --out " + dae.string()), 0);
-  checkReachedGoal(dae, {500, 56, true});
+  checkReachedGoal(dae, {500, 56, true, 1.0, 10.0});
   fs::remove_all(dae);
   const fs::path glb = scratch("stunnel_glb");
   ASSERT_EQ(runSoftpath("run " + config + " --out " + glb.string() +
@@ -59,6 +60,6 @@ TEST(BenchmarkScene, EllipsoidDownTheSTunnelFromColladaAndGltf) {
                         "/tests/geometry/data/STunnel_env.glb --set robot.shape.mesh=" + source +
                         "/tests/geometry/data/stunnel_ellipsoid_moved.gltf"),
             0);
-  checkReachedGoal(glb, {500, 56, true});
+  checkReachedGoal(glb, {500, 56, true, 1.0, 10.0});
   fs::remove_all(glb);
 }
