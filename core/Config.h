@@ -81,6 +81,18 @@ struct SpringsConfig {
   double bending = 0.0;
 };
 
+// The skin's material (robot.material): the plain mass-spring network of the paper, or a
+// membrane of St. Venant-Kirchhoff triangles whose moduli are per unit area, so that the same
+// material behaves the same at any mesh resolution.
+struct MaterialConfig {
+  std::string model = "springs";  // springs | membrane
+  // Young's modulus [Pa] and shell thickness [L] of the membrane; their product is its stretch
+  // modulus. auto: the stretch modulus of the spring network's lattice, 2 k_edge / sqrt(3).
+  double youngs_modulus = kAuto;
+  double thickness = kAuto;    // auto: 1 (youngs_modulus is then the stretch modulus itself)
+  double poisson = 1.0 / 3.0;  // the spring lattice's; in [0, 0.5)
+};
+
 struct PressureConfig {
   double nRT = kAuto;       // auto: nRT = bulk_ratio * (k_edge / R) * V0
   double bulk_ratio = 4.0;  // gas bulk modulus nRT/V0 in units of k_edge / R
@@ -97,6 +109,7 @@ struct RobotConfig {
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   double mass = 1.0;
   SpringsConfig springs;
+  MaterialConfig material;
   PressureConfig pressure;
   LimitsConfig limits;
 };

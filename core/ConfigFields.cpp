@@ -73,6 +73,37 @@ const FieldTable<SpringsConfig>& springsFields() {
   return table;
 }
 
+std::vector<std::string> materialModels() { return {"springs", "membrane"}; }
+
+const FieldTable<MaterialConfig>& materialFields() {
+  static const FieldTable<MaterialConfig> table{
+      "robot.material",
+      "The skin's material.",
+      {
+          choiceField<MaterialConfig>(
+              "model", &MaterialConfig::model, materialModels,
+              "*springs*: the paper's mass-spring network, a spring of k_edge on every edge. "
+              "*membrane*: one St. Venant-Kirchhoff triangle per face, of the moduli below per "
+              "unit area, so that a finer mesh of the same material is the same material; the "
+              "edge springs then only measure strain (`robot.limits.max_strain`). Bending springs "
+              "(`robot.springs.bending`) work with both. `simulation.refactor: never` needs "
+              "*springs*."),
+          autoField<MaterialConfig>(
+              "youngs_modulus", &MaterialConfig::youngs_modulus, Bound::Positive, "Pa = N/L²",
+              "Young's modulus of the membrane. *auto*: the stretch modulus (Young's modulus × "
+              "thickness) of the spring lattice of equilateral triangles, 2 k_edge / √3, so that "
+              "*membrane* reproduces *springs* on a regular mesh."),
+          autoField<MaterialConfig>("thickness", &MaterialConfig::thickness, Bound::Positive, "L",
+                                    "Shell thickness of the membrane: its stretch modulus is "
+                                    "`youngs_modulus` × thickness. *auto*: 1, so that "
+                                    "`youngs_modulus` is the stretch modulus itself (N/L)."),
+          numberField<MaterialConfig>("poisson", &MaterialConfig::poisson, Bound::NonNegative, "",
+                                      "Poisson's ratio of the membrane, below 0.5; 1/3 is the "
+                                      "spring lattice's."),
+      }};
+  return table;
+}
+
 const FieldTable<PressureConfig>& pressureFields() {
   static const FieldTable<PressureConfig> table{
       "robot.pressure",

@@ -135,6 +135,8 @@ void checkFields(const S& section, const FieldTable<S>& table) {
 
 // The tables of core's own sections.
 const FieldTable<SpringsConfig>& springsFields();
+const FieldTable<MaterialConfig>& materialFields();
+std::vector<std::string> materialModels();
 const FieldTable<PressureConfig>& pressureFields();
 const FieldTable<LimitsConfig>& limitsFields();
 const FieldTable<OutputConfig>& outputFields();

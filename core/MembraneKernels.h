@@ -78,8 +78,7 @@ inline double membraneEnergy(const MembraneRest& r, const MembraneLame& m,
 
 // dW/dx_a for a = 0, 1, 2: A0 P g_a with P = F S (first Piola-Kirchhoff) and g_a =
 // gradRows.row(a)^T.
-inline std::array<Eigen::Vector3d, 3> membraneGradient(const MembraneRest& r,
-                                                       const MembraneLame& m,
+inline std::array<Eigen::Vector3d, 3> membraneGradient(const MembraneRest& r, const MembraneLame& m,
                                                        const Eigen::Vector3d& x0,
                                                        const Eigen::Vector3d& x1,
                                                        const Eigen::Vector3d& x2) {
@@ -106,7 +105,8 @@ inline Eigen::Matrix<double, 9, 9> membraneHessian(const MembraneRest& r, const 
       Eigen::Matrix<double, 3, 2> dF = Eigen::Matrix<double, 3, 2>::Zero();
       dF.row(c) = r.gradRows.row(b);
       const Eigen::Matrix2d dE = 0.5 * (dF.transpose() * F + F.transpose() * dF);
-      const Eigen::Matrix2d dS = 2 * m.mu * dE + m.lambda * dE.trace() * Eigen::Matrix2d::Identity();
+      const Eigen::Matrix2d dS =
+          2 * m.mu * dE + m.lambda * dE.trace() * Eigen::Matrix2d::Identity();
       const Eigen::Matrix<double, 3, 2> dP = dF * S + F * dS;
       for (int a = 0; a < 3; ++a)
         H.block<3, 1>(3 * a, 3 * b + c) = r.area * dP * r.gradRows.row(a).transpose();

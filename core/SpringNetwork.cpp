@@ -19,6 +19,8 @@ SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams
   if (n < 4 || rest.numFaces() < 4) throw std::invalid_argument("SpringNetwork: mesh too small");
   if (!(p.mass > 0) || !(p.edge_stiffness > 0) || !(p.bending_fraction >= 0))
     throw std::invalid_argument("SpringNetwork: mass and stiffness must be positive");
+  if (p.membrane && !(p.membrane_lame.mu > 0 && p.membrane_lame.lambda >= 0))
+    throw std::invalid_argument("SpringNetwork: membrane moduli must be positive");
   rest_ = stackPositions(rest);
 
   // Lumped masses: each vertex takes a third of the area of its faces.
@@ -46,7 +48,7 @@ SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams
   };
   for (const auto& [edge, opp] : opposite) {
     const double L = restLength(edge.first, edge.second);
-    springs_.push_back({edge.first, edge.second, L, p.edge_stiffness, false});
+    springs_.push_back({edge.first, edge.second, L, p.membrane ? 0.0 : p.edge_stiffness, false});
     longest_edge_ = std::max(longest_edge_, L);
   }
   num_edge_springs_ = static_cast<int>(springs_.size());
@@ -56,6 +58,13 @@ SpringNetwork::SpringNetwork(const TriangleMesh& rest, const SpringNetworkParams
       springs_.push_back({std::min(opp[0], opp[1]), std::max(opp[0], opp[1]),
                           restLength(opp[0], opp[1]), p.bending_fraction * p.edge_stiffness, true});
     }
+  }
+  if (p.membrane) {
+    lame_ = p.membrane_lame;
+    membrane_.reserve(faces_.rows());
+    for (int f = 0; f < faces_.rows(); ++f)
+      membrane_.push_back(membraneRest(rest.vertex(faces_(f, 0)), rest.vertex(faces_(f, 1)),
+                                       rest.vertex(faces_(f, 2))));
   }
   rest_volume_ = prismVolume(rest_, faces_);
   if (!(rest_volume_ > 0))
@@ -89,6 +98,9 @@ double SpringNetwork::elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) 
   double E = 0;
   for (const Spring& s : springs_)
     E += springEnergy(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length, s.stiffness);
+  for (std::size_t f = 0; f < membrane_.size(); ++f)
+    E += membraneEnergy(membrane_[f], lame_, X.segment<3>(3 * faces_(f, 0)),
+                        X.segment<3>(3 * faces_(f, 1)), X.segment<3>(3 * faces_(f, 2)));
   return E;
 }
 
@@ -99,6 +111,12 @@ void SpringNetwork::addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& 
         springForceOnJ(X.segment<3>(3 * s.i), X.segment<3>(3 * s.j), s.rest_length, s.stiffness);
     g.segment<3>(3 * s.j) -= fj;
     g.segment<3>(3 * s.i) += fj;
+  }
+  for (std::size_t f = 0; f < membrane_.size(); ++f) {
+    const auto ge =
+        membraneGradient(membrane_[f], lame_, X.segment<3>(3 * faces_(f, 0)),
+                         X.segment<3>(3 * faces_(f, 1)), X.segment<3>(3 * faces_(f, 2)));
+    for (int a = 0; a < 3; ++a) g.segment<3>(3 * faces_(f, a)) += ge[a];
   }
 }
 

@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "core/MembraneKernels.h"
 #include "core/TriangleMesh.h"
 #include "core/Volume.h"
 
@@ -23,6 +24,11 @@ struct SpringNetworkParams {
   double mass = 1.0;            // total, spread over the nodes by lumped (one third) face area
   double edge_stiffness = 200;  // k per edge spring [N/m]
   double bending_fraction = 0;  // k of a bending spring as a fraction of edge_stiffness
+  // With `membrane`, the skin's stretch is carried by one St. Venant-Kirchhoff triangle per face
+  // (core/MembraneKernels.h) of these moduli per unit area, and the edge springs keep only their
+  // topology and rest lengths (stiffness 0): they still measure the edge strain of the limits.
+  bool membrane = false;
+  MembraneLame membrane_lame = {};
 };
 
 class SpringNetwork {
@@ -39,6 +45,9 @@ class SpringNetwork {
   int numNodes() const { return static_cast<int>(masses_.size()); }
   int numDofs() const { return 3 * numNodes(); }
   int numEdgeSprings() const { return num_edge_springs_; }
+  // The membrane triangles, one per face in face order (empty for the plain spring network).
+  const std::vector<MembraneRest>& membraneElements() const { return membrane_; }
+  const MembraneLame& membraneLame() const { return lame_; }
   const std::vector<Spring>& springs() const { return springs_; }
   const Faces& faces() const { return faces_; }
   const Eigen::VectorXd& masses() const { return masses_; }       // N
@@ -70,6 +79,8 @@ class SpringNetwork {
   Faces faces_;
   std::vector<Spring> springs_;
   int num_edge_springs_ = 0;
+  std::vector<MembraneRest> membrane_;
+  MembraneLame lame_;
   Eigen::VectorXd masses_, rest_;
   double rest_volume_ = 0, radius_ = 0, longest_edge_ = 0;
 };

@@ -236,6 +236,7 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
     failAt(ctx, robot.path("mass"), robot.where("mass"),
            "must be at most 1e12 (mass-weighted sums overflow beyond), got " + fmt(r.mass));
   parseFields(robot.sub("springs"), r.springs, core::springsFields());
+  parseFields(robot.sub("material"), r.material, core::materialFields());
   parseFields(robot.sub("pressure"), r.pressure, core::pressureFields());
   parseFields(robot.sub("limits"), r.limits, core::limitsFields());
   parseFields(top.sub("roadmap"), cfg.roadmap, planning::roadmapFields());

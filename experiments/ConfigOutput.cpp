@@ -23,6 +23,7 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   const OrderedJson own = tableJson(r, core::robotFields());  // start, goal, mass
   for (const auto& [key, value] : own.items()) robot[key] = value;
   robot["springs"] = tableJson(r.springs, core::springsFields());
+  robot["material"] = tableJson(r.material, core::materialFields());
   robot["pressure"] = tableJson(r.pressure, core::pressureFields());
   robot["limits"] = tableJson(r.limits, core::limitsFields());
   j["robot"] = robot;

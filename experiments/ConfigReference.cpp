@@ -44,6 +44,7 @@ const std::map<std::string, std::function<std::string()>>& generators() {
       {"robot.shape",
        [] { return kTableHeader + alternativeRows(config_detail::shapeAlternatives()); }},
       {"robot.springs", [] { return table(core::springsFields()); }},
+      {"robot.material", [] { return table(core::materialFields()); }},
       {"robot.pressure", [] { return table(core::pressureFields()); }},
       {"robot.limits", [] { return table(core::limitsFields()); }},
       {"roadmap", [] { return table(planning::roadmapFields()); }},
@@ -60,9 +61,9 @@ const char* const kEnd = "<!-- end generated -->";
 }  // namespace
 
 std::vector<std::string> referenceSections() {
-  return {"top level",     "workspace",      "obstacles",    "robot",   "robot.shape",
-          "robot.springs", "robot.pressure", "robot.limits", "roadmap", "simulation",
-          "volume",        "contact",        "output"};
+  return {"top level",     "workspace",      "obstacles",      "robot",        "robot.shape",
+          "robot.springs", "robot.material", "robot.pressure", "robot.limits", "roadmap",
+          "simulation",    "volume",         "contact",        "output"};
 }
 
 std::string referenceTable(const std::string& path) {

@@ -74,6 +74,7 @@ const KeySpec& schema() {
     std::vector<KeySpec> robot = {section("shape", alternativesSpec(shapeAlternatives()))};
     for (KeySpec& leaf : tableLeaves(core::robotFields())) robot.push_back(std::move(leaf));
     robot.push_back(tableSpec(core::springsFields()));
+    robot.push_back(tableSpec(core::materialFields()));
     robot.push_back(tableSpec(core::pressureFields()));
     robot.push_back(tableSpec(core::limitsFields()));
     top.push_back(section("robot", std::move(robot)));

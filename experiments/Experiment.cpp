@@ -78,23 +78,60 @@ void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig&
                          " for this robot; expect divergence (use implicit_euler or a smaller dt)");
 }
 
+// The network's parameters: the springs of robot.springs and, for robot.material.model:
+// membrane, the moduli per unit area of its triangles (resolved.stretch_modulus).
+core::SpringNetworkParams networkParams(const core::ExperimentConfig& cfg, ResolvedParameters& r) {
+  const core::RobotConfig& rc = cfg.robot;
+  core::SpringNetworkParams p;
+  p.mass = rc.mass;
+  p.edge_stiffness = r.edge_stiffness;
+  p.bending_fraction = rc.springs.bending;
+  const core::MaterialConfig& m = rc.material;
+  if (m.model != "membrane") return p;
+  if (!(m.poisson < 0.5))
+    throw core::InputError(cfg.where("robot.material.poisson") + ": must be below 0.5, got " +
+                           std::to_string(m.poisson));
+  if (cfg.simulation.integrator == "explicit")
+    throw core::InputError(cfg.where("robot.material.model") +
+                           ": membrane needs an implicit integrator (simulation.integrator: "
+                           "implicit_euler or cvode): the explicit stability estimate is the "
+                           "springs'");
+  if (cfg.simulation.refactor == "never")
+    throw core::InputError(cfg.where("robot.material.model") +
+                           ": membrane cannot use simulation.refactor: never, whose constant "
+                           "matrix bounds the springs' stiffness only");
+  const double thickness = core::isAuto(m.thickness) ? 1.0 : m.thickness;
+  const double youngs = core::isAuto(m.youngs_modulus)
+                            ? 2.0 * r.edge_stiffness / std::sqrt(3.0) / thickness
+                            : m.youngs_modulus;
+  r.stretch_modulus = youngs * thickness;
+  if (!(r.stretch_modulus > 0 && r.stretch_modulus <= std::numeric_limits<double>::max()))
+    throw core::InputError(cfg.where("robot.material.youngs_modulus") +
+                           ": youngs_modulus x thickness is not a finite positive number");
+  p.membrane = true;
+  p.membrane_lame = core::membraneLame(youngs, m.poisson, thickness);
+  return p;
+}
+
 }  // namespace
 
 nlohmann::json resolvedToJson(const ResolvedParameters& r) {
-  return {{"radius", r.radius},
-          {"edge_stiffness", r.edge_stiffness},
-          {"nRT", r.nRT},
-          {"goal_tolerance", r.goal_tolerance},
-          {"contact_tolerance", r.contact_tolerance},
-          {"lookahead", r.lookahead},
-          {"path_damping", r.path_damping},
-          {"explicit_dt_limit", r.explicit_dt_limit},
-          {"atol", r.atol},
-          {"centering_distance", r.centering_distance},
-          {"prune_radius", r.prune_radius},
-          {"sampler_distance", r.sampler_distance},
-          {"retract_distance", r.retract_distance},
-          {"squeeze_radius", r.squeeze_radius}};
+  nlohmann::json j = {{"radius", r.radius},
+                      {"edge_stiffness", r.edge_stiffness},
+                      {"nRT", r.nRT},
+                      {"goal_tolerance", r.goal_tolerance},
+                      {"contact_tolerance", r.contact_tolerance},
+                      {"lookahead", r.lookahead},
+                      {"path_damping", r.path_damping},
+                      {"explicit_dt_limit", r.explicit_dt_limit},
+                      {"atol", r.atol},
+                      {"centering_distance", r.centering_distance},
+                      {"prune_radius", r.prune_radius},
+                      {"sampler_distance", r.sampler_distance},
+                      {"retract_distance", r.retract_distance},
+                      {"squeeze_radius", r.squeeze_radius}};
+  if (r.stretch_modulus > 0) j["stretch_modulus"] = r.stretch_modulus;
+  return j;
 }
 
 planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
@@ -203,13 +240,13 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
                            ": robot.springs.stiffness x robot.mass overflows (" +
                            std::to_string(rc.springs.stiffness) + " x " + std::to_string(rc.mass) +
                            ")");
-  core::SpringNetwork rest(e.scene.robot, {rc.mass, e.resolved.edge_stiffness, rc.springs.bending});
+  const core::SpringNetworkParams params = networkParams(cfg, e.resolved);
+  core::SpringNetwork rest(e.scene.robot, params);
   // Place the robot with its mass centroid at the start.
   core::TriangleMesh placed = e.scene.robot;
   placed.transform(1.0, Eigen::Matrix3d::Identity(),
                    rc.start - rest.centroid(rest.restPositions()));
-  e.robot = std::make_unique<core::SpringNetwork>(
-      placed, core::SpringNetworkParams{rc.mass, e.resolved.edge_stiffness, rc.springs.bending});
+  e.robot = std::make_unique<core::SpringNetwork>(placed, params);
   const double R = e.robot->characteristicRadius();
   e.resolved.radius = R;
   e.resolved.nRT =

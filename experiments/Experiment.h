@@ -30,6 +30,7 @@ struct ResolvedParameters {
   double sampler_distance = 0;    // roadmap.sampler_distance
   double retract_distance = 0;    // roadmap.retract_distance
   double squeeze_radius = 0;      // roadmap.squeeze_radius (auto: the robot's half thickness)
+  double stretch_modulus = 0;     // membrane model: Young's modulus x thickness [N/L]; 0: springs
 };
 
 struct PreparedExperiment {

@@ -74,6 +74,15 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
           for (int r = 0; r < 3; ++r)
             spring_slots_[k][9 * b + 3 * c + r] = slot(3 * blocks[b][0] + r, 3 * blocks[b][1] + c);
     }
+    // A face's vertex pairs are its edges' spring blocks and the node blocks.
+    membrane_slots_.resize(net_.membraneElements().size());
+    for (std::size_t f = 0; f < membrane_slots_.size(); ++f)
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          for (int c = 0; c < 3; ++c)
+            for (int r = 0; r < 3; ++r)
+              membrane_slots_[f][27 * a + 9 * b + 3 * c + r] =
+                  slot(3 * net_.faces()(f, a) + r, 3 * net_.faces()(f, b) + c);
     slots_ready_ = true;
     slots_for_ = K.valuePtr();
   }
@@ -93,6 +102,7 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
         values[slots[27 + 3 * c + r]] -= h;
       }
   }
+  addMembraneStiffness(X, values);
   for (const ContactPlane& p : planes_) {
     if (p.gap(X) >= 0) continue;
     const Eigen::Matrix3d H = p.stiffness * p.normal * p.normal.transpose();
@@ -109,6 +119,23 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
             values[at] += w * H(r, c);
           }
       }
+  }
+}
+
+void RobotDynamics::addMembraneStiffness(const Eigen::Ref<const Eigen::VectorXd>& X,
+                                         double* values) const {
+  const auto& elements = net_.membraneElements();
+  const core::Faces& F = net_.faces();
+  for (std::size_t f = 0; f < elements.size(); ++f) {
+    const Eigen::Matrix<double, 9, 9> H = core::membraneHessian(
+        elements[f], net_.membraneLame(), X.segment<3>(3 * F(f, 0)), X.segment<3>(3 * F(f, 1)),
+        X.segment<3>(3 * F(f, 2)), /*projectSpd=*/true);
+    const auto& slots = membrane_slots_[f];
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b)
+        for (int c = 0; c < 3; ++c)
+          for (int r = 0; r < 3; ++r)
+            values[slots[27 * a + 9 * b + 3 * c + r]] += H(3 * a + r, 3 * b + c);
   }
 }
 

@@ -73,8 +73,8 @@ class RobotDynamics {
                 const Eigen::Ref<const Eigen::VectorXd>& V,
                 const Eigen::Ref<const Eigen::VectorXd>& external, ForceEvaluation& out) const;
 
-  // Spring stiffness, plus n n^T stiffness of each contact plane the node is behind, into `K`
-  // (pattern set up on first use, then values overwritten).
+  // Spring and membrane stiffness, plus n n^T stiffness of each contact plane the node is behind,
+  // into `K` (pattern set up on first use, then values overwritten).
   void assembleSpringStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, SparseMatrix& K) const;
   // Builds the fixed pattern: 3x3 diagonal blocks and one block pair per spring.
   SparseMatrix stiffnessPattern() const;
@@ -96,7 +96,10 @@ class RobotDynamics {
   std::vector<ContactPlane> planes_;
   // For spring s, the value-array offsets of its blocks (ii, jj, ij, ji), 9 each, column-major.
   mutable std::vector<std::array<int, 36>> spring_slots_;
+  mutable std::vector<std::array<int, 81>> membrane_slots_;  // per face: (a, b) blocks, 3 x 3
   mutable std::vector<std::array<int, 9>> node_slots_;  // each node's diagonal block, column-major
+  // Each membrane triangle's (SPD-projected) Hessian into the pattern's values.
+  void addMembraneStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, double* values) const;
   // Value-array offset of entry (r, c) of the pattern (binary search in column c).
   static int slotOf(const SparseMatrix& K, int r, int c);
   mutable bool slots_ready_ = false;

@@ -89,7 +89,8 @@ TEST(Membrane, ProjectedHessianIsPositiveSemidefiniteAndExactWhereTheOriginalIs)
     const MembraneRest r = softpath::core::membraneRest(k.rest[0], k.rest[1], k.rest[2]);
     const auto H =
         softpath::core::membraneHessian(r, kMaterial, k.now[0], k.now[1], k.now[2], false);
-    const auto P = softpath::core::membraneHessian(r, kMaterial, k.now[0], k.now[1], k.now[2], true);
+    const auto P =
+        softpath::core::membraneHessian(r, kMaterial, k.now[0], k.now[1], k.now[2], true);
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 9, 9>> eh(H), ep(P);
     EXPECT_GE(ep.eigenvalues().minCoeff(), -1e-9 * H.cwiseAbs().maxCoeff());
     if (eh.eigenvalues().minCoeff() >= 0) {
@@ -175,7 +176,8 @@ Sheet sheet(int n, const Eigen::Matrix3d& R) {
 }
 
 TEST(Membrane, PatchTestHomogeneousStretchIsTheSameAtEveryResolution) {
-  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.6, Vec3(0.2, 1, 0.4).normalized()).toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.6, Vec3(0.2, 1, 0.4).normalized()).toRotationMatrix();
   Eigen::Matrix3d A;  // a homogeneous in-plane map of the sheet: stretch and shear
   A << 1.3, 0.2, 0, 0.1, 0.9, 0, 0, 0, 1;
   const Eigen::Matrix3d map = R * A * R.transpose();
@@ -189,7 +191,8 @@ TEST(Membrane, PatchTestHomogeneousStretchIsTheSameAtEveryResolution) {
     for (const auto& t : s.tris) {
       const MembraneRest r = softpath::core::membraneRest(s.x[t[0]], s.x[t[1]], s.x[t[2]]);
       total += softpath::core::membraneEnergy(r, kMaterial, now[t[0]], now[t[1]], now[t[2]]);
-      const auto g = softpath::core::membraneGradient(r, kMaterial, now[t[0]], now[t[1]], now[t[2]]);
+      const auto g =
+          softpath::core::membraneGradient(r, kMaterial, now[t[0]], now[t[1]], now[t[2]]);
       for (int a = 0; a < 3; ++a) force[t[a]] -= g[a];
       // The Green strain, and so the stress, of a homogeneous map is the same in every
       // triangle; compared in the sheet's own (x, y) axes.
