@@ -24,7 +24,8 @@ TEST(Material, BallInCupReachesTheGoalWithTheMembraneModel) {
   ASSERT_EQ(runSoftpath("run " + kBallInCup + " --out " + out.string() +
                         " --quiet --set robot.material.model=membrane"),
             0);
-  const nlohmann::json r = checkReachedGoal(out, {320, -1, false});
+  // The paper's Ball in Cup bound on edge chords (docs/contact.md), as for the spring model.
+  const nlohmann::json r = checkReachedGoal(out, {320, 504, false, 1.0, 4.5});
   EXPECT_EQ(r["config"]["robot"]["material"]["model"], "membrane");
   const double k_edge = r["resolved"]["edge_stiffness"];
   EXPECT_NEAR(r["resolved"]["stretch_modulus"].get<double>(), 2 * k_edge / std::sqrt(3.0),
