@@ -85,9 +85,10 @@ void forEachOverlappingBoxPair(const std::vector<Eigen::Vector3d>& lo,
         for (std::int64_t j = cellOf(qlo.y(), origin.y(), cell);
              j <= cellOf(qhi.y(), origin.y(), cell); ++j)
           for (std::int64_t i = cellOf(qlo.x(), origin.x(), cell);
-               i <= cellOf(qhi.x(), origin.x(), cell); ++i)
-            for (auto it = std::lower_bound(g.begin(), g.end(), Entry{cellKey(i, j, k), -1});
-                 it != g.end() && it->key == cellKey(i, j, k); ++it) {
+               i <= cellOf(qhi.x(), origin.x(), cell); ++i) {
+            const std::uint64_t key = cellKey(i, j, k);
+            for (auto it = std::lower_bound(g.begin(), g.end(), Entry{key, -1});
+                 it != g.end() && it->key == key; ++it) {
               const int b = it->id;
               if (b == a || seen[b] == a || (level[b] == level[a] && b < a)) continue;
               seen[b] = a;
@@ -101,6 +102,7 @@ void forEachOverlappingBoxPair(const std::vector<Eigen::Vector3d>& lo,
                     "much (merge overlapping ones into one closed mesh, or use coarser ones)");
               visit(std::min(a, b), std::max(a, b));
             }
+          }
     }
   }
 }
