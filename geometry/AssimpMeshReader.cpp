@@ -6,12 +6,17 @@
 #include <assimp/scene.h>
 
 #include <algorithm>
+#include <array>
 #include <assimp/Importer.hpp>
+#include <cstdint>
+#include <cstring>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "geometry/ChildProcessCall.h"
 #include "geometry/MeshChecks.h"
 #include "geometry/MeshReaders.h"
 
@@ -62,35 +67,128 @@ const aiScene* import(Assimp::Importer& importer, const std::string& path, std::
   return nullptr;
 }
 
-// After a failed read: Assimp's own reason (the import runs again; only bad files pay for it).
-std::string diagnoseWithAssimp(const std::string& path) {
-  Assimp::Importer importer;
-  std::string why;
-  if (import(importer, path, why)) return "";
-  return path + ": cannot parse mesh file with Assimp: " + why;
+// How long one file may take: a malformed file can send Assimp's parsers into a loop.
+constexpr double kImportTimeoutSeconds = 120;
+
+// The child's answer: 'S' and the soup (point count, xyz, polygon count, each polygon's size and
+// indices, all as 8-byte words), or 'E' and Assimp's reason.
+void appendWord(std::string& out, std::uint64_t word) {
+  out.append(reinterpret_cast<const char*>(&word), sizeof word);
+}
+void appendDouble(std::string& out, double value) {
+  out.append(reinterpret_cast<const char*>(&value), sizeof value);
 }
 
-bool readWithAssimp(const std::string& path, PolygonSoup& soup) {
+std::string importToBytes(const std::string& path) {
   Assimp::Importer importer;
   std::string why;
   const aiScene* scene = import(importer, path, why);
-  if (!scene) return false;
+  if (!scene) return "E" + why;
+  std::string out = "S";
+  std::uint64_t points = 0, polygons = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) points += scene->mMeshes[m]->mNumVertices;
+  appendWord(out, points);
   for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
     const aiMesh* mesh = scene->mMeshes[m];
-    const std::size_t base = soup.points.size();
-    for (unsigned i = 0; i < mesh->mNumVertices; ++i) {
-      const aiVector3D& v = mesh->mVertices[i];
-      soup.points.push_back({v.x, v.y, v.z});
-    }
+    for (unsigned i = 0; i < mesh->mNumVertices; ++i)
+      for (int k = 0; k < 3; ++k) appendDouble(out, mesh->mVertices[i][k]);
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) polygons += mesh->mFaces[f].mNumIndices >= 3;
+  }
+  appendWord(out, polygons);
+  std::uint64_t base = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
     for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
       const aiFace& face = mesh->mFaces[f];
       if (face.mNumIndices < 3) continue;
-      std::vector<std::size_t> polygon(face.mIndices, face.mIndices + face.mNumIndices);
-      for (std::size_t& v : polygon) v += base;
-      soup.polygons.push_back(std::move(polygon));
+      appendWord(out, face.mNumIndices);
+      for (unsigned i = 0; i < face.mNumIndices; ++i) appendWord(out, base + face.mIndices[i]);
     }
+    base += mesh->mNumVertices;
+  }
+  return out;
+}
+
+// Reads the words importToBytes wrote; false if the bytes end early (a bug, not the file's).
+class WordReader {
+ public:
+  explicit WordReader(std::string_view bytes) : bytes_(bytes) {}
+  template <typename T>
+  bool next(T& value) {
+    if (bytes_.size() - at_ < sizeof value) return false;
+    std::memcpy(&value, bytes_.data() + at_, sizeof value);
+    at_ += sizeof value;
+    return true;
+  }
+
+ private:
+  std::string_view bytes_;
+  std::size_t at_ = 1;  // past the tag
+};
+
+bool decodeSoup(std::string_view bytes, PolygonSoup& soup) {
+  WordReader in(bytes);
+  std::uint64_t points = 0, polygons = 0;
+  if (!in.next(points)) return false;
+  for (std::uint64_t i = 0; i < points; ++i) {
+    std::array<double, 3> p{};
+    if (!in.next(p[0]) || !in.next(p[1]) || !in.next(p[2])) return false;
+    soup.points.push_back(p);
+  }
+  if (!in.next(polygons)) return false;
+  for (std::uint64_t f = 0; f < polygons; ++f) {
+    std::uint64_t size = 0;
+    if (!in.next(size) || size > bytes.size()) return false;
+    std::vector<std::size_t> polygon(size);
+    for (std::size_t& v : polygon) {
+      std::uint64_t index = 0;
+      if (!in.next(index)) return false;
+      v = static_cast<std::size_t>(index);
+    }
+    soup.polygons.push_back(std::move(polygon));
   }
   return true;
+}
+
+// Assimp runs in a child process: Debian's libassimp 5.2 dereferences bad pointers on some
+// malformed COLLADA files (a float_array without its count), and such a file must end as an
+// input error naming it, not as a crash of the run. Returns "" with the soup filled, or the
+// message naming the file.
+std::string importIsolated(const std::string& path, PolygonSoup& soup) {
+  const ChildCallResult r =
+      callInChildProcess([&] { return importToBytes(path); }, kImportTimeoutSeconds);
+  const std::string prefix = path + ": cannot parse mesh file with Assimp: ";
+  switch (r.status) {
+    case ChildCallResult::Status::kDone:
+      if (!r.output.empty() && r.output[0] == 'E') return prefix + r.output.substr(1);
+      if (!r.output.empty() && r.output[0] == 'S' && decodeSoup(r.output, soup)) return "";
+      throw std::logic_error("Assimp import: the child process returned a malformed result");
+    case ChildCallResult::Status::kCrashed:
+      return prefix + "the importer crashed on it (" + describeSignal(r.signal) +
+             "): the file is malformed, or uses a feature this Assimp cannot read";
+    case ChildCallResult::Status::kTimedOut:
+      return prefix + "the importer did not finish within " +
+             std::to_string(static_cast<int>(kImportTimeoutSeconds)) + " s";
+    case ChildCallResult::Status::kFailed:
+      break;
+  }
+  return prefix + r.error;
+}
+
+// The message of the last failed read, for diagnose (the reader interface asks for it after
+// read returns false; keeping it spares a second import in a second child).
+thread_local std::string lastFailedPath, lastFailure;
+
+bool readWithAssimp(const std::string& path, PolygonSoup& soup) {
+  lastFailedPath = path;
+  lastFailure = importIsolated(path, soup);
+  return lastFailure.empty();
+}
+
+std::string diagnoseWithAssimp(const std::string& path) {
+  if (path == lastFailedPath && !lastFailure.empty()) return lastFailure;
+  PolygonSoup ignored;
+  return importIsolated(path, ignored);
 }
 
 // Content checks for the formats whose files say what they are: a .dae or .glb that is not one

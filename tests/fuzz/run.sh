@@ -25,12 +25,7 @@ for target in config obj off stl ply dae glb viewer_json viewer_obj sweep; do
   # within the 10 s timeout (its lists stay short).
   extra=()
   [ "$target" = sweep ] && extra=(-max_len=1024)
-  # Assimp 5.2 (Debian's libassimp) leaks inside its COLLADA importer on some malformed files;
-  # a leak in the library is not softpath's, so these two report crashes, hangs and memory
-  # blow-ups only.
-  leaks=1
-  if [ "$target" = dae ] || [ "$target" = glb ]; then leaks=0; extra=(-detect_leaks=0); fi
-  if ! ASAN_OPTIONS="detect_leaks=$leaks${ASAN_OPTIONS:+:$ASAN_OPTIONS}" "$bin" ${extra[@]+"${extra[@]}"} -seed="${FUZZ_SEED:-1}" -runs="$runs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  if ! "$bin" ${extra[@]+"${extra[@]}"} -seed="${FUZZ_SEED:-1}" -runs="$runs" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
        -artifact_prefix="$artifacts/" "$work" "${seeds[@]}" 2>"$build/fuzz-$target.log"; then
     failed+=("$target")
     tail -n 40 "$build/fuzz-$target.log"

@@ -110,6 +110,7 @@ TEST(FuzzRegressions, EveryFormerCrashIsRefusedAsBadInput) {
        {"property_before_element.ply", "integer_vertex_coordinates.ply",
         "mixed_colour_channel_types.ply", "list_size_read_past_the_end.ply",
         "no_end_header_huge_vertex_count.ply", "tab_before_the_magic_word.ply"}},
+      {"dae", {"float_array_without_its_count.dae"}},
       {"obj", {}},
       {"stl", {}}};
   for (const auto& [target, names] : expected) {
