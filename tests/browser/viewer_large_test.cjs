@@ -3,8 +3,7 @@
 // raised so that the slow robot is not taken for a stuck one). viewer.html must stay under 20 MB,
 // and its time to ready in headless Chromium must stay within MAX_LOAD_RATIO of a 200-step run's
 // viewer, loaded in the same browser, the two taking turns (A B A B ...), the best of three each:
-// a ratio in one run, so that a busy machine slows both alike (on an idle machine the large one
-// is ready in about 2.5 s).
+// a ratio in one run, so that a busy machine slows both alike (docs/viewer.md has the times).
 // Usage: NODE_PATH=BUILD/viewer/node_modules node viewer_large_test.cjs --softpath BIN
 //   --config experiments/ball_in_cup.yaml --viewer-src viewer --chromium /usr/bin/chromium
 const fs = require('node:fs');
