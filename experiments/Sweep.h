@@ -4,12 +4,17 @@
 // own, so that a crash or a hang stays in one run and --jobs runs them side by side. The runs'
 // result.json files are then gathered into results.csv and an OMPL benchmark log.
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
 namespace softpath::experiments {
+
+// A sweep holds at most this many runs (docs/failure-modes.md#limits).
+constexpr std::uint64_t kMaxSweepRuns = 100000;
 
 struct SweepRun {
   std::string id;         // deterministic and filesystem-safe: <base>__<key>=<value>__...__seed=<n>
@@ -21,18 +26,85 @@ struct SweepRun {
       overrides;  // `key=value` for `run --set`: the fixed `set` block, then parameters
 };
 
+// The runs of a plan, made one at a time from the sweep file's lists instead of held: per base,
+// per group, the cross product with the last key fastest, less the excluded combinations. A plan
+// of N runs holds N indices into the cross product (none when nothing is excluded), so that a
+// sweep's memory does not grow with its runs' text.
+class SweepRuns {
+ public:
+  struct Base {
+    std::string written, abs, stem;  // as in the sweep file, absolute, file name without .yaml
+  };
+  // One group of swept keys (the shared `parameters` included): key -> value texts, file order.
+  using Block = std::vector<std::pair<std::string, std::vector<std::string>>>;
+  using Combination = std::vector<std::pair<std::string, std::string>>;  // in column order
+
+  SweepRuns() = default;
+  SweepRuns(std::vector<Base> bases, std::vector<Block> blocks, std::vector<std::string> columns,
+            std::vector<std::string> fixed);
+
+  // Runs of the cross product before exclusion (at most kMaxSweepRuns + 1, saturating).
+  std::uint64_t combinations() const { return total_; }
+  // Keeps the combinations `keep` accepts.
+  void keepOnly(const std::function<bool(const Combination&)>& keep);
+  // After keepOnly: gives ids that clash after sanitising or shortening a hash of their own (the
+  // id rule of docs/sweeps.md), and returns the raw id of a run that comes twice (groups overlap),
+  // or "".
+  std::string assignIds();
+
+  std::size_t size() const { return all_ ? static_cast<std::size_t>(total_) : kept_.size(); }
+  bool empty() const { return size() == 0; }
+  SweepRun operator[](std::size_t i) const;
+
+  class iterator {
+   public:
+    using value_type = SweepRun;
+    using difference_type = std::ptrdiff_t;
+    iterator(const SweepRuns* runs, std::size_t i) : runs_(runs), i_(i) {}
+    SweepRun operator*() const { return (*runs_)[i_]; }
+    iterator& operator++() {
+      ++i_;
+      return *this;
+    }
+    bool operator==(const iterator& o) const { return i_ == o.i_; }
+    bool operator!=(const iterator& o) const { return i_ != o.i_; }
+
+   private:
+    const SweepRuns* runs_;
+    std::size_t i_;
+  };
+  iterator begin() const { return {this, 0}; }
+  iterator end() const { return {this, size()}; }
+
+ private:
+  struct Located {
+    std::size_t base = 0, block = 0;
+    Combination combination;
+  };
+  Located locate(std::uint64_t combination) const;  // an index into the whole cross product
+  std::uint64_t combinationOf(std::size_t run) const { return all_ ? run : kept_[run]; }
+  std::string rawId(const Located& at) const;
+
+  std::vector<Base> bases_;
+  std::vector<Block> blocks_;
+  std::vector<std::string> columns_, fixed_;
+  std::vector<std::uint64_t> block_sizes_;  // combinations of each block, for one base
+  std::uint64_t per_base_ = 0, total_ = 0;
+  bool all_ = true;                    // nothing excluded: run i is combination i
+  std::vector<std::uint64_t> kept_;    // otherwise the combination of each run
+  std::vector<std::uint64_t> hashed_;  // sorted: the combinations whose ids get the hash
+};
+
 struct SweepPlan {
   std::string name;
   std::string source;                // the sweep file
   std::vector<std::string> columns;  // every swept key, in the order of the sweep file (seeds last)
-  std::vector<SweepRun> runs;  // per base, per group, the cross product with the last key fastest
+  SweepRuns runs;
 };
 
 // Reads and validates a sweep file, every run's config included (loadConfig with the run's
 // overrides), so that nothing starts unless every run can. Throws core::InputError naming the
 // file, the key and its line, or the run id.
-// A sweep holds at most this many runs (docs/failure-modes.md#limits).
-constexpr std::uint64_t kMaxSweepRuns = 100000;
 // With `stop`: checking the runs' configs ends with core::Interrupted once *stop is set. With
 // `progress`: a "checking runs K / N" line on stdout while they are checked (a large sweep takes
 // a while: about 0.4 ms a run).

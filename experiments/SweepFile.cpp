@@ -6,10 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <map>
-#include <optional>
 #include <set>
-#include <sstream>
 
 #include "core/Error.h"
 #include "experiments/ConfigLoader.h"
@@ -91,8 +88,7 @@ void checkConfigKey(const Source& src, const YAML::Node& key_node, const std::st
   src.fail(key_node, section + ": unknown config key '" + key + "'" + hint);
 }
 
-// One block of swept keys: key -> the value texts, in file order.
-using Block = std::vector<std::pair<std::string, std::vector<std::string>>>;
+using Block = SweepRuns::Block;
 
 Block readBlock(const Source& src, const YAML::Node& node, const std::string& section,
                 const std::vector<std::string>& known) {
@@ -139,54 +135,17 @@ struct ExcludeRule {
   }
 };
 
-bool isFilenameChar(char c) {
-  return std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '-' ||
-         c == '=' || c == '+';
-}
-
-std::string sanitize(const std::string& s) {
-  std::string out = s;
-  for (auto& c : out)
-    if (!isFilenameChar(c)) c = '_';
-  return out;
-}
-
-std::string hashHex(const std::string& s) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a: stable across builds and machines
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
-// Directory names stay well below the usual 255-byte limit, with room for the run's own files.
-constexpr std::size_t kMaxIdLength = 160;
-
-std::string shortenId(const std::string& id, const std::string& raw) {
-  if (id.size() <= kMaxIdLength) return id;
-  return id.substr(0, kMaxIdLength - 19) + "__" + hashHex(raw);
-}
-
-}  // namespace
-
-// ------------------------------------------------------------------------------------ loading
-SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop, bool progress) {
-  Source src{sweep_path};
-  std::error_code ec;
-  const std::string text =
-      readYamlFile(sweep_path, "sweep file");  // a regular file, bounded: YamlLimits.h
+YAML::Node parseSweepFile(const Source& src) {
+  const std::string text = readYamlFile(src.file, "sweep file");  // regular, bounded: YamlLimits.h
   YAML::Node root;
   try {
     root = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const std::string line = e.mark.is_null() ? "" : ":" + std::to_string(e.mark.line + 1);
-    throw InputError(sweep_path + line + ": malformed YAML: " + e.msg);
+    throw InputError(src.file + line + ": malformed YAML: " + e.msg);
   }
   if (!root.IsMap())
-    throw InputError(sweep_path +
+    throw InputError(src.file +
                      ": a sweep file is a map with `base` and `parameters` (docs/sweeps.md)");
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.Scalar();
@@ -197,55 +156,79 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
                    " (a sweep file has: name, base, seeds, parameters, groups, set, exclude)");
     }
   }
-  const fs::path dir = fs::absolute(fs::path(sweep_path)).parent_path();
-  const std::vector<std::string> known = knownKeys();
+  return root;
+}
 
-  SweepPlan plan;
-  plan.source = sweep_path;
-  plan.name = fs::path(sweep_path).stem().string();
-  if (root["name"]) {
-    if (!root["name"].IsScalar() || root["name"].Scalar().empty())
-      src.fail(root["name"], "name: must be a word");
-    plan.name = root["name"].Scalar();
-    for (char c : plan.name)
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
-        src.fail(root["name"],
-                 "name: '" + plan.name + "' may hold only letters, digits, '_', '-' and '.'");
-    if (plan.name == "." || plan.name == "..")
-      src.fail(root["name"], "name: '" + plan.name + "' is not a name");
-  }
+std::string readName(const Source& src, const YAML::Node& root) {
+  if (!root["name"]) return fs::path(src.file).stem().string();
+  const YAML::Node node = root["name"];
+  if (!node.IsScalar() || node.Scalar().empty()) src.fail(node, "name: must be a word");
+  const std::string name = node.Scalar();
+  for (char c : name)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'))
+      src.fail(node, "name: '" + name + "' may hold only letters, digits, '_', '-' and '.'");
+  if (name == "." || name == "..") src.fail(node, "name: '" + name + "' is not a name");
+  return name;
+}
 
-  // Base configs, relative to the sweep file.
+// Base configs, relative to the sweep file.
+std::vector<SweepRuns::Base> readBases(const Source& src, const YAML::Node& root) {
   const YAML::Node base = root["base"];
-  if (!base) throw InputError(sweep_path + ": base: required (the config files to sweep over)");
-  std::vector<YAML::Node> base_nodes;
+  if (!base) throw InputError(src.file + ": base: required (the config files to sweep over)");
+  std::vector<YAML::Node> nodes;
   if (base.IsScalar())
-    base_nodes.push_back(base);
+    nodes.push_back(base);
   else if (base.IsSequence())
-    for (const auto& b : base) base_nodes.push_back(b);
+    for (const auto& b : base) nodes.push_back(b);
   else
     src.fail(base, "base: must be a config file or a list of them");
-  if (base_nodes.empty()) src.fail(base, "base: empty list: it would drop every run");
-  struct Base {
-    std::string written, abs, stem;
-  };
-  std::vector<Base> bases;
-  for (const auto& b : base_nodes) {
+  if (nodes.empty()) src.fail(base, "base: empty list: it would drop every run");
+  const fs::path dir = fs::absolute(fs::path(src.file)).parent_path();
+  std::vector<SweepRuns::Base> bases;
+  std::error_code ec;
+  for (const auto& b : nodes) {
     if (!b.IsScalar() || b.Scalar().empty())
       src.fail(b, "base: every entry must be a config file path");
     const fs::path p = fs::path(b.Scalar()).is_absolute() ? fs::path(b.Scalar()) : dir / b.Scalar();
     if (!fs::is_regular_file(p, ec))
       src.fail(b, "base: config '" + b.Scalar() + "' not found (looked for " +
                       p.lexically_normal().string() + ")");
-    Base entry{b.Scalar(), p.lexically_normal().string(), p.stem().string()};
+    SweepRuns::Base entry{b.Scalar(), p.lexically_normal().string(), p.stem().string()};
     for (const auto& other : bases)
       if (other.stem == entry.stem)
         src.fail(b, "base: '" + entry.written + "' and '" + other.written + "' share the name '" +
                         entry.stem + "', which starts their run ids: rename one");
     bases.push_back(entry);
   }
+  return bases;
+}
 
-  // Swept keys: `parameters` for every run, each of `groups` crossed with them separately.
+// `seeds`: appended to every block as the key `seed`.
+void readSeeds(const Source& src, const YAML::Node& seeds, std::vector<Block>& blocks) {
+  if (!seeds.IsSequence()) src.fail(seeds, "seeds: must be a list of non-negative integers");
+  if (seeds.size() == 0) src.fail(seeds, "seeds: empty list: it would drop every run");
+  for (const auto& b : blocks)
+    if (hasKey(b, "seed"))
+      src.fail(seeds, "seeds: `seed` is swept under parameters too: give it once");
+  std::vector<std::string> texts;
+  for (const auto& s : seeds) {
+    long long v = -1;
+    try {
+      v = s.as<long long>();
+    } catch (const YAML::Exception&) {}
+    if (!s.IsScalar() || v < 0)
+      src.fail(s, "seeds: '" + valueText(s) + "' is not a non-negative integer");
+    const std::string t = std::to_string(v);
+    if (std::find(texts.begin(), texts.end(), t) != texts.end())
+      src.fail(s, "seeds: " + t + " repeats");
+    texts.push_back(t);
+  }
+  for (auto& b : blocks) b.emplace_back("seed", texts);
+}
+
+// Swept keys: `parameters` for every run, each of `groups` crossed with them separately.
+std::vector<Block> readBlocks(const Source& src, const YAML::Node& root,
+                              const std::vector<std::string>& known) {
   Block common;
   if (root["parameters"]) common = readBlock(src, root["parameters"], "parameters", known);
   std::vector<Block> blocks;
@@ -267,186 +250,113 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
   } else {
     blocks.push_back(common);
   }
-  if (const YAML::Node seeds = root["seeds"]) {
-    if (!seeds.IsSequence()) src.fail(seeds, "seeds: must be a list of non-negative integers");
-    if (seeds.size() == 0) src.fail(seeds, "seeds: empty list: it would drop every run");
-    for (const auto& b : blocks)
-      if (hasKey(b, "seed"))
-        src.fail(seeds, "seeds: `seed` is swept under parameters too: give it once");
-    std::vector<std::string> texts;
-    for (const auto& s : seeds) {
-      long long v = -1;
-      try {
-        v = s.as<long long>();
-      } catch (const YAML::Exception&) {}
-      if (!s.IsScalar() || v < 0)
-        src.fail(s, "seeds: '" + valueText(s) + "' is not a non-negative integer");
-      const std::string t = std::to_string(v);
-      if (std::find(texts.begin(), texts.end(), t) != texts.end())
-        src.fail(s, "seeds: " + t + " repeats");
-      texts.push_back(t);
-    }
-    for (auto& b : blocks) b.emplace_back("seed", texts);
-  }
-  // Columns in file order: a key first seen in a later group goes right after the key before it
-  // there, so that `integrator, linear_solver, dt` stays in that order beside a group without a
-  // solver.
+  if (const YAML::Node seeds = root["seeds"]) readSeeds(src, seeds, blocks);
+  return blocks;
+}
+
+// Columns in file order: a key first seen in a later group goes right after the key before it
+// there, so that `integrator, linear_solver, dt` stays in that order beside a group without a
+// solver. Seeds vary fastest in the run order but are listed last among the columns either way.
+std::vector<std::string> orderColumns(const std::vector<Block>& blocks) {
+  std::vector<std::string> cols;
   for (const auto& b : blocks)
     for (std::size_t j = 0; j < b.size(); ++j) {
-      auto& cols = plan.columns;
       if (std::find(cols.begin(), cols.end(), b[j].first) != cols.end()) continue;
       auto at = j == 0 ? cols.end() : std::find(cols.begin(), cols.end(), b[j - 1].first) + 1;
       cols.insert(at, b[j].first);
     }
-  // Seeds vary fastest in the run order but are listed last among the columns either way.
-  if (auto it = std::find(plan.columns.begin(), plan.columns.end(), "seed");
-      it != plan.columns.end()) {
-    plan.columns.erase(it);
-    plan.columns.push_back("seed");
+  if (auto it = std::find(cols.begin(), cols.end(), "seed"); it != cols.end()) {
+    cols.erase(it);
+    cols.push_back("seed");
   }
+  return cols;
+}
 
-  // Fixed overrides.
+// The fixed overrides of `set`, as `key=value`.
+std::vector<std::string> readFixed(const Source& src, const YAML::Node& root,
+                                   const std::vector<std::string>& columns,
+                                   const std::vector<std::string>& known) {
   std::vector<std::string> fixed;
-  if (const YAML::Node set = root["set"]) {
-    if (!set.IsMap()) src.fail(set, "set: must be a map of config keys to values");
-    for (auto it = set.begin(); it != set.end(); ++it) {
-      const std::string key = it->first.Scalar();
-      checkConfigKey(src, it->first, "set", known);
-      if (std::find(plan.columns.begin(), plan.columns.end(), key) != plan.columns.end())
-        src.fail(it->first, "set." + key + ": also swept: give it in one place");
-      fixed.push_back(key + "=" + valueText(it->second));
-    }
+  const YAML::Node set = root["set"];
+  if (!set) return fixed;
+  if (!set.IsMap()) src.fail(set, "set: must be a map of config keys to values");
+  for (auto it = set.begin(); it != set.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    checkConfigKey(src, it->first, "set", known);
+    if (std::find(columns.begin(), columns.end(), key) != columns.end())
+      src.fail(it->first, "set." + key + ": also swept: give it in one place");
+    fixed.push_back(key + "=" + valueText(it->second));
   }
+  return fixed;
+}
 
-  // Exclusion rules: a combination that matches every key of a rule is dropped.
+ExcludeRule readExcludeRule(const Source& src, const YAML::Node& rule, const std::string& section,
+                            const std::vector<std::string>& columns,
+                            const std::vector<Block>& blocks) {
+  if (!rule.IsMap() || rule.size() == 0)
+    src.fail(rule, section + ": must be a map of swept keys to a value or a list of values");
+  ExcludeRule er;
+  for (auto it = rule.begin(); it != rule.end(); ++it) {
+    const std::string key = it->first.Scalar();
+    if (std::find(columns.begin(), columns.end(), key) == columns.end()) {
+      const auto guess = didYouMean(key, columns);
+      src.fail(it->first, section + "." + key + ": not a swept key" +
+                              (guess ? " (did you mean '" + *guess + "'?)" : ""));
+    }
+    std::set<std::string> swept;
+    for (const auto& b : blocks)
+      for (const auto& [k, v] : b)
+        if (k == key) swept.insert(v.begin(), v.end());
+    std::vector<std::string> values;
+    const YAML::Node vs = it->second;
+    if (vs.IsSequence())
+      for (const auto& v : vs) values.push_back(valueText(v));
+    else
+      values.push_back(valueText(vs));
+    if (values.empty())
+      src.fail(it->first, section + "." + key + ": empty list: the rule would match nothing");
+    for (const auto& v : values)
+      if (!swept.count(v))
+        src.fail(it->first, section + "." + key + ": '" + v + "' is not one of the swept values");
+    er.match.emplace_back(key, values);
+  }
+  return er;
+}
+
+// Exclusion rules: a combination that matches every key of a rule is dropped.
+std::vector<ExcludeRule> readExcludeRules(const Source& src, const YAML::Node& root,
+                                          const std::vector<std::string>& columns,
+                                          const std::vector<Block>& blocks) {
   std::vector<ExcludeRule> rules;
-  if (const YAML::Node exclude = root["exclude"]) {
-    if (!exclude.IsSequence())
-      src.fail(exclude,
-               "exclude: must be a list of rules such as {simulation.integrator: explicit}");
-    for (std::size_t r = 0; r < exclude.size(); ++r) {
-      const YAML::Node rule = exclude[r];
-      const std::string section = "exclude[" + std::to_string(r) + "]";
-      if (!rule.IsMap() || rule.size() == 0)
-        src.fail(rule, section + ": must be a map of swept keys to a value or a list of values");
-      ExcludeRule er;
-      for (auto it = rule.begin(); it != rule.end(); ++it) {
-        const std::string key = it->first.Scalar();
-        if (std::find(plan.columns.begin(), plan.columns.end(), key) == plan.columns.end()) {
-          const auto guess = didYouMean(key, plan.columns);
-          src.fail(it->first, section + "." + key + ": not a swept key" +
-                                  (guess ? " (did you mean '" + *guess + "'?)" : ""));
-        }
-        std::set<std::string> swept;
-        for (const auto& b : blocks)
-          for (const auto& [k, v] : b)
-            if (k == key) swept.insert(v.begin(), v.end());
-        std::vector<std::string> values;
-        const YAML::Node vs = it->second;
-        if (vs.IsSequence())
-          for (const auto& v : vs) values.push_back(valueText(v));
-        else
-          values.push_back(valueText(vs));
-        if (values.empty())
-          src.fail(it->first, section + "." + key + ": empty list: the rule would match nothing");
-        for (const auto& v : values)
-          if (!swept.count(v))
-            src.fail(it->first,
-                     section + "." + key + ": '" + v + "' is not one of the swept values");
-        er.match.emplace_back(key, values);
-      }
-      rules.push_back(std::move(er));
-    }
-  }
+  const YAML::Node exclude = root["exclude"];
+  if (!exclude) return rules;
+  if (!exclude.IsSequence())
+    src.fail(exclude, "exclude: must be a list of rules such as {simulation.integrator: explicit}");
+  for (std::size_t r = 0; r < exclude.size(); ++r)
+    rules.push_back(
+        readExcludeRule(src, exclude[r], "exclude[" + std::to_string(r) + "]", columns, blocks));
+  return rules;
+}
 
-  // The count first: a cross product of a few short lists can be billions of runs, and each run
-  // is held and checked below.
-  std::uint64_t count = 0;
-  for (const auto& block : blocks) {
-    std::uint64_t n = bases.size();
-    for (const auto& [key, values] : block)
-      n = values.empty() ? 0 : std::min<std::uint64_t>(n * values.size(), kMaxSweepRuns + 1);
-    count = std::min<std::uint64_t>(count + n, kMaxSweepRuns + 1);
-  }
-  if (count > kMaxSweepRuns)
-    throw InputError(sweep_path + ": the cross product has more than " +
-                     std::to_string(kMaxSweepRuns) +
-                     " runs, the limit (before `exclude`); split it into several sweep files");
-
-  // Expand: per base, per block, the cross product in file order with the last key fastest.
-  std::set<std::string> raw_ids;
-  for (const auto& b : bases) {
-    for (const auto& block : blocks) {
-      std::vector<std::size_t> idx(block.size(), 0);
-      for (bool more = true; more;) {
-        std::vector<std::pair<std::string, std::string>> combo;
-        for (const auto& col : plan.columns)
-          for (std::size_t k = 0; k < block.size(); ++k)
-            if (block[k].first == col) combo.emplace_back(col, block[k].second[idx[k]]);
-        if (std::none_of(rules.begin(), rules.end(),
-                         [&](const ExcludeRule& r) { return r.matches(combo); })) {
-          SweepRun run;
-          run.base = b.written;
-          run.base_path = b.abs;
-          run.parameters = combo;
-          run.overrides = fixed;
-          std::string raw = b.stem;
-          for (const auto& [k, v] : combo) {
-            run.overrides.push_back(k + "=" + v);
-            raw += "__" + k + "=" + v;
-          }
-          if (!raw_ids.insert(raw).second)
-            throw InputError(sweep_path + ": the run " + raw +
-                             " comes twice (groups overlap): drop it from one of them");
-          run.id = raw;
-          plan.runs.push_back(std::move(run));
-        }
-        // Odometer: the last key varies fastest.
-        more = false;
-        for (std::size_t k = block.size(); k-- > 0;) {
-          if (++idx[k] < block[k].second.size()) {
-            more = true;
-            break;
-          }
-          idx[k] = 0;
-        }
-      }
-    }
-  }
-  if (plan.runs.empty())
-    throw InputError(sweep_path + ": exclude: every combination is excluded: nothing to run");
-
-  // Readable ids where they can be, made unique and short by a hash of the full id where not.
-  std::vector<std::string> raw(plan.runs.size());
-  std::map<std::string, int> uses;
-  for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    raw[i] = plan.runs[i].id;
-    plan.runs[i].id = shortenId(sanitize(raw[i]), raw[i]);
-    ++uses[plan.runs[i].id];
-  }
-  for (std::size_t i = 0; i < plan.runs.size(); ++i)
-    if (uses[plan.runs[i].id] > 1) {
-      const std::string s = sanitize(raw[i]);
-      plan.runs[i].id = s.substr(0, std::min(s.size(), kMaxIdLength - 19)) + "__" + hashHex(raw[i]);
-    }
-
-  // Every run's config, in-process: a bad combination stops the sweep before anything runs.
+// Every run's config, in-process: a bad combination stops the sweep before anything runs.
+void checkRunConfigs(const SweepPlan& plan, const std::atomic<bool>* stop, bool progress) {
   std::size_t checked = 0;
+  const std::size_t total = plan.runs.size();
   auto last_print = std::chrono::steady_clock::now();
   auto clearProgress = [&] {
     if (progress) std::printf("\r%60s\r", ""), std::fflush(stdout);
   };
-  for (const auto& r : plan.runs) {
+  for (const SweepRun& r : plan.runs) {
     if (stop && stop->load()) {
       clearProgress();
-      throw core::Interrupted(sweep_path + ": interrupted while checking its runs (" +
-                              std::to_string(checked) + " of " + std::to_string(plan.runs.size()) +
+      throw core::Interrupted(plan.source + ": interrupted while checking its runs (" +
+                              std::to_string(checked) + " of " + std::to_string(total) +
                               " checked); nothing ran");
     }
     if (progress &&
         std::chrono::steady_clock::now() - last_print > std::chrono::milliseconds(200)) {
       last_print = std::chrono::steady_clock::now();
-      std::printf("\r  checking runs %zu / %zu   ", checked, plan.runs.size());
+      std::printf("\r  checking runs %zu / %zu   ", checked, total);
       std::fflush(stdout);
     }
     ++checked;
@@ -454,10 +364,45 @@ SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop
       loadConfig(r.base_path, r.overrides);
     } catch (const InputError& e) {
       clearProgress();
-      throw InputError(sweep_path + ": run " + r.id + ": " + e.what());
+      throw InputError(plan.source + ": run " + r.id + ": " + e.what());
     }
   }
   clearProgress();
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------------ loading
+SweepPlan loadSweep(const std::string& sweep_path, const std::atomic<bool>* stop, bool progress) {
+  const Source src{sweep_path};
+  const YAML::Node root = parseSweepFile(src);
+  const std::vector<std::string> known = knownKeys();
+  SweepPlan plan;
+  plan.source = sweep_path;
+  plan.name = readName(src, root);
+  std::vector<SweepRuns::Base> bases = readBases(src, root);
+  std::vector<Block> blocks = readBlocks(src, root, known);
+  plan.columns = orderColumns(blocks);
+  std::vector<std::string> fixed = readFixed(src, root, plan.columns, known);
+  const std::vector<ExcludeRule> rules = readExcludeRules(src, root, plan.columns, blocks);
+  plan.runs = SweepRuns(std::move(bases), std::move(blocks), plan.columns, std::move(fixed));
+  // The count first: a cross product of a few short lists can be billions of runs.
+  if (plan.runs.combinations() > kMaxSweepRuns)
+    throw InputError(sweep_path + ": the cross product has more than " +
+                     std::to_string(kMaxSweepRuns) +
+                     " runs, the limit (before `exclude`); split it into several sweep files");
+  if (!rules.empty())
+    plan.runs.keepOnly([&](const SweepRuns::Combination& combination) {
+      return std::none_of(rules.begin(), rules.end(),
+                          [&](const ExcludeRule& r) { return r.matches(combination); });
+    });
+  if (plan.runs.empty())
+    throw InputError(sweep_path + ": exclude: every combination is excluded: nothing to run");
+  // Readable ids where they can be, made unique and short by a hash of the full id where not.
+  if (const std::string twice = plan.runs.assignIds(); !twice.empty())
+    throw InputError(sweep_path + ": the run " + twice +
+                     " comes twice (groups overlap): drop it from one of them");
+  checkRunConfigs(plan, stop, progress);
   return plan;
 }
 

@@ -212,16 +212,18 @@ TEST(Sweep, RunIdsStayShortAndUniqueByAStableHash) {
   EXPECT_NE(a.runs[0].id, a.runs[1].id);
 
   // Values that differ only in characters a file name cannot hold keep apart by their hash.
-  const fs::path clash =
-      writeFile(dir / "clash.yaml",
-                "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], \"[0 ,0 ,3]\"]\n");
+  const fs::path clash = writeFile(
+      dir / "clash.yaml",
+      "base: " + kSealed + "\nparameters:\n  robot.start: [[0, 0, 3], [0, 0, 2], \"[0 ,0 ,3]\"]\n");
   const auto c = softpath::experiments::loadSweep(clash.string());
-  ASSERT_EQ(c.runs.size(), 2u);
-  EXPECT_NE(c.runs[0].id, c.runs[1].id);
-  for (const auto& r : c.runs)
-    EXPECT_TRUE(
-        std::regex_match(r.id, std::regex("sealed_goal__robot\\.start=_0__0__3___[0-9a-f]{16}")))
-        << r.id;
+  ASSERT_EQ(c.runs.size(), 3u);
+  EXPECT_NE(c.runs[0].id, c.runs[2].id);
+  for (std::size_t i : {0u, 2u})
+    EXPECT_TRUE(std::regex_match(c.runs[i].id,
+                                 std::regex("sealed_goal__robot\\.start=_0__0__3___[0-9a-f]{16}")))
+        << c.runs[i].id;
+  // A value whose id clashes with no other's keeps its readable id.
+  EXPECT_EQ(c.runs[1].id, "sealed_goal__robot.start=_0__0__2_");
 }
 
 TEST(Sweep, ShardsTogetherEqualTheUnshardedSweep) {
