@@ -186,27 +186,32 @@ int defaultShards(const SweepPlan& plan) {
 }
 
 // ------------------------------------------------------------------------------------ merging
-int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::path& out,
-                int shards) {
-  const std::optional<Json> record = readRecord(out);
-  struct ShardReport {
-    int runs = 0, complete = 0;
-    std::vector<std::string> missing;  // not run, still running, or stopped early
-    std::vector<std::string> failed;   // exit code 2, a crash: with why
-  };
-  std::vector<ShardReport> report(static_cast<std::size_t>(shards));
+struct ShardReport {
+  int runs = 0, complete = 0;
+  std::vector<std::string> missing;  // not run, still running, or stopped early
+  std::vector<std::string> failed;   // exit code 2, a crash: with why
+};
+
+struct MergeTally {
+  std::vector<ShardReport> shards;
   int complete = 0, succeeded = 0, failed_honestly = 0, missing = 0, errors = 0;
+};
+
+// Every run of the plan as a rerun into `out` would judge it, counted per shard.
+MergeTally tallyShards(const SweepPlan& plan, const fs::path& out, int shards) {
+  MergeTally t;
+  t.shards.resize(static_cast<std::size_t>(shards));
   for (std::size_t i = 0; i < plan.runs.size(); ++i) {
-    const SweepRun& run = plan.runs[i];
-    ShardReport& r = report[static_cast<std::size_t>(shardOf(i, shards) - 1)];
+    const SweepRun run = plan.runs[i];
+    ShardReport& r = t.shards[static_cast<std::size_t>(shardOf(i, shards) - 1)];
     ++r.runs;
     const SweepRunState s = sweepRunState(plan, run, out.string());
     if (s.complete) {
       ++r.complete;
-      ++complete;
-      (s.exit_code == 0 ? succeeded : failed_honestly)++;
+      ++t.complete;
+      (s.exit_code == 0 ? t.succeeded : t.failed_honestly)++;
     } else if (s.exit_code >= 0 && s.exit_code != 0 && s.exit_code != 1) {
-      ++errors;
+      ++t.errors;
       const fs::path log = out / "runs" / run.id / "run.log";
       r.failed.push_back(run.id + " exited " + std::to_string(s.exit_code) +
                          (s.exit_code > 128
@@ -214,26 +219,21 @@ int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::
                               : "") +
                          " (" + log.string() + ")" + (s.log_tail.empty() ? "" : ": " + s.log_tail));
     } else {
-      ++missing;
+      ++t.missing;
       r.missing.push_back(run.id + (s.started
                                         ? (s.exit_code < 0 ? " (started, not finished)"
                                                            : " (stale: the sweep's `set` changed)")
                                         : ""));
     }
   }
-  const int rows = writeSweepTables(plan, out.string(), core::localTimestamp());
+  return t;
+}
 
-  std::printf(
-      "merge %s: %zu runs in %d shard%s: %d complete (%d reached the goal, %d failed honestly), %d "
-      "missing, "
-      "%d failed -> %s (%d rows), %s\n",
-      plan.name.c_str(), plan.runs.size(), shards, shards == 1 ? "" : "s", complete, succeeded,
-      failed_honestly, missing, errors, (out / "results.csv").string().c_str(), rows,
-      (out / "results.ompl.log").string().c_str());
-  std::fflush(stdout);  // the summary before the details on stderr, also when both go to one file
+// The shards with missing or failed runs, each reported on stderr with its array task's log.
+std::vector<int> reportIncompleteShards(const MergeTally& t, const fs::path& out, int shards) {
   std::vector<int> incomplete;
   for (int k = 1; k <= shards; ++k) {
-    const ShardReport& r = report[static_cast<std::size_t>(k - 1)];
+    const ShardReport& r = t.shards[static_cast<std::size_t>(k - 1)];
     if (r.missing.empty() && r.failed.empty()) continue;
     incomplete.push_back(k);
     std::fprintf(stderr, "shard %d/%d: %d of %d runs complete, %zu missing, %zu failed\n", k,
@@ -244,6 +244,24 @@ int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::
     if (const std::string last = lastLine(task_log); !last.empty())
       std::fprintf(stderr, "  array task log %s: %s\n", task_log.string().c_str(), last.c_str());
   }
+  return incomplete;
+}
+
+int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::path& out,
+                int shards) {
+  const std::optional<Json> record = readRecord(out);
+  const MergeTally t = tallyShards(plan, out, shards);
+  const int rows = writeSweepTables(plan, out.string(), core::localTimestamp());
+
+  std::printf(
+      "merge %s: %zu runs in %d shard%s: %d complete (%d reached the goal, %d failed honestly), %d "
+      "missing, "
+      "%d failed -> %s (%d rows), %s\n",
+      plan.name.c_str(), plan.runs.size(), shards, shards == 1 ? "" : "s", t.complete, t.succeeded,
+      t.failed_honestly, t.missing, t.errors, (out / "results.csv").string().c_str(), rows,
+      (out / "results.ompl.log").string().c_str());
+  std::fflush(stdout);  // the summary before the details on stderr, also when both go to one file
+  const std::vector<int> incomplete = reportIncompleteShards(t, out, shards);
   std::vector<std::string> active;
   if (record) {
     const std::string job = record->value("job_id", "");
@@ -268,7 +286,7 @@ int mergeShards(const SweepPlan& plan, const std::string& sweep_file, const fs::
                  shellQuote(abs_sweep).c_str(), incomplete.front(), shards,
                  shellQuote(out.string()).c_str());
   }
-  return missing == 0 && errors == 0 ? 0 : 1;
+  return t.missing == 0 && t.errors == 0 ? 0 : 1;
 }
 
 }  // namespace

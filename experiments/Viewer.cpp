@@ -1,18 +1,8 @@
 #include "experiments/Viewer.h"
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <spawn.h>
-#include <sys/socket.h>
-#include <sys/wait.h>
-#include <unistd.h>
-#include <csignal>
-
 #include <algorithm>
 #include <array>
 #include <bit>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -28,24 +18,59 @@
 #include "core/InputLimits.h"
 #include "experiments/OutputLock.h"
 #include "experiments/OutputWriter.h"
-#include "experiments/Process.h"
 #include "experiments/SelfExecutable.h"
-
-extern char** environ;
+#include "experiments/ViewerInternal.h"
 
 namespace softpath::experiments {
 
 namespace fs = std::filesystem;
 using core::InputError;
 using nlohmann::json;
+using namespace viewer_detail;
+
+const char* const viewer_detail::kBuildHint =
+    "build it with nodejs and npm installed (apt-get install nodejs npm, or bash "
+    "scripts/install-deps.sh), "
+    "then reconfigure and rebuild: cmake -S . -B build && cmake --build build";
+
+std::string viewer_detail::readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  if (!f) throw InputError(p.string() + ": cannot read");
+  std::ostringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+std::vector<std::pair<int, fs::path>> viewer_detail::listFrames(const fs::path& dir) {
+  std::vector<std::pair<int, fs::path>> frames;
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return frames;
+  fs::directory_iterator it(dir, ec), end;
+  if (ec) throw core::InputError(dir.string() + ": cannot list the frames: " + ec.message());
+  for (; it != end; it.increment(ec)) {
+    if (ec) throw core::InputError(dir.string() + ": cannot list the frames: " + ec.message());
+    const fs::directory_entry& e = *it;
+    const std::string name = e.path().filename().string();
+    if (name.size() < 11 || name.rfind("frame_", 0) != 0 || e.path().extension() != ".obj")
+      continue;
+    const std::string digits = name.substr(6, name.size() - 10);
+    if (digits.empty() ||
+        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
+      continue;
+    // A run's steps are at most simulation.max_steps <= 2147483647: ten digits.
+    if (digits.size() > 10 || std::stoll(digits) > std::numeric_limits<int>::max())
+      throw core::InputError(e.path().string() + ": step " + digits +
+                             " is beyond any run's steps (at most 2147483647): not a frame of "
+                             "softpath run");
+    frames.emplace_back(static_cast<int>(std::stoll(digits)), e.path());
+  }
+  std::sort(frames.begin(), frames.end());
+  return frames;
+}
 
 namespace {
 
 constexpr const char* kBundleName = "softpath-viewer.js";
-constexpr const char* kBuildHint =
-    "build it with nodejs and npm installed (apt-get install nodejs npm, or bash "
-    "scripts/install-deps.sh), "
-    "then reconfigure and rebuild: cmake -S . -B build && cmake --build build";
 
 // What a run writes is far below these; a file above them is not a run's, and would take
 // gigabytes once inlined into viewer.html (docs/failure-modes.md#limits).
@@ -53,14 +78,6 @@ constexpr std::uintmax_t kMaxRunFileBytes =
     256 * core::kMiB;  // rest.obj, frames, scene.obj, log.csv, roadmap.json
 constexpr std::uintmax_t kMaxResultBytes = 64 * core::kMiB;  // result.json
 constexpr int kMaxJsonDepth = 256;
-
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) throw InputError(p.string() + ": cannot read");
-  std::ostringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
 
 // ---- base64 of little-endian binary arrays --------------------------------------------------
 
@@ -181,33 +198,6 @@ json meshJson(const Obj& o) {
 }
 
 // ---- frames ---------------------------------------------------------------------------------
-
-std::vector<std::pair<int, fs::path>> listFrames(const fs::path& dir) {
-  std::vector<std::pair<int, fs::path>> frames;
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return frames;
-  fs::directory_iterator it(dir, ec), end;
-  if (ec) throw core::InputError(dir.string() + ": cannot list the frames: " + ec.message());
-  for (; it != end; it.increment(ec)) {
-    if (ec) throw core::InputError(dir.string() + ": cannot list the frames: " + ec.message());
-    const fs::directory_entry& e = *it;
-    const std::string name = e.path().filename().string();
-    if (name.size() < 11 || name.rfind("frame_", 0) != 0 || e.path().extension() != ".obj")
-      continue;
-    const std::string digits = name.substr(6, name.size() - 10);
-    if (digits.empty() ||
-        !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
-      continue;
-    // A run's steps are at most simulation.max_steps <= 2147483647: ten digits.
-    if (digits.size() > 10 || std::stoll(digits) > std::numeric_limits<int>::max())
-      throw core::InputError(e.path().string() + ": step " + digits +
-                             " is beyond any run's steps (at most 2147483647): not a frame of "
-                             "softpath run");
-    frames.emplace_back(static_cast<int>(std::stoll(digits)), e.path());
-  }
-  std::sort(frames.begin(), frames.end());
-  return frames;
-}
 
 // Each frame's positions quantised to 16 bits against the frame's own bounding box (stored as
 // float32 min and extent): the error is at most extent / 131070 per coordinate, about 1.5e-5 of
@@ -338,64 +328,6 @@ fs::path selfDir() {
   return self.empty() ? fs::path() : fs::path(self).parent_path();
 }
 
-std::optional<fs::path> findProgram(const std::vector<std::string>& names) {
-  const char* path = std::getenv("PATH");
-  std::istringstream ps(path ? path : "/usr/local/bin:/usr/bin:/bin");
-  for (std::string dir; std::getline(ps, dir, ':');) {
-    if (dir.empty()) continue;
-    for (const auto& n : names) {
-      const fs::path p = fs::path(dir) / n;
-      if (access(p.c_str(), X_OK) == 0) return p;
-    }
-  }
-  return std::nullopt;
-}
-
-void sendAll(int fd, const std::string& s) {
-  std::size_t off = 0;
-  while (off < s.size()) {
-    const ssize_t n = send(fd, s.data() + off, s.size() - off, MSG_NOSIGNAL);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;
-    off += static_cast<std::size_t>(n);
-  }
-}
-
-void answer(int fd, const fs::path& file) {
-  std::string req;
-  char buf[4096];
-  while (req.find("\r\n\r\n") == std::string::npos && req.size() < 16384) {
-    pollfd p{fd, POLLIN, 0};
-    if (poll(&p, 1, 2000) <= 0) return;
-    const ssize_t n = recv(fd, buf, sizeof buf, 0);
-    if (n <= 0) return;
-    req.append(buf, static_cast<std::size_t>(n));
-  }
-  std::istringstream rs(req);
-  std::string method, target;
-  rs >> method >> target;
-  const std::string name = "/" + file.filename().string();
-  auto respond = [&](const char* status, const char* type, const std::string& body, bool head) {
-    sendAll(fd, std::string("HTTP/1.1 ") + status + "\r\nContent-Type: " + type +
-                    "\r\nContent-Length: " + std::to_string(body.size()) +
-                    "\r\nCache-Control: no-store\r\nConnection: close\r\n\r\n" +
-                    (head ? std::string() : body));
-  };
-  const bool head = method == "HEAD";
-  if (method != "GET" && !head)
-    return respond("405 Method Not Allowed", "text/plain", "GET only\n", false);
-  const std::string path = target.substr(0, target.find('?'));
-  if (path != "/" && path != name)
-    return respond("404 Not Found", "text/plain", "not found: " + path + "\n", head);
-  std::string body;
-  try {
-    body = readFile(file);
-  } catch (const InputError& e) {
-    return respond("500 Internal Server Error", "text/plain", std::string(e.what()) + "\n", head);
-  }
-  respond("200 OK", "text/html; charset=utf-8", body, head);
-}
-
 }  // namespace
 
 std::optional<fs::path> findViewerDir() {
@@ -509,148 +441,6 @@ fs::path writeViewer(const fs::path& out_dir) {
   const fs::path html = out_dir / "viewer.html";
   core::writeFileAtomically(html.string(), viewerHtml(data, bundle));
   return html;
-}
-
-void serveFile(const fs::path& file, int port, const std::atomic<bool>* stop) {
-  if (port < 0 || port > 65535)
-    throw InputError("--port " + std::to_string(port) + ": must be in [0, 65535]");
-  const int fd = socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) throw std::runtime_error(std::string("socket: ") + std::strerror(errno));
-  const int one = 1;
-  setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_port = htons(static_cast<std::uint16_t>(port));
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || listen(fd, 16) != 0) {
-    const std::string why = std::strerror(errno);
-    close(fd);
-    throw InputError("--port " + std::to_string(port) + ": cannot listen on 127.0.0.1: " + why);
-  }
-  socklen_t len = sizeof addr;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len);
-  std::printf("serving %s on http://127.0.0.1:%d/%s (Ctrl-C to stop)\n", file.string().c_str(),
-              ntohs(addr.sin_port), file.filename().string().c_str());
-  std::fflush(stdout);
-  while (!(stop && stop->load())) {
-    pollfd p{fd, POLLIN, 0};
-    const int r = poll(&p, 1, 250);
-    if (r <= 0) continue;  // timeout, or EINTR from Ctrl-C: look at *stop again
-    const int c = accept4(fd, nullptr, nullptr, SOCK_CLOEXEC);
-    if (c < 0) continue;
-    answer(c, file);
-    close(c);
-  }
-  close(fd);
-}
-
-std::vector<int> parseFrameList(const std::string& text, int frame_count) {
-  if (frame_count < 1) throw InputError("--frames: the run has no frames");
-  std::vector<int> out;
-  std::istringstream ts(text);
-  for (std::string tok; std::getline(ts, tok, ',');) {
-    tok.erase(0, tok.find_first_not_of(" \t"));
-    tok.erase(tok.find_last_not_of(" \t") + 1);
-    const std::string where = "--frames '" + text + "': '" + tok + "'";
-    if (tok.empty()) throw InputError("--frames '" + text + "': empty entry");
-    char* end = nullptr;
-    if (tok.back() == '%') {
-      const double p = std::strtod(tok.c_str(), &end);
-      if (tok.size() < 2 || end != tok.c_str() + tok.size() - 1 || !std::isfinite(p) || p < 0 ||
-          p > 100)
-        throw InputError(where + ": a percentage must be a number in [0, 100] followed by %");
-      out.push_back(static_cast<int>(std::lround(p / 100.0 * (frame_count - 1))));
-    } else {
-      const long i = std::strtol(tok.c_str(), &end, 10);
-      if (end != tok.c_str() + tok.size())
-        throw InputError(
-            where + ": not a frame index (0-based, negative from the end) or a percentage (50%)");
-      const long j = i < 0 ? frame_count + i : i;
-      if (j < 0 || j >= frame_count)
-        throw InputError(where + ": out of range: the run has " + std::to_string(frame_count) +
-                         " frames (0 to " + std::to_string(frame_count - 1) + ")");
-      out.push_back(static_cast<int>(j));
-    }
-  }
-  if (out.empty() || text.back() == ',')
-    throw InputError("--frames '" + text + "': no frames given, or an empty entry");
-  return out;
-}
-
-ImageSize parseImageSize(const std::string& text) {
-  ImageSize s;
-  char x = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &extra) != 3 ||
-      (x != 'x' && x != 'X'))
-    throw InputError("--size '" + text + "': expected WIDTHxHEIGHT, e.g. 1200x800");
-  if (s.width < 16 || s.height < 16 || s.width > 8192 || s.height > 8192)
-    throw InputError("--size '" + text + "': each side must be in [16, 8192] pixels");
-  return s;
-}
-
-int writeFigures(const fs::path& out_dir, const std::string& frames, const std::string& size,
-                 const std::atomic<bool>* stop) {
-  const ImageSize sz = parseImageSize(size);
-  const fs::path html = writeViewer(out_dir);
-  const auto frames_found = listFrames(out_dir / "frames");
-  const std::vector<int> chosen = parseFrameList(frames, static_cast<int>(frames_found.size()));
-  const auto dir = findViewerDir();  // writeViewer found it
-  const fs::path script = *dir / "figures.cjs";
-  const fs::path modules = *dir / "node_modules";
-  std::error_code ec;
-  if (!fs::exists(script, ec) || !fs::exists(modules / "playwright-core", ec))
-    throw InputError((*dir).string() + ": figures.cjs or node_modules/playwright-core missing; " +
-                     kBuildHint);
-  const auto node = findProgram({"node", "nodejs"});
-  if (!node)
-    throw InputError(
-        "softpath figures needs Node.js: apt-get install nodejs (or bash scripts/install-deps.sh)");
-  std::string chromium;
-  if (const char* env = std::getenv("SOFTPATH_CHROMIUM"))
-    chromium = env;
-  else if (access("/usr/bin/chromium", X_OK) == 0)
-    chromium = "/usr/bin/chromium";
-  else if (const auto c = findProgram({"chromium", "chromium-browser"}))
-    chromium = c->string();
-  if (chromium.empty() || access(chromium.c_str(), X_OK) != 0)
-    throw InputError(
-        "softpath figures needs Chromium: apt-get install chromium (or bash "
-        "scripts/install-deps.sh)" +
-        std::string(chromium.empty() ? "" : "; not executable: " + chromium));
-  const fs::path fig_dir = out_dir / "figures";
-  fs::create_directories(fig_dir, ec);
-  if (ec) throw InputError(fig_dir.string() + ": cannot create: " + ec.message());
-  std::string idx, steps;
-  for (int i : chosen) {
-    if (!idx.empty()) idx += ',', steps += ',';
-    idx += std::to_string(i);
-    steps += std::to_string(frames_found[static_cast<std::size_t>(i)].first);
-  }
-  std::vector<std::string> args = {
-      node->string(), script.string(),
-      "--html",       fs::absolute(html).string(),
-      "--out",        fs::absolute(fig_dir).string(),
-      "--frames",     idx,
-      "--steps",      steps,
-      "--size",       std::to_string(sz.width) + "x" + std::to_string(sz.height),
-      "--chromium",   chromium};
-  SpawnSpec spec;
-  spec.argv = std::move(args);
-  spec.stdin_null = false;
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "NODE_PATH=", 10) != 0) spec.environment.emplace_back(*e);
-  spec.environment.push_back("NODE_PATH=" + modules.string());
-  const pid_t pid = spawnProcess(spec);
-  if (pid < 0) throw std::runtime_error("cannot start " + node->string());
-  const int status = waitForProcess(pid, stop);
-  if (stop && stop->load()) {
-    std::fprintf(stderr, "interrupted: %s is complete, figures in %s may be missing\n",
-                 html.string().c_str(), fig_dir.string().c_str());
-    return 1;
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status) == 0 ? 0 : (WEXITSTATUS(status) == 2 ? 2 : 1);
-  return 1;
 }
 
 }  // namespace softpath::experiments
