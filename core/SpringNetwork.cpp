@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
+#include "core/RodKernels.h"
 #include "core/SpringKernels.h"
 
 namespace softpath::core {
@@ -94,6 +95,39 @@ SpringNetwork::SpringNetwork(const Eigen::VectorXd& rest_positions, const Eigen:
   num_edge_springs_ = static_cast<int>(springs_.size());
 }
 
+SpringNetwork::SpringNetwork(const Eigen::VectorXd& rest_positions, const Eigen::VectorXd& masses,
+                             const RodMaterial& material)
+    : faces_(0, 3), rod_(material), masses_(masses), rest_(rest_positions) {
+  const int n = static_cast<int>(masses.size());
+  if (n < 3 || rest_positions.size() != 3 * n)
+    throw std::invalid_argument("SpringNetwork: a rod needs 3N positions for N >= 3 nodes");
+  if (!rest_positions.allFinite())
+    throw std::invalid_argument("SpringNetwork: positions must be finite");
+  if (!(material.stretch_stiffness > 0) || !(material.bending_stiffness > 0) ||
+      !(material.radius > 0) || !std::isfinite(material.stretch_stiffness) ||
+      !std::isfinite(material.bending_stiffness) || !std::isfinite(material.radius))
+    throw std::invalid_argument("SpringNetwork: rod stiffnesses and radius must be positive");
+  for (int i = 0; i < n; ++i)
+    if (!(masses[i] > 0)) throw std::invalid_argument("SpringNetwork: masses must be positive");
+  std::vector<double> L(n - 1);
+  for (int i = 0; i + 1 < n; ++i) {
+    L[i] = (rest_.segment<3>(3 * (i + 1)) - rest_.segment<3>(3 * i)).norm();
+    if (!(L[i] > 0)) throw std::invalid_argument("SpringNetwork: rod segment of zero length");
+    springs_.push_back({i, i + 1, L[i], material.stretch_stiffness / L[i], false});
+    longest_edge_ = std::max(longest_edge_, L[i]);
+  }
+  num_edge_springs_ = n - 1;
+  for (int b = 1; b + 1 < n; ++b) {
+    const Eigen::Vector3d x0 = rest_.segment<3>(3 * (b - 1)), x1 = rest_.segment<3>(3 * b),
+                          x2 = rest_.segment<3>(3 * (b + 1));
+    // The hinges measure bending from straight: a bent rest shape would be a bent rest state.
+    if (rodBendingEnergy(x0, x1, x2, 1.0) > 1e-12)
+      throw std::invalid_argument("SpringNetwork: a rod's rest nodes must lie on a straight line");
+    const double l = 0.5 * (L[b - 1] + L[b]);
+    hinges_.push_back({b - 1, b, b + 1, l, material.bending_stiffness / (2 * l)});
+  }
+}
+
 double SpringNetwork::elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const {
   double E = 0;
   for (const Spring& s : springs_)
@@ -101,6 +135,9 @@ double SpringNetwork::elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) 
   for (std::size_t f = 0; f < membrane_.size(); ++f)
     E += membraneEnergy(membrane_[f], lame_, X.segment<3>(3 * faces_(f, 0)),
                         X.segment<3>(3 * faces_(f, 1)), X.segment<3>(3 * faces_(f, 2)));
+  for (const RodHinge& h : hinges_)
+    E += rodBendingEnergy(X.segment<3>(3 * h.a), X.segment<3>(3 * h.b), X.segment<3>(3 * h.c),
+                          h.coefficient);
   return E;
 }
 
@@ -118,6 +155,27 @@ void SpringNetwork::addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& 
                          X.segment<3>(3 * faces_(f, 1)), X.segment<3>(3 * faces_(f, 2)));
     for (int a = 0; a < 3; ++a) g.segment<3>(3 * faces_(f, a)) += ge[a];
   }
+  for (const RodHinge& h : hinges_) {
+    const auto gh = rodBendingGradient(X.segment<3>(3 * h.a), X.segment<3>(3 * h.b),
+                                       X.segment<3>(3 * h.c), h.coefficient);
+    g.segment<3>(3 * h.a) += gh[0];
+    g.segment<3>(3 * h.b) += gh[1];
+    g.segment<3>(3 * h.c) += gh[2];
+  }
+}
+
+double SpringNetwork::maxRodCurvature(const Eigen::Ref<const Eigen::VectorXd>& X,
+                                      int* which) const {
+  double best = 0;
+  int arg = -1;
+  for (std::size_t k = 0; k < hinges_.size(); ++k) {
+    const RodHinge& h = hinges_[k];
+    const double kappa = rodCurvature(X.segment<3>(3 * h.a), X.segment<3>(3 * h.b),
+                                      X.segment<3>(3 * h.c), h.voronoi_length);
+    if (kappa > best) best = kappa, arg = static_cast<int>(k);
+  }
+  if (which) *which = arg;
+  return best;
 }
 
 double SpringNetwork::maxEdgeStrain(const Eigen::Ref<const Eigen::VectorXd>& X, int* which) const {

@@ -2,7 +2,8 @@
 // The deformable robot as a mass-spring network built from a closed triangle surface (paper V):
 // nodes with lumped masses, springs on the mesh edges and, optionally, "bending" springs across
 // every edge (joining the two vertices opposite it), and the faces that carry the pressure.
-// Positions are stacked as a 3N vector X = (x0 y0 z0 x1 ...) everywhere.
+// Positions are stacked as a 3N vector X = (x0 y0 z0 x1 ...) everywhere. An open rod (core/Rod.h)
+// is a network too: a chain of stretch springs with a bending hinge at every interior node.
 #include <Eigen/Core>
 #include <utility>
 #include <vector>
@@ -18,6 +19,23 @@ struct Spring {
   double rest_length = 0;
   double stiffness = 0;
   bool bending = false;
+};
+
+// The bending of an open rod at node b between its neighbours a and c (core/RodKernels.h):
+// E = coefficient * |kb|^2 with coefficient = EI / (2 l), l the Voronoi length of b.
+struct RodHinge {
+  int a = -1, b = -1, c = -1;
+  double voronoi_length = 0;
+  double coefficient = 0;
+};
+
+// A rod's material in physical units, so that the same rod behaves the same at any segment
+// count: stretch stiffness EA [N] (each edge a spring of k = EA / L) and bending stiffness EI
+// [N L^2]; the radius of its round cross-section [L] (contact, bending strain r kappa).
+struct RodMaterial {
+  double stretch_stiffness = 0;  // EA
+  double bending_stiffness = 0;  // EI
+  double radius = 0;
 };
 
 struct SpringNetworkParams {
@@ -41,6 +59,12 @@ class SpringNetwork {
   // analytic checks of the integrators (a two-node spring); robots are built from meshes.
   SpringNetwork(const Eigen::VectorXd& rest_positions, const Eigen::VectorXd& masses,
                 const std::vector<std::pair<int, int>>& edges, double k);
+  // An open rod through the nodes `rest_positions` (3N, N >= 3, in order along the rod, on a
+  // straight line: the bending energy's rest shape) with point masses `masses`: an edge spring
+  // of k = EA / L between consecutive nodes and a hinge at every interior node. No faces, so no
+  // gas and no volume. core::makeRod builds one from a length, segment count and total mass.
+  SpringNetwork(const Eigen::VectorXd& rest_positions, const Eigen::VectorXd& masses,
+                const RodMaterial& material);
 
   int numNodes() const { return static_cast<int>(masses_.size()); }
   int numDofs() const { return 3 * numNodes(); }
@@ -49,6 +73,10 @@ class SpringNetwork {
   const std::vector<MembraneRest>& membraneElements() const { return membrane_; }
   const MembraneLame& membraneLame() const { return lame_; }
   const std::vector<Spring>& springs() const { return springs_; }
+  // The bending hinges of an open rod, in node order (empty for a closed robot).
+  const std::vector<RodHinge>& rodHinges() const { return hinges_; }
+  bool isRod() const { return !hinges_.empty(); }
+  const RodMaterial& rodMaterial() const { return rod_; }
   const Faces& faces() const { return faces_; }
   const Eigen::VectorXd& masses() const { return masses_; }       // N
   const Eigen::VectorXd& restPositions() const { return rest_; }  // 3N
@@ -62,7 +90,8 @@ class SpringNetwork {
   double longestRestEdge() const { return longest_edge_; }
   double totalMass() const { return masses_.sum(); }
 
-  // E(X) = sum_j k_j/2 (|d_j| - L_j)^2 and its gradient dE/dX (3N).
+  // E(X) = sum_j k_j/2 (|d_j| - L_j)^2 (+ the membrane triangles, + the rod's hinges) and its
+  // gradient dE/dX (3N).
   double elasticEnergy(const Eigen::Ref<const Eigen::VectorXd>& X) const;
   void addElasticGradient(const Eigen::Ref<const Eigen::VectorXd>& X,
                           Eigen::Ref<Eigen::VectorXd> g) const;
@@ -70,6 +99,8 @@ class SpringNetwork {
   // measure folding, not stretch).
   double maxEdgeStrain(const Eigen::Ref<const Eigen::VectorXd>& X, int* which = nullptr) const;
   Eigen::Vector3d centroid(const Eigen::Ref<const Eigen::VectorXd>& X) const;  // mass weighted
+  // The rod's largest curvature |kb| / l over its hinges [1/L] (0 without hinges), and which.
+  double maxRodCurvature(const Eigen::Ref<const Eigen::VectorXd>& X, int* which = nullptr) const;
 
   TriangleMesh surface(const Eigen::Ref<const Eigen::VectorXd>& X) const {
     return unstackPositions(X, faces_);
@@ -81,6 +112,8 @@ class SpringNetwork {
   int num_edge_springs_ = 0;
   std::vector<MembraneRest> membrane_;
   MembraneLame lame_;
+  std::vector<RodHinge> hinges_;
+  RodMaterial rod_;
   Eigen::VectorXd masses_, rest_;
   double rest_volume_ = 0, radius_ = 0, longest_edge_ = 0;
 };

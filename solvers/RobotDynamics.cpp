@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "core/RodKernels.h"
 #include "core/SpringKernels.h"
 
 namespace softpath::solvers {
@@ -49,6 +50,10 @@ SparseMatrix RobotDynamics::stiffnessPattern() const {
     block(s.i, s.j);
     block(s.j, s.i);
   }
+  for (const core::RodHinge& h : net_.rodHinges()) {  // (a, b), (b, c) are the rod's springs
+    block(h.a, h.c);
+    block(h.c, h.a);
+  }
   SparseMatrix K(n, n);
   K.setFromTriplets(t.begin(), t.end());  // duplicates (several springs on one pair) merge
   K.makeCompressed();
@@ -77,12 +82,14 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
     // A face's vertex pairs are its edges' spring blocks and the node blocks.
     membrane_slots_.resize(net_.membraneElements().size());
     for (std::size_t f = 0; f < membrane_slots_.size(); ++f)
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b)
-          for (int c = 0; c < 3; ++c)
-            for (int r = 0; r < 3; ++r)
-              membrane_slots_[f][27 * a + 9 * b + 3 * c + r] =
-                  slot(3 * net_.faces()(f, a) + r, 3 * net_.faces()(f, b) + c);
+      membrane_slots_[f] =
+          tripleSlots(K, {net_.faces()(f, 0), net_.faces()(f, 1), net_.faces()(f, 2)});
+    // A hinge's pairs are its two segments' spring blocks and the (a, c) block of the pattern.
+    hinge_slots_.resize(net_.rodHinges().size());
+    for (std::size_t k = 0; k < hinge_slots_.size(); ++k) {
+      const core::RodHinge& h = net_.rodHinges()[k];
+      hinge_slots_[k] = tripleSlots(K, {h.a, h.b, h.c});
+    }
     slots_ready_ = true;
     slots_for_ = K.valuePtr();
   }
@@ -103,6 +110,7 @@ void RobotDynamics::assembleSpringStiffness(const Eigen::Ref<const Eigen::Vector
       }
   }
   addMembraneStiffness(X, values);
+  addRodStiffness(X, values);
   for (const ContactPlane& p : planes_) {
     if (p.gap(X) >= 0) continue;
     const Eigen::Matrix3d H = p.stiffness * p.normal * p.normal.transpose();
@@ -130,13 +138,40 @@ void RobotDynamics::addMembraneStiffness(const Eigen::Ref<const Eigen::VectorXd>
     const Eigen::Matrix<double, 9, 9> H = core::membraneHessian(
         elements[f], net_.membraneLame(), X.segment<3>(3 * F(f, 0)), X.segment<3>(3 * F(f, 1)),
         X.segment<3>(3 * F(f, 2)), /*projectSpd=*/true);
-    const auto& slots = membrane_slots_[f];
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b)
-        for (int c = 0; c < 3; ++c)
-          for (int r = 0; r < 3; ++r)
-            values[slots[27 * a + 9 * b + 3 * c + r]] += H(3 * a + r, 3 * b + c);
+    addTripleBlocks(H, membrane_slots_[f], values);
   }
+}
+
+void RobotDynamics::addRodStiffness(const Eigen::Ref<const Eigen::VectorXd>& X,
+                                    double* values) const {
+  const auto& hinges = net_.rodHinges();
+  for (std::size_t k = 0; k < hinges.size(); ++k) {
+    const core::RodHinge& h = hinges[k];
+    const Eigen::Matrix<double, 9, 9> H =
+        core::rodBendingHessian(X.segment<3>(3 * h.a), X.segment<3>(3 * h.b), X.segment<3>(3 * h.c),
+                                h.coefficient, /*projectSpd=*/true);
+    addTripleBlocks(H, hinge_slots_[k], values);
+  }
+}
+
+std::array<int, 81> RobotDynamics::tripleSlots(const SparseMatrix& K,
+                                               const std::array<int, 3>& nodes) {
+  std::array<int, 81> slots{};
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+          slots[27 * a + 9 * b + 3 * c + r] = slotOf(K, 3 * nodes[a] + r, 3 * nodes[b] + c);
+  return slots;
+}
+
+void RobotDynamics::addTripleBlocks(const Eigen::Matrix<double, 9, 9>& H,
+                                    const std::array<int, 81>& slots, double* values) {
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b)
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r)
+          values[slots[27 * a + 9 * b + 3 * c + r]] += H(3 * a + r, 3 * b + c);
 }
 
 int RobotDynamics::slotOf(const SparseMatrix& K, int r, int c) {

@@ -2,7 +2,8 @@
 // The robot's equations of motion M a = F(X, V) (paper V): spring forces -dE/dX, gas pressure
 // forces P dV/dX, mass-proportional damping -C V with C = damping * M, and external forces
 // (path following, gravity) supplied by the caller. Also assembles the stiffness
-//   K = d^2E/dX^2 (SPD-projected per spring) + (nRT / V^2) g g^T,  g = dV/dX,
+//   K = d^2E/dX^2 (SPD-projected per spring, membrane triangle and rod hinge)
+//       + (nRT / V^2) g g^T,  g = dV/dX,
 // as a sparse matrix with a fixed pattern (values refilled in place each step) plus the
 // rank-one gas term, kept apart because it is dense. Optional contact planes add a one-sided
 // penalty per node, so that an implicit step sees the obstacles it pressed on last step.
@@ -73,8 +74,8 @@ class RobotDynamics {
                 const Eigen::Ref<const Eigen::VectorXd>& V,
                 const Eigen::Ref<const Eigen::VectorXd>& external, ForceEvaluation& out) const;
 
-  // Spring and membrane stiffness, plus n n^T stiffness of each contact plane the node is behind,
-  // into `K` (pattern set up on first use, then values overwritten).
+  // Spring, membrane and rod-hinge stiffness, plus n n^T stiffness of each contact plane the node
+  // is behind, into `K` (pattern set up on first use, then values overwritten).
   void assembleSpringStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, SparseMatrix& K) const;
   // Builds the fixed pattern: 3x3 diagonal blocks and one block pair per spring.
   SparseMatrix stiffnessPattern() const;
@@ -97,9 +98,17 @@ class RobotDynamics {
   // For spring s, the value-array offsets of its blocks (ii, jj, ij, ji), 9 each, column-major.
   mutable std::vector<std::array<int, 36>> spring_slots_;
   mutable std::vector<std::array<int, 81>> membrane_slots_;  // per face: (a, b) blocks, 3 x 3
+  mutable std::vector<std::array<int, 81>> hinge_slots_;     // per rod hinge: (a, b) blocks
   mutable std::vector<std::array<int, 9>> node_slots_;  // each node's diagonal block, column-major
   // Each membrane triangle's (SPD-projected) Hessian into the pattern's values.
   void addMembraneStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, double* values) const;
+  // Each rod hinge's (SPD-projected) bending Hessian into the pattern's values.
+  void addRodStiffness(const Eigen::Ref<const Eigen::VectorXd>& X, double* values) const;
+  // The value-array offsets of the 3 x 3 blocks (a, b) of three nodes (a membrane triangle, a
+  // rod hinge), 27 a + 9 b + 3 col + row, and a 9 x 9 Hessian added through them.
+  static std::array<int, 81> tripleSlots(const SparseMatrix& K, const std::array<int, 3>& nodes);
+  static void addTripleBlocks(const Eigen::Matrix<double, 9, 9>& H,
+                              const std::array<int, 81>& slots, double* values);
   // Value-array offset of entry (r, c) of the pattern (binary search in column c).
   static int slotOf(const SparseMatrix& K, int r, int c);
   mutable bool slots_ready_ = false;
