@@ -366,20 +366,15 @@ std::string unconnectedRoadmapLine(const core::ExperimentConfig& cfg,
 // Step 1: the roadmap for a point robot, start and goal included. An interrupt or the wall-clock
 // budget ends a long roadmap build too; the path query then stops before its first step and
 // reports which.
-planning::RoadmapQuery buildRoadmap(const PreparedExperiment& e, const RunOptions& options,
-                                    Clock::time_point t_total, planning::Roadmap& roadmap) {
+planning::RoadmapQuery buildRoadmap(const PreparedExperiment& e, planning::RoadmapBuilder& builder,
+                                    const planning::StopRequest& stop, planning::Roadmap& roadmap) {
   const core::ExperimentConfig& cfg = e.config;
-  auto builder = planning::RoadmapBuilder::create(cfg.roadmap.planner);
-  auto stop = [&] {
-    return (options.interrupt && options.interrupt->load()) ||
-           secondsSince(t_total) > cfg.simulation.max_wall_s;
-  };
   core::RoadmapConfig roadmap_cfg = cfg.roadmap;
   roadmap_cfg.sampler_distance = e.resolved.sampler_distance;
   roadmap_cfg.retract_distance = e.resolved.retract_distance;
   roadmap_cfg.squeeze_radius = e.resolved.squeeze_radius;
-  return builder->build(e.obstacles, cfg.workspace, roadmap_cfg, cfg.robot.start, cfg.robot.goal,
-                        static_cast<std::uint32_t>(cfg.seed), roadmap, stop);
+  return builder.build(e.obstacles, cfg.workspace, roadmap_cfg, cfg.robot.start, cfg.robot.goal,
+                       static_cast<std::uint32_t>(cfg.seed), roadmap, stop);
 }
 
 // The rest state as step 0 of the log (and frame 0).
@@ -442,6 +437,7 @@ nlohmann::json resultJson(const PreparedExperiment& e, const planning::Roadmap& 
                {"replans", r.replans},
                {"gentle_retries", r.gentle_retries},
                {"restores", r.restores},
+               {"regrowths", r.regrowths},
                {"pruned_links", roadmap.numPruned()},
                {"prune_reasons", r.prune_reasons}};
   j["physics"] = {{"max_volume_error", r.max_volume_error},
@@ -494,7 +490,13 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   RunTimes times;
   const auto t_roadmap = Clock::now();
   planning::Roadmap roadmap;
-  const planning::RoadmapQuery query = buildRoadmap(e, options, t_total, roadmap);
+  // An interrupt or the run's wall-clock budget ends the roadmap's growth and regrowth.
+  const planning::StopRequest stop = [&] {
+    return (options.interrupt && options.interrupt->load()) ||
+           secondsSince(t_total) > cfg.simulation.max_wall_s;
+  };
+  const auto builder = planning::RoadmapBuilder::create(cfg.roadmap.planner);
+  const planning::RoadmapQuery query = buildRoadmap(e, *builder, stop, roadmap);
   times.roadmap_s = secondsSince(t_roadmap);
 
   // 2-3. Path estimate and path query (the constraint-based simulation).
@@ -515,6 +517,9 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, query_params,
                                  validate);
   path_query.setObstacles(&e.obstacles);
+  if (builder->regrows())
+    path_query.setRegrow(
+        [&](const planning::RegrowRequest& r) { return builder->regrow(roadmap, r, stop); });
   // Clearance along a link, sampled at a quarter of the robot's radius (exact distances).
   const double clearance_step = 0.25 * e.resolved.radius;
   path_query.setLinkClearance([&](int a, int b) {

@@ -50,9 +50,17 @@ const FieldTable<RoadmapConfig>& roadmapFields() {
       {
           choiceField<RoadmapConfig>(
               "planner", &RoadmapConfig::planner, RoadmapBuilder::names,
-              "Roadmap builder (OMPL). `lazy_prm` checks links only when a path uses them."),
-          integerField<RoadmapConfig>("milestones", &RoadmapConfig::milestones, 1, INT_MAX,
-                                      "Milestones sampled in the free workspace."),
+              "Roadmap builder (OMPL). `lazy_prm` checks links only when a path uses them. The "
+              "trees `rrt`, `rrt_connect`, `rrt_star` and `bit_star` grow from start to goal "
+              "with uniform samples (`sampler`, `retract` and `neighbors` are the PRM family's) "
+              "and, when a pruned link leaves no path, grow a new tree from the last valid "
+              "milestone away from where the robot failed (`path.regrowths`): "
+              "[planners.md](planners.md)."),
+          integerField<RoadmapConfig>(
+              "milestones", &RoadmapConfig::milestones, 1, INT_MAX,
+              "Milestones sampled in the free workspace. Trees: the samples `rrt_star` and "
+              "`bit_star` draw before they stop improving their first solution (`rrt` and "
+              "`rrt_connect` stop at it)."),
           integerField<RoadmapConfig>("neighbors", &RoadmapConfig::neighbors, 1, INT_MAX,
                                       "Nearest neighbours each milestone is linked to."),
           numberField<RoadmapConfig>("clearance_weight", &RoadmapConfig::clearance_weight,
@@ -65,7 +73,8 @@ const FieldTable<RoadmapConfig>& roadmapFields() {
               "added up to this many (at least `milestones`, which is checked when the roadmap is "
               "built; equal means no growth). A whole run takes about 10 kB per milestone (1.1 GB "
               "at 100 000); with the default budget growth ends on `max_time_s` long before this. "
-              "Before `max_time_s` existed the default was `4000`."),
+              "Before `max_time_s` existed the default was `4000`. Trees: the samples a tree may "
+              "draw before it gives up (`budget_exhausted` stays false)."),
           booleanField<RoadmapConfig>(
               "shortcut", &RoadmapConfig::shortcut,
               "Straighten every path estimate: from each milestone jump to the farthest later "
@@ -93,7 +102,8 @@ const FieldTable<RoadmapConfig>& roadmapFields() {
               "`larger_component`; the time is `timing.roadmap_s`), as does the summary line. The "
               "last round's export comes after the budget. 10 s holds a few hundred thousand "
               "milestones (a bug trap that needs 20 000–50 000 uniform milestones connects in 1–2 "
-              "s) and stays small beside `simulation.max_wall_s`, which also ends the build."),
+              "s) and stays small beside `simulation.max_wall_s`, which also ends the build. "
+              "Trees: the budget of the tree's growth, and of each regrowth."),
           choiceField<RoadmapConfig>(
               "sampler", &RoadmapConfig::sampler, milestoneSamplerNames,
               "How milestones are drawn (OMPL's valid state samplers): `uniform` over the free "

@@ -1,18 +1,14 @@
 // The OMPL roadmap builders: prm, prm_star and lazy_prm over a 3D point robot.
 //
-// Determinism: OMPL seeds every ompl::RNG from one process-wide seed sequence, which
-// RNG::setSeed can only fix before the first RNG exists (later calls log an error and the
-// sequence depends on what ran before). So each build installs its own state sampler allocator
-// whose samplers re-seed their RNG locally from the build seed (RNG::setLocalSeed), in allocation
-// order; the samplers are the only randomness that reaches the roadmap (the nearest-neighbour
-// structure's own RNG only shapes its tree, its k-nearest answers are exact). The valid state
-// samplers of roadmap.sampler draw through those state samplers too. Growth runs in the calling
-// thread (growRoadmap, never solve) until a milestone count is reached, so the roadmap depends on
-// time only when roadmap.max_time_s runs out first.
+// Determinism: each build's space (OmplPointSpace.cpp) hands out state samplers seeded from the
+// build seed in allocation order; the samplers are the only randomness that reaches the roadmap
+// (the nearest-neighbour structure's own RNG only shapes its tree, its k-nearest answers are
+// exact). The valid state samplers of roadmap.sampler draw through those state samplers too. Growth
+// runs in the calling thread (growRoadmap, never solve) until a milestone count is reached, so the
+// roadmap depends on time only when roadmap.max_time_s runs out first.
 //
 // Export reads the planners' boost graphs rather than getPlannerData(), which in OMPL 1.5 drops
 // the milestones that have no edge; the graphs also keep the sampling order of the milestones.
-#include <ompl/base/MotionValidator.h>
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/ProblemDefinition.h>
 #include <ompl/base/SpaceInformation.h>
@@ -45,59 +41,14 @@ ob::ValidStateSamplerAllocator retractingSamplerAllocator(ob::ValidStateSamplerA
                                                           const geometry::ObstacleSet& obstacles,
                                                           const Eigen::AlignedBox3d& workspace,
                                                           double max_clearance);
+// Defined in OmplPointSpace.cpp.
+Eigen::Vector3d toPoint(const ob::State* s);
+ob::SpaceInformationPtr pointRobotSpace(
+    const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
+    std::uint32_t seed, std::shared_ptr<unsigned long> draws,
+    std::function<bool(const Eigen::Vector3d&, const Eigen::Vector3d&)> blocked = {});
 
 namespace {
-
-Eigen::Vector3d toPoint(const ob::State* s) {
-  const double* v = s->as<ob::RealVectorStateSpace::StateType>()->values;
-  return {v[0], v[1], v[2]};
-}
-
-// Exact segment test; the last valid point of a colliding motion is found by bisection.
-class SegmentMotionValidator : public ob::MotionValidator {
- public:
-  SegmentMotionValidator(ob::SpaceInformation* si, const geometry::ObstacleSet& obstacles)
-      : ob::MotionValidator(si), obstacles_(obstacles) {}
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
-    const bool ok = !obstacles_.segmentCollides(toPoint(s1), toPoint(s2));
-    ++(ok ? valid_ : invalid_);
-    return ok;
-  }
-
-  bool checkMotion(const ob::State* s1, const ob::State* s2,
-                   std::pair<ob::State*, double>& lastValid) const override {
-    if (checkMotion(s1, s2)) return true;
-    const Eigen::Vector3d a = toPoint(s1), b = toPoint(s2);
-    double lo = 0, hi = 1;  // a..a+lo(b-a) is free, a..a+hi(b-a) is not
-    for (int i = 0; i < 40; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      (obstacles_.segmentCollides(a, a + mid * (b - a)) ? hi : lo) = mid;
-    }
-    if (lastValid.first) si_->getStateSpace()->interpolate(s1, s2, lo, lastValid.first);
-    lastValid.second = lo;
-    return false;
-  }
-
- private:
-  const geometry::ObstacleSet& obstacles_;
-};
-
-// splitmix64: well-spread, reproducible per-sampler seeds from (build seed, sampler index).
-std::uint32_t deriveSeed(std::uint32_t seed, std::uint32_t index) {
-  std::uint64_t z = (std::uint64_t{seed} << 32 | index) + 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  return static_cast<std::uint32_t>(z ^ (z >> 31));
-}
-
-class SeededSampler : public ob::RealVectorStateSampler {
- public:
-  SeededSampler(const ob::StateSpace* space, std::uint32_t seed)
-      : ob::RealVectorStateSampler(space) {
-    rng_.setLocalSeed(seed);
-  }
-};
 
 // LazyPRM grows only inside solve(), which needs a query; this exposes the growth step, with
 // milestones restricted to free space (only links are lazy) and plain k-nearest connections.
@@ -239,22 +190,7 @@ RoadmapQuery OmplRoadmapBuilder::doBuild(const geometry::ObstacleSet& obstacles,
                                          std::uint32_t seed, Roadmap& out,
                                          const StopRequest& stop) {
   const auto t0 = std::chrono::steady_clock::now();
-  auto space = std::make_shared<ob::RealVectorStateSpace>(3);
-  ob::RealVectorBounds bounds(3);
-  for (int i = 0; i < 3; ++i) {
-    bounds.setLow(i, workspace.min[i]);
-    bounds.setHigh(i, workspace.max[i]);
-  }
-  space->setBounds(bounds);
-  auto allocated = std::make_shared<std::uint32_t>(0);
-  space->setStateSamplerAllocator([seed, allocated](const ob::StateSpace* s) {
-    return std::make_shared<SeededSampler>(s, deriveSeed(seed, (*allocated)++));
-  });
-
-  auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker(
-      [&obstacles](const ob::State* s) { return !obstacles.isInside(toPoint(s)); });
-  si->setMotionValidator(std::make_shared<SegmentMotionValidator>(si.get(), obstacles));
+  auto si = pointRobotSpace(obstacles, workspace, seed, std::make_shared<unsigned long>(0));
   si->setValidStateSamplerAllocator(milestoneSamplers(obstacles, workspace, cfg));
   si->setup();
   OmplPlanner planner = make_(si, std::make_shared<ob::ProblemDefinition>(si), cfg);

@@ -65,6 +65,7 @@ class PathQuery::Run {
   int currentLink() const { return seg_of_[follower_.target()]; }
   void noteArrivals(const Eigen::VectorXd& X, const Eigen::VectorXd& V);
   bool recover(const LinkFailure& failure, Eigen::VectorXd& X, Eigen::VectorXd& V);
+  std::vector<int> regrow(int from, const Eigen::Vector3d& where, Eigen::VectorXd& X);
   void record(int step, const StepResult& r, const Eigen::VectorXd& X);
   PathQueryOutcome finish(QueryStop why, const Eigen::VectorXd& X, const Eigen::VectorXd& V);
 
@@ -83,6 +84,7 @@ class PathQuery::Run {
   PathFollower follower_;
   int reached_ = 0;                               // links of ids_ completed
   std::vector<std::pair<int, int>> area_pruned_;  // links pruned only for passing near a failure
+  std::vector<Eigen::Vector3d> failures_;         // the centroid where each pruned link failed
   double best_progress_ = -std::numeric_limits<double>::infinity(), progress_time_ = 0;
 };
 
@@ -186,10 +188,41 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
     if (observer_) observer_->onPrune(u, v, why);
   }
   area_pruned_.insert(area_pruned_.end(), area.begin(), area.end());
+  failures_.push_back(where);
+  if (ids.empty()) ids = regrow(a, where, X);
   if (ids.empty()) return false;
   follow(std::move(ids), net_.centroid(X));
   drive_.restore();
   return true;
+}
+
+// No path left from `from`, where the robot was restored to after failing at `where`: the
+// builder grows the roadmap (trees only) from the last milestone followed that lies outside the
+// failure's radius, whose recorded state is restored (a milestone inside it lies in the place
+// the robot could not pass, and a tree grown from it leads through there again), away from
+// every failure so far; then the path is planned again from there.
+std::vector<int> PathQuery::Run::regrow(int from, const Eigen::Vector3d& where,
+                                        Eigen::VectorXd& X) {
+  if (!q_.regrow_) return {};
+  const auto t0 = Clock::now();
+  const double radius =
+      q_.params_.prune_radius > 0 ? q_.params_.prune_radius : q_.params_.lookahead;
+  std::size_t k =
+      std::find(out_.followed.begin(), out_.followed.end(), from) - out_.followed.begin();
+  if (k == out_.followed.size()) return {};
+  while (k > 0 && (q_.roadmap_.milestone(out_.followed[k]).position - where).norm() < radius) --k;
+  const int root = out_.followed[k];
+  const int added = q_.regrow_({root, q_.query_.goal, failures_, radius});
+  path_time_ += secondsSince(t0);
+  if (added == 0) return {};
+  ++out_.regrowths;
+  if (root != from) {
+    X = policy_.arrival(root)->X;
+    ++out_.restores;
+    if (observer_) observer_->onRestore(root, X);
+    out_.followed.resize(k + 1);
+  }
+  return plan(root);
 }
 
 void PathQuery::Run::record(int step, const StepResult& r, const Eigen::VectorXd& X) {

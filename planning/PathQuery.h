@@ -80,11 +80,12 @@ struct PathQueryOutcome {
   double simulated_time = 0;
   std::vector<int> followed;  // roadmap ids of the milestones reached, start to the last one
   int replans = 0;
-  int gentle_retries = 0;                  // links retried with a gentler drive after a limit broke
-  int restores = 0;                        // times the state recorded at a milestone was restored
-  std::vector<std::string> prune_reasons;  // one per pruned link: "a-b: reason"
-  double path_estimation_s = 0;            // Dijkstra (and lazy link checks) time
-  double simulation_s = 0;                 // wall time of the stepping loop
+  int gentle_retries = 0;  // links retried with a gentler drive after a limit broke
+  int restores = 0;        // times the state recorded at a milestone was restored
+  int regrowths = 0;       // times the roadmap grew from the last valid milestone after a prune
+  std::vector<std::string> prune_reasons;                // one per pruned link: "a-b: reason"
+  double path_estimation_s = 0;                          // Dijkstra (and lazy link checks) time
+  double simulation_s = 0;                               // wall time of the stepping loop
   double integrator_s = 0, contact_s = 0, volume_s = 0;  // parts of simulation_s
   long volume_iterations = 0;  // optimiser iterations of a global volume method
   int factorizations = 0;      // numeric factorisations of the implicit system
@@ -124,6 +125,11 @@ class PathQuery {
   // The obstacles, for centring the path estimates (none: the roadmap's polyline is followed).
   void setObstacles(const geometry::ObstacleSet* obstacles) { obstacles_ = obstacles; }
 
+  // Asked when pruning left no path to the goal: grow the roadmap from the last valid milestone
+  // (RoadmapBuilder::regrow), returning the links added; the path is then replanned (none: the
+  // run ends as no_path). Failures are kept prune_radius away (lookahead when that is 0).
+  void setRegrow(std::function<int(const RegrowRequest&)> regrow) { regrow_ = std::move(regrow); }
+
   PathQueryOutcome run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer = nullptr,
                        const std::atomic<bool>* interrupt = nullptr);
 
@@ -139,6 +145,7 @@ class PathQuery {
   solvers::VolumeMethod* volume_ = nullptr;
   std::function<double(int, int)> link_clearance_;
   const geometry::ObstacleSet* obstacles_ = nullptr;
+  std::function<int(const RegrowRequest&)> regrow_;
 };
 
 }  // namespace softpath::planning

@@ -17,6 +17,10 @@ namespace softpath::planning {
 std::unique_ptr<RoadmapBuilder> makeOmplPrmBuilder();
 std::unique_ptr<RoadmapBuilder> makeOmplPrmStarBuilder();
 std::unique_ptr<RoadmapBuilder> makeOmplLazyPrmBuilder();
+std::unique_ptr<RoadmapBuilder> makeOmplRrtBuilder();
+std::unique_ptr<RoadmapBuilder> makeOmplRrtConnectBuilder();
+std::unique_ptr<RoadmapBuilder> makeOmplRrtStarBuilder();
+std::unique_ptr<RoadmapBuilder> makeOmplBitStarBuilder();
 
 namespace {
 
@@ -27,6 +31,10 @@ const core::Registry<Factory>& registry() {
                                              {"prm", makeOmplPrmBuilder},
                                              {"prm_star", makeOmplPrmStarBuilder},
                                              {"lazy_prm", makeOmplLazyPrmBuilder},
+                                             {"rrt", makeOmplRrtBuilder},
+                                             {"rrt_connect", makeOmplRrtConnectBuilder},
+                                             {"rrt_star", makeOmplRrtStarBuilder},
+                                             {"bit_star", makeOmplBitStarBuilder},
                                          });
   return r;
 }

@@ -1,6 +1,8 @@
 #pragma once
 // Extension point: builds the point-robot roadmap over the workspace box. Implementations are
-// registered by config name (roadmap.planner): prm, prm_star, lazy_prm (OMPL inside the .cpp).
+// registered by config name (roadmap.planner): the roadmaps prm, prm_star, lazy_prm and the trees
+// rrt, rrt_connect, rrt_star, bit_star (OMPL inside OmplRoadmapBuilders.cpp and
+// OmplTreeBuilders.cpp). A tree is a roadmap too: its vertices are milestones, its edges links.
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
@@ -25,6 +27,13 @@ struct RoadmapQuery {
       goal_component = 0;  // milestones joined to start / goal, themselves included
 };
 
+// What the path query asks of a builder when pruning left no path to the goal.
+struct RegrowRequest {
+  int from = -1, goal = -1;               // the last valid milestone, the goal's milestone
+  std::vector<Eigen::Vector3d> failures;  // the robot's centroid where each pruned link failed
+  double avoid_radius = 0;                // new links keep this far from every failure
+};
+
 // Asked between samples whether to stop growing (an interrupt, or the run's wall-clock budget).
 using StopRequest = std::function<bool()>;
 
@@ -46,12 +55,27 @@ class RoadmapBuilder {
   // seed whenever it ends on a milestone count. When `stop` says so, growth ends early and start
   // and goal are still added to what was sampled (stopped = true). `auto` sampler_distance and
   // retract_distance fall back to the workspace diagonal / 50 and / 20 (callers that know the
-  // robot resolve them first).
+  // robot resolve them first). Tree planners grow a tree from start toward goal instead
+  // (OmplTreeBuilders.cpp): cfg.sampler, retract and neighbors are the PRM family's, and
+  // cfg.milestones is the samples rrt_star and bit_star draw before they stop improving.
   RoadmapQuery build(const geometry::ObstacleSet& obstacles, const core::WorkspaceConfig& workspace,
                      const core::RoadmapConfig& cfg, const Eigen::Vector3d& start,
                      const Eigen::Vector3d& goal, std::uint32_t seed, Roadmap& out,
                      const StopRequest& stop = {});
   virtual bool lazy() const { return false; }
+  // Tree planners (rrt, rrt_connect, rrt_star, bit_star): after pruning left no path from
+  // request.from to request.goal in `roadmap` (the one build filled), a new tree is grown from
+  // request.from toward the goal, seeded from the build seed and the regrowth's number, with
+  // roadmap.max_time_s and `stop` as its budget; its links keep request.avoid_radius from every
+  // failure (a link out of request.from may start nearer if it leads away) and no pruned link is
+  // added again. Returns the links added to `roadmap`. The PRM family grows nothing here (0):
+  // their roadmap was grown until start and goal connected, and a pruned path that leaves none
+  // ends the run as no_path, as in the paper.
+  virtual bool regrows() const { return false; }
+  virtual int regrow(Roadmap& /*roadmap*/, const RegrowRequest& /*request*/,
+                     const StopRequest& /*stop*/ = {}) {
+    return 0;
+  }
 
   static std::unique_ptr<RoadmapBuilder> create(const std::string& name);  // throws InputError
   static std::vector<std::string> names();

@@ -15,6 +15,7 @@
 #include "geometry/ObstacleSet.h"
 #include "planning/Roadmap.h"
 #include "planning/RoadmapBuilder.h"
+#include "support/BoxScenes.h"
 
 namespace softpath::planning {
 namespace {
@@ -312,14 +313,15 @@ TEST(Roadmap, AddLinkRejectsBadIds) {
 // --- Builders --------------------------------------------------------------------------------
 
 TEST(RoadmapBuilder, FactoryKnowsThePlannersAndRejectsOthers) {
-  EXPECT_EQ(RoadmapBuilder::names(), (std::vector<std::string>{"prm", "prm_star", "lazy_prm"}));
-  for (const auto& n : RoadmapBuilder::names())
+  for (const std::string n : {"prm", "prm_star", "lazy_prm"})
     EXPECT_EQ(RoadmapBuilder::create(n)->lazy(), n == "lazy_prm");
   try {
     RoadmapBuilder::create("x");
     FAIL() << "no exception";
   } catch (const core::InputError& e) {
-    EXPECT_STREQ(e.what(), "roadmap.planner: unknown planner 'x' (known: prm, prm_star, lazy_prm)");
+    EXPECT_STREQ(e.what(),
+                 "roadmap.planner: unknown planner 'x' (known: prm, prm_star, lazy_prm, rrt, "
+                 "rrt_connect, rrt_star, bit_star)");
   }
 }
 
@@ -416,16 +418,7 @@ TEST_P(EveryPlanner, ConnectsStartAndGoalThroughTheHole) {
   }
 }
 
-bool sameRoadmap(const Roadmap& x, const Roadmap& y) {
-  if (x.numMilestones() != y.numMilestones() || x.numLinks() != y.numLinks()) return false;
-  for (int i = 0; i < x.numMilestones(); ++i)
-    if (x.milestone(i).position != y.milestone(i).position) return false;
-  for (int i = 0; i < x.numLinks(); ++i)
-    if (x.link(i).a != y.link(i).a || x.link(i).b != y.link(i).b ||
-        x.link(i).weight != y.link(i).weight || x.link(i).checked != y.link(i).checked)
-      return false;
-  return true;
-}
+using test_support::sameRoadmap;
 
 TEST_P(EveryPlanner, SameSeedSameRoadmapOtherSeedOtherRoadmap) {
   const Scene s = wallWithHole();

@@ -16,41 +16,16 @@
 #include "planning/MilestoneSamplers.h"
 #include "planning/Roadmap.h"
 #include "planning/RoadmapBuilder.h"
+#include "support/BoxScenes.h"
 
 namespace softpath::planning {
 namespace {
 
 using Eigen::Vector3d;
 
-struct Box {
-  Vector3d min, max;
-};
-
-struct BoxScene {
-  std::vector<Box> boxes;
-  geometry::ObstacleSet obstacles;
-  core::WorkspaceConfig workspace;
-  Vector3d start, goal;
-
-  BoxScene(const Vector3d& lo, const Vector3d& hi, std::vector<Box> parts, const Vector3d& s,
-           const Vector3d& g)
-      : boxes(std::move(parts)), start(s), goal(g) {
-    workspace.min = lo;
-    workspace.max = hi;
-    for (const Box& b : boxes) obstacles.add(geometry::box(b.min, b.max));
-    obstacles.finalize(0.5, 1.0);
-  }
-  bool insideSolid(const Vector3d& p) const {
-    return std::any_of(boxes.begin(), boxes.end(), [&](const Box& b) {
-      return (p.array() > b.min.array()).all() && (p.array() < b.max.array()).all();
-    });
-  }
-  double distanceToSolids(const Vector3d& p) const {
-    double d = std::numeric_limits<double>::infinity();
-    for (const Box& b : boxes) d = std::min(d, (p - p.cwiseMax(b.min).cwiseMin(b.max)).norm());
-    return d;
-  }
-};
+using test_support::Box;
+using test_support::BoxScene;
+using test_support::sealedGoal;
 
 // experiments/narrow_passages/bug_trap.yaml: the start inside a closed box whose only opening
 // is a 2 x 2 duct reaching 7.5 units inward from the +x wall.
@@ -70,18 +45,6 @@ BoxScene bugTrap() {
                    {{-2, -1, -1.25}, {5.5, 1, -1}},
                    {{-2, -1, 1}, {5.5, 1, 1.25}}},
                   {-3, 3, 3}, {10, 0, 0});
-}
-
-// The goal inside a hollow box (six overlapping walls): never connected.
-BoxScene sealedGoal() {
-  return BoxScene(Vector3d::Zero(), Vector3d::Constant(10),
-                  {{{3, 3, 3}, {7, 7, 3.5}},
-                   {{3, 3, 6.5}, {7, 7, 7}},
-                   {{3, 3, 3}, {3.5, 7, 7}},
-                   {{6.5, 3, 3}, {7, 7, 7}},
-                   {{3, 3, 3}, {7, 3.5, 7}},
-                   {{3, 6.5, 3}, {7, 7, 7}}},
-                  {1, 1, 1}, {5, 5, 5});
 }
 
 // A wall across x in [4.5, 5.5] with one slot 0.6 wide (y in [4.7, 5.3], all z).
