@@ -179,9 +179,17 @@ struct VolumeConfig {
   int max_iterations = 1000;
 };
 
+// Coulomb friction at the node contacts (solvers/Friction.h); 0 and 0: frictionless.
+struct FrictionConfig {
+  double static_coefficient = 0;      // mu_s
+  double kinetic_coefficient = kAuto;  // mu_k <= mu_s; auto = mu_s
+  double slip_speed = kAuto;           // velocity; auto = 0.01 R per second
+};
+
 struct ContactConfig {
   double tolerance = kAuto;  // length; auto = 0.01 R
   double penalty = 0;        // implicit integrators: contact plane stiffness as dt^2 k / m (0: off)
+  FrictionConfig friction;
 };
 
 struct OutputConfig {

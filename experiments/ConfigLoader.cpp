@@ -260,7 +260,24 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
            {sim.path("linear_solver")});
 
   parseFields(top.sub("volume"), cfg.volume, solvers::volumeFields());
-  parseFields(top.sub("contact"), cfg.contact, solvers::contactFields());
+  const Section contact = top.sub("contact");
+  parseFields(contact, cfg.contact, solvers::contactFields());
+  const Section friction = contact.sub("friction");
+  auto& fc = cfg.contact.friction;
+  parseFields(friction, fc, solvers::frictionFields());
+  if (!std::isnan(fc.kinetic_coefficient) && fc.kinetic_coefficient > fc.static_coefficient)
+    failAt(ctx, friction.path("kinetic"), friction.where("kinetic"),
+           "must be at most contact.friction.static (" + fmt(fc.static_coefficient) +
+               "): a sliding contact does not hold harder than a sticking one, got " +
+               fmt(fc.kinetic_coefficient),
+           {friction.path("static")});
+  // Friction enters the linearised implicit step (the secant of solvers/Friction.h).
+  if (fc.static_coefficient > 0 && (sc.integrator != "implicit_euler" || sc.refactor == "never"))
+    failAt(ctx, friction.path("static"), friction.where("static"),
+           "needs simulation.integrator: implicit_euler with simulation.refactor: every_step or "
+           "when_needed (friction enters the linearised implicit step), got " +
+               sc.integrator + (sc.integrator == "implicit_euler" ? " with never" : ""),
+           {sim.path("integrator"), sim.path("refactor")});
   parseFields(top.sub("output"), cfg.output, core::outputFields());
   return cfg;
 }

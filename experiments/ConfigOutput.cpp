@@ -31,6 +31,7 @@ OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
   j["simulation"] = tableJson(c.simulation, planning::simulationFields());
   j["volume"] = tableJson(c.volume, solvers::volumeFields());
   j["contact"] = tableJson(c.contact, solvers::contactFields());
+  j["contact"]["friction"] = tableJson(c.contact.friction, solvers::frictionFields());
   j["output"] = tableJson(c.output, core::outputFields());
   return j;
 }

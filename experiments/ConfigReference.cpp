@@ -51,6 +51,7 @@ const std::map<std::string, std::function<std::string()>>& generators() {
       {"simulation", [] { return table(planning::simulationFields()); }},
       {"volume", [] { return table(solvers::volumeFields()); }},
       {"contact", [] { return table(solvers::contactFields()); }},
+      {"contact.friction", [] { return table(solvers::frictionFields()); }},
       {"output", [] { return table(core::outputFields()); }},
   };
   return g;
@@ -63,7 +64,7 @@ const char* const kEnd = "<!-- end generated -->";
 std::vector<std::string> referenceSections() {
   return {"top level",     "workspace",      "obstacles",      "robot",        "robot.shape",
           "robot.springs", "robot.material", "robot.pressure", "robot.limits", "roadmap",
-          "simulation",    "volume",         "contact",        "output"};
+          "simulation",    "volume",         "contact",        "contact.friction", "output"};
 }
 
 std::string referenceTable(const std::string& path) {

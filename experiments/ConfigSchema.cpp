@@ -81,7 +81,9 @@ const KeySpec& schema() {
     top.push_back(tableSpec(planning::roadmapFields()));
     top.push_back(tableSpec(planning::simulationFields()));
     top.push_back(tableSpec(solvers::volumeFields()));
-    top.push_back(tableSpec(solvers::contactFields()));
+    KeySpec contact = tableSpec(solvers::contactFields());
+    contact.children.push_back(tableSpec(solvers::frictionFields()));
+    top.push_back(std::move(contact));
     top.push_back(tableSpec(core::outputFields()));
     return section("", std::move(top));
   }();

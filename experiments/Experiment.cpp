@@ -131,6 +131,10 @@ nlohmann::json resolvedToJson(const ResolvedParameters& r) {
                       {"retract_distance", r.retract_distance},
                       {"squeeze_radius", r.squeeze_radius}};
   if (r.stretch_modulus > 0) j["stretch_modulus"] = r.stretch_modulus;
+  if (r.friction_slip_speed > 0) {
+    j["friction_kinetic"] = r.friction_kinetic;
+    j["friction_slip_speed"] = r.friction_slip_speed;
+  }
   return j;
 }
 
@@ -151,6 +155,9 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
   p.stall_distance = 0.02 * resolved.radius;
   p.max_wall_s = s.max_wall_s;
   p.contact_penalty = config.contact.penalty;
+  if (resolved.friction_slip_speed > 0)
+    p.friction = {config.contact.friction.static_coefficient, resolved.friction_kinetic,
+                  resolved.friction_slip_speed};
   p.shortcut = config.roadmap.shortcut;
   p.center = config.roadmap.centering;
   p.centering.spacing = 0.5 * resolved.radius;
@@ -182,6 +189,11 @@ void resolveAutoLengths(PreparedExperiment& e) {
   // A passage is narrow for the robot when it is narrower than the robot's thinnest width (the
   // radius of a capsule, not the larger radius of the ball of its volume).
   e.resolved.squeeze_radius = orAuto(cfg.roadmap.squeeze_radius, e.robot->halfThickness());
+  const core::FrictionConfig& f = cfg.contact.friction;
+  if (f.static_coefficient > 0) {
+    e.resolved.friction_kinetic = orAuto(f.kinetic_coefficient, f.static_coefficient);
+    e.resolved.friction_slip_speed = orAuto(f.slip_speed, 0.01 * R);
+  }
 }
 
 // Explicit stability: h < 2 / omega_max, omega_max^2 <= max_i 4 (sum of k at i) / m_i

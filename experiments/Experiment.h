@@ -31,6 +31,8 @@ struct ResolvedParameters {
   double retract_distance = 0;    // roadmap.retract_distance
   double squeeze_radius = 0;      // roadmap.squeeze_radius (auto: the robot's half thickness)
   double stretch_modulus = 0;     // membrane model: Young's modulus x thickness [N/L]; 0: springs
+  double friction_kinetic = 0;    // contact.friction.kinetic (auto: the static coefficient)
+  double friction_slip_speed = 0;  // contact.friction.slip_speed (auto: 0.01 R/s); 0: no friction
 };
 
 struct PreparedExperiment {

@@ -284,7 +284,7 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
   follow(std::move(first), net_.centroid(X));
 
   StepPipeline pipeline(q_.dynamics_, q_.integrator_, q_.contact_, q_.volume_,
-                        {p.dt, p.limits, p.workspace, p.contact_penalty});
+                        {p.dt, p.limits, p.workspace, p.contact_penalty, p.friction});
   counters_ = &pipeline.counters();
   const Eigen::VectorXd& masses = net_.masses();
   for (int step = 1; step <= p.max_steps; ++step) {

@@ -50,6 +50,8 @@ struct PathQueryParams {
   // spreads the obstacle's push over the robot instead of the projection straining the springs
   // at the contact (0: projection alone).
   double contact_penalty = 0;
+  // contact.friction: smoothed Coulomb friction at the node contacts (StepPipelineParams).
+  solvers::FrictionParams friction;
   AdaptiveDriveParams drive;
   int gentle_retries =
       2;  // retries of a link that broke a limit, each with half the drive, before it is pruned

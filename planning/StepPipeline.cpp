@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "core/Error.h"
 #include "core/Stopwatch.h"
 
 namespace softpath::planning {
@@ -25,9 +26,35 @@ StepPipeline::StepPipeline(solvers::RobotDynamics& dynamics, solvers::Integrator
       params_(params),
       penalize_(params.contact_penalty > 0 && integrator.caps().implicit) {
   contact_.setReportNearby(penalize_);
+  if (params_.friction.active() && !integrator.caps().friction)
+    throw core::InputError(
+        "contact.friction: needs simulation.integrator: implicit_euler with simulation.refactor: "
+        "every_step or when_needed (friction enters the linearised implicit step), not '" +
+        integrator.name() + "'" + (integrator.name() == "implicit_euler" ? " with 'never'" : ""));
 }
 
-StepPipeline::~StepPipeline() { dynamics_.setContactPlanes({}); }
+StepPipeline::~StepPipeline() {
+  dynamics_.setContactPlanes({});
+  dynamics_.setFriction({}, {});
+}
+
+// The nodes whose inward velocity the last resolution removed, each with its normal force
+// m * removed speed / dt (what the projection exerted), for the next step; none after a jump
+// of the state (a restore), whose contacts are not the last step's.
+void StepPipeline::setFrictionContacts(const Eigen::VectorXd& X) {
+  if (friction_from_.size() != X.size() || friction_from_ != X) friction_contacts_.clear();
+  dynamics_.setFriction(params_.friction, friction_contacts_);
+}
+
+void StepPipeline::keepFrictionContacts(const Eigen::VectorXd& X) {
+  const Eigen::VectorXd& masses = dynamics_.network().masses();
+  friction_contacts_.clear();
+  for (const solvers::NodeContact& c : contact_.contacts())
+    if (c.removed_speed > 0)
+      friction_contacts_.push_back(
+          {c.node, c.velocity_normal, masses[c.node] * c.removed_speed / params_.dt});
+  friction_from_ = X;
+}
 
 // The nodes and the obstacle features near the robot after the last step are held on their
 // contact planes by one-sided penalties of stiffness contact_penalty * m / dt^2.
@@ -98,9 +125,12 @@ StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eige
   };
 
   if (penalize_) setContactPlanes();
+  const bool friction = params_.friction.active();
+  if (friction) setFrictionContacts(X);
   const auto t_integrate = Clock::now();
   const solvers::StepStats ss = integrator_.step(dynamics_, external_, params_.dt, X, V);
   if (penalize_) dynamics_.setContactPlanes({});  // limits, energy and volume see the robot alone
+  if (friction) dynamics_.setFriction({}, {});
   counters_.integrator_s += secondsSince(t_integrate);
   counters_.factorizations += ss.refactored;
   counters_.solver_iterations += ss.solver_iterations;
@@ -118,6 +148,7 @@ StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eige
     counters_.volume_s += secondsSince(t_volume);
     counters_.volume_iterations += r.volume.iterations;
   }
+  if (friction) keepFrictionContacts(X);
   r.limits = core::checkLimits(net, dynamics_.gas(), X, params_.limits);
   const std::string garbage = divergence(X, V, r.limits, !std::isfinite(r.contact.min_clearance));
   if (!garbage.empty()) return diverged(garbage);

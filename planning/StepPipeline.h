@@ -1,7 +1,9 @@
 #pragma once
 // One planner step of the constraint-based simulation (paper IV.B), as a fixed pipeline:
 //   path force (a uniform acceleration on every node) -> integrate -> contact -> volume -> limits.
-// The pipeline says what became of the step; what to do about a broken limit (retry, prune,
+// With friction (contact.friction) the nodes pressed on an obstacle in one step carry the
+// smoothed Coulomb force of solvers/Friction.h, with that step's normals and normal forces, into
+// the next step's implicit solve. The pipeline says what became of the step; what to do about a broken limit (retry, prune,
 // replan) is the path query's replanning policy, not the pipeline's.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -35,6 +37,7 @@ struct StepPipelineParams {
   core::LimitsConfig limits;
   Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
   double contact_penalty = 0;     // contact planes for implicit integrators (PathQueryParams)
+  solvers::FrictionParams friction;  // contact.friction (PathQueryParams); inactive: none
 };
 
 // Time and work spent in the pipeline's stages, summed over steps.
@@ -64,6 +67,8 @@ class StepPipeline {
 
  private:
   void setContactPlanes();
+  void setFrictionContacts(const Eigen::VectorXd& X);
+  void keepFrictionContacts(const Eigen::VectorXd& X);
   std::string divergence(const Eigen::VectorXd& X, const Eigen::VectorXd& V,
                          const core::LimitCheck& check, bool free_flight) const;
 
@@ -75,6 +80,10 @@ class StepPipeline {
   bool penalize_;
   StepCounters counters_;
   Eigen::VectorXd external_, X_prev_, V_prev_;
+  // Friction is lagged: the contacts and normal forces of the last step, valid while the next
+  // step starts where it ended (a restored state drops them).
+  std::vector<solvers::FrictionContact> friction_contacts_;
+  Eigen::VectorXd friction_from_;
 };
 
 }  // namespace softpath::planning

@@ -7,6 +7,7 @@ namespace softpath::solvers {
 using core::Bound;
 using core::ContactConfig;
 using core::FieldTable;
+using core::FrictionConfig;
 using core::VolumeConfig;
 
 const FieldTable<VolumeConfig>& volumeFields() {
@@ -77,6 +78,33 @@ const FieldTable<ContactConfig>& contactFields() {
               "run at dt 0.01 with 10, but Walls with Holes ends as `no_path` with them at every "
               "dt tried, so the default is off (docs/performance.md). 0: projection alone. Ignored "
               "by `explicit`."),
+      }};
+  return table;
+}
+
+const FieldTable<FrictionConfig>& frictionFields() {
+  static const FieldTable<FrictionConfig> table{
+      "contact.friction",
+      "Coulomb friction at the node contacts, inside the implicit step (docs/friction.md).",
+      {
+          core::numberField<FrictionConfig>(
+              "static", &FrictionConfig::static_coefficient, Bound::NonNegative, "1",
+              "μs: a node pressed on an obstacle with normal force λ sticks while the tangential "
+              "load on it stays below μs λ. The normal force is the one the contact exerted in the "
+              "step before (the inward velocity it removed, times the node's mass, over dt), its "
+              "tangent plane that step's contact normal (lagged, as in IPC). 0 with `kinetic` 0: "
+              "frictionless, the paper's contact. Needs `simulation.integrator: implicit_euler` "
+              "with `refactor: every_step` or `when_needed`. Obstacle features pressed on robot "
+              "faces carry no friction."),
+          core::autoField<FrictionConfig>(
+              "kinetic", &FrictionConfig::kinetic_coefficient, Bound::NonNegative, "1",
+              "μk ≤ μs: the coefficient of a sliding contact, reached at twice `slip_speed` "
+              "(a smoothstep from μs between once and twice). *auto*: μs."),
+          core::autoField<FrictionConfig>(
+              "slip_speed", &FrictionConfig::slip_speed, Bound::Positive, "L/s",
+              "ε_v, the width of the smoothed stick–slip transition: below this tangential speed "
+              "the friction force grows from 0 to μs λ as IPC's mollifier 2y/ε − y²/ε², so a "
+              "sticking node creeps at less than ε_v. *auto*: 0.01 R per second."),
       }};
   return table;
 }

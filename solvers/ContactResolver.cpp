@@ -62,6 +62,7 @@ struct ContactResolver::Impl {
   int stamp = 0;
   std::vector<NodeContact> contacts, nearby;
   std::vector<FaceContact> nearby_features;
+  Eigen::VectorXd integrated_velocity;  // V as the integrator left it, for removed_speed
   bool report_nearby = false;
   mutable std::vector<int> face_stamp;
   mutable std::vector<std::pair<int, Eigen::Vector3d>> ties;
@@ -402,6 +403,7 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   m.nearby_features.clear();
   m.candidate_features.clear();
   if (m.obstacles.empty()) return stats;
+  m.integrated_velocity = V;
   const int n = m.robot.numNodes();
   for (int i = 0; i < n; ++i) {
     auto x = X.segment<3>(3 * i);
@@ -428,9 +430,10 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
       ++stats.projections;
     }
     if (prox->inside || prox->distance <= tolerance_) {
-      m.removeInwardVelocity(v, m.filletNormal(prox->point, prox->normal));
+      const Eigen::Vector3d outward = m.filletNormal(prox->point, prox->normal);
+      m.removeInwardVelocity(v, outward);
       ++stats.nodes_in_contact;
-      m.contacts.push_back({i, prox->point, prox->normal});
+      m.contacts.push_back({i, prox->point, prox->normal, outward, 0.0});
     }
     if (m.report_nearby) m.nearby.push_back({i, prox->point, prox->normal});
     stats.min_clearance = std::min(stats.min_clearance, prox->inside ? 0.0 : prox->distance);
@@ -450,6 +453,12 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
         stats.node_penetration = std::max(stats.node_penetration, again->distance);
     }
   }
+  // The inward speed each contact node lost in the whole resolution (swept stop, projection,
+  // feature pushes).
+  for (NodeContact& c : m.contacts)
+    c.removed_speed = std::max(
+        0.0, c.velocity_normal.dot(V.segment<3>(3 * c.node) -
+                                   m.integrated_velocity.segment<3>(3 * c.node)));
   // Features that could not be pushed out (e.g. a spike deeper than a face) are measured.
   // The pushed features are measured again: one that could not be pushed out (a spike deeper
   // than a face) shows up as penetration.

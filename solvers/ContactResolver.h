@@ -24,6 +24,11 @@ namespace softpath::solvers {
 struct NodeContact {
   int node = -1;
   Eigen::Vector3d point, normal;
+  // resolve() only: the normal along which the node's inward velocity was removed (`normal`,
+  // turned at rounded convex edges), and the speed removed along it in the step: m times it over
+  // the step is the normal force the contact exerted, which friction takes (solvers/Friction.h).
+  Eigen::Vector3d velocity_normal = Eigen::Vector3d::Zero();
+  double removed_speed = 0;
 };
 
 // An obstacle feature point (a sharp vertex, or a sample along a sharp edge) at or near a robot

@@ -5,7 +5,9 @@
 // made large steps blow up with a stiff gas. refactor: every_step refactorises each step;
 // when_needed (the default) reuses the last factor as the CG preconditioner until CG needs more
 // than kMaxReuseIterations; never solves the nonlinear step with one constant Laplacian matrix
-// (Liu et al. 2013) by conjugated chord iterations. The derivation and the accuracy measured for
+// (Liu et al. 2013) by conjugated chord iterations. Friction contacts (RobotDynamics::setFriction)
+// enter the linearised step as the damping h S(V) of their secant, with the force at V; `never`
+// does not take them (caps().friction). The derivation and the accuracy measured for
 // each policy: docs/performance.md#the-implicit-euler-step.
 #include <algorithm>
 
@@ -32,7 +34,8 @@ class ImplicitEuler final : public Integrator {
           o.linear_solver + "' factorises nothing");
   }
   std::string name() const override { return "implicit_euler"; }
-  IntegratorCaps caps() const override { return {true, true}; }
+  // refactor: never's constant matrix cannot take the friction's damping.
+  IntegratorCaps caps() const override { return {true, true, !constant_}; }
 
  protected:
   StepStats doStep(const RobotDynamics& dyn, const Eigen::Ref<const Eigen::VectorXd>& external,
@@ -42,6 +45,8 @@ class ImplicitEuler final : public Integrator {
     dyn.evaluate(X, V, external, eval_);
     dyn.assembleSpringStiffness(X, K_);
     if (A_.assemble(dyn, K_, h)) solver_->analyzePattern(A_.matrix());
+    // Friction, linearised by its secant at V: eval_.force holds -S(V) V, the matrix h S(V).
+    A_.addFrictionDamping(dyn, V, h);
     const double h2 = h * h;
 
     const Eigen::VectorXd& g = eval_.volume_gradient;

@@ -15,6 +15,8 @@ namespace softpath::solvers {
 struct IntegratorCaps {
   bool implicit = false;
   bool uses_linear_solver = false;
+  // Solves the friction contacts of RobotDynamics (their secant enters the step's matrix).
+  bool friction = false;
 };
 
 struct StepStats {

@@ -7,6 +7,8 @@
 // as a sparse matrix with a fixed pattern (values refilled in place each step) plus the
 // rank-one gas term, kept apart because it is dense. Optional contact planes add a one-sided
 // penalty per node, so that an implicit step sees the obstacles it pressed on last step.
+// Optional friction contacts add the smoothed Coulomb force of solvers/Friction.h at the nodes
+// pressed on an obstacle last step, with its secant as a damping matrix of the implicit step.
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <array>
@@ -15,6 +17,7 @@
 
 #include "core/PressureModel.h"
 #include "core/SpringNetwork.h"
+#include "solvers/Friction.h"
 
 namespace softpath::solvers {
 
@@ -69,6 +72,18 @@ class RobotDynamics {
   void setContactPlanes(std::vector<ContactPlane> planes) { planes_ = std::move(planes); }
   const std::vector<ContactPlane>& contactPlanes() const { return planes_; }
 
+  // Replaces the friction contacts (none by default); their force enters evaluate() (at the
+  // velocity V given there), their secant addFrictionDamping().
+  void setFriction(const FrictionParams& params, std::vector<FrictionContact> contacts) {
+    friction_ = params;
+    friction_contacts_ = std::move(contacts);
+  }
+  const std::vector<FrictionContact>& frictionContacts() const { return friction_contacts_; }
+  // Adds scale * S(V) (each friction contact's secant, a PSD 3x3 block on its node's diagonal
+  // block) to A, which has the pattern of stiffnessPattern().
+  void addFrictionDamping(const Eigen::Ref<const Eigen::VectorXd>& V, double scale,
+                          SparseMatrix& A) const;
+
   // F(X, V) + external; external may be empty (zero).
   void evaluate(const Eigen::Ref<const Eigen::VectorXd>& X,
                 const Eigen::Ref<const Eigen::VectorXd>& V,
@@ -95,6 +110,8 @@ class RobotDynamics {
   double damping_;
   Eigen::VectorXd mass3_;
   std::vector<ContactPlane> planes_;
+  FrictionParams friction_;
+  std::vector<FrictionContact> friction_contacts_;
   // For spring s, the value-array offsets of its blocks (ii, jj, ij, ji), 9 each, column-major.
   mutable std::vector<std::array<int, 36>> spring_slots_;
   mutable std::vector<std::array<int, 81>> membrane_slots_;  // per face: (a, b) blocks, 3 x 3
@@ -122,6 +139,12 @@ class ImplicitStepMatrix {
   // Returns true when the pattern is new, so the caller redoes its symbolic analysis.
   bool assemble(const RobotDynamics& dynamics, const SparseMatrix& K, double h);
   const SparseMatrix& matrix() const { return A_; }
+  // Adds h S(V), the friction contacts' secant (RobotDynamics::addFrictionDamping), after
+  // assemble().
+  void addFrictionDamping(const RobotDynamics& dynamics, const Eigen::Ref<const Eigen::VectorXd>& V,
+                          double h) {
+    dynamics.addFrictionDamping(V, h, A_);
+  }
 
  private:
   SparseMatrix A_;

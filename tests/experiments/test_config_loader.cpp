@@ -266,6 +266,21 @@ TEST(ConfigLoader, RefactorPolicies) {
       "never");
 }
 
+TEST(ConfigLoader, FrictionDefaultsToNoneAndKineticToStatic) {
+  const ExperimentConfig d = parse(kMinimal);
+  EXPECT_EQ(d.contact.friction.static_coefficient, 0.0);
+  EXPECT_TRUE(isAuto(d.contact.friction.kinetic_coefficient));
+  EXPECT_TRUE(isAuto(d.contact.friction.slip_speed));
+  const ExperimentConfig c = parse(kMinimal + "contact:\n  friction: {static: 0.6, kinetic: 0.4}\n");
+  EXPECT_EQ(c.contact.friction.static_coefficient, 0.6);
+  EXPECT_EQ(c.contact.friction.kinetic_coefficient, 0.4);
+  const nlohmann::json j = configToJson(c);
+  EXPECT_EQ(j["contact"]["friction"]["static"], 0.6);
+  EXPECT_EQ(j["contact"]["friction"]["slip_speed"], "auto");
+  EXPECT_EQ(parse(kMinimal, {"contact.friction.static=0.3"}).contact.friction.static_coefficient,
+            0.3);
+}
+
 TEST(ConfigLoader, CvodeWithItsSolversAndTolerances) {
   const ExperimentConfig d = parse(kMinimal + "simulation: {integrator: cvode}\n");
   EXPECT_EQ(d.simulation.integrator, "cvode");
@@ -337,6 +352,33 @@ INSTANTIATE_TEST_SUITE_P(
                   kMinimal + "simulation:\n  dt: -0.1\n",
                   {},
                   {"t.yaml:9: simulation.dt: must be a positive number, got -0.1"}},
+        Rejection{"NegativeFriction",
+                  kMinimal + "contact:\n  friction: {static: -0.3}\n",
+                  {},
+                  {"t.yaml:9: contact.friction.static: must be a non-negative number, got -0.3"}},
+        Rejection{"KineticFrictionAboveStatic",
+                  kMinimal + "contact:\n  friction: {static: 0.3, kinetic: 0.5}\n",
+                  {},
+                  {"t.yaml:9: contact.friction.kinetic: must be at most contact.friction.static",
+                   "got 0.5"}},
+        Rejection{"FrictionSlipSpeedZero",
+                  kMinimal + "contact:\n  friction: {static: 0.3, slip_speed: 0}\n",
+                  {},
+                  {"contact.friction.slip_speed: must be a positive number, got 0"}},
+        Rejection{"FrictionWithCvode",
+                  kMinimal + "simulation: {integrator: cvode}\ncontact:\n  friction: {static: 0.3}\n",
+                  {},
+                  {"contact.friction.static: needs simulation.integrator: implicit_euler",
+                   "got cvode"}},
+        Rejection{"FrictionWithRefactorNever",
+                  kMinimal,
+                  {"simulation.refactor=never", "contact.friction.static=0.1"},
+                  {"contact.friction.static: needs simulation.integrator: implicit_euler",
+                   "with never"}},
+        Rejection{"FrictionNotANumber",
+                  kMinimal + "contact:\n  friction: {static: high}\n",
+                  {},
+                  {"contact.friction.static"}},
         Rejection{"ZeroDt",
                   kMinimal + "simulation: {dt: 0}\n",
                   {},
