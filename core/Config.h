@@ -181,7 +181,7 @@ struct VolumeConfig {
 
 // Coulomb friction at the node contacts (solvers/Friction.h); 0 and 0: frictionless.
 struct FrictionConfig {
-  double static_coefficient = 0;      // mu_s
+  double static_coefficient = 0;       // mu_s
   double kinetic_coefficient = kAuto;  // mu_k <= mu_s; auto = mu_s
   double slip_speed = kAuto;           // velocity; auto = 0.01 R per second
 };

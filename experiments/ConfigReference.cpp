@@ -62,9 +62,10 @@ const char* const kEnd = "<!-- end generated -->";
 }  // namespace
 
 std::vector<std::string> referenceSections() {
-  return {"top level",     "workspace",      "obstacles",      "robot",        "robot.shape",
-          "robot.springs", "robot.material", "robot.pressure", "robot.limits", "roadmap",
-          "simulation",    "volume",         "contact",        "contact.friction", "output"};
+  return {"top level",    "workspace",        "obstacles",      "robot",
+          "robot.shape",  "robot.springs",    "robot.material", "robot.pressure",
+          "robot.limits", "roadmap",          "simulation",     "volume",
+          "contact",      "contact.friction", "output"};
 }
 
 std::string referenceTable(const std::string& path) {

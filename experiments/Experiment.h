@@ -23,15 +23,15 @@ struct ResolvedParameters {
   double edge_stiffness = 0;  // springs.stiffness * mass
   double nRT = 0;
   double goal_tolerance = 0, contact_tolerance = 0, lookahead = 0, path_damping = 0;
-  double explicit_dt_limit = 0;   // largest stable dt of the explicit integrator (estimate)
-  double atol = 0;                // cvode's absolute position tolerance (simulation.atol)
-  double centering_distance = 0;  // roadmap.centering_distance
-  double prune_radius = 0;        // simulation.prune_radius
-  double sampler_distance = 0;    // roadmap.sampler_distance
-  double retract_distance = 0;    // roadmap.retract_distance
-  double squeeze_radius = 0;      // roadmap.squeeze_radius (auto: the robot's half thickness)
-  double stretch_modulus = 0;     // membrane model: Young's modulus x thickness [N/L]; 0: springs
-  double friction_kinetic = 0;    // contact.friction.kinetic (auto: the static coefficient)
+  double explicit_dt_limit = 0;    // largest stable dt of the explicit integrator (estimate)
+  double atol = 0;                 // cvode's absolute position tolerance (simulation.atol)
+  double centering_distance = 0;   // roadmap.centering_distance
+  double prune_radius = 0;         // simulation.prune_radius
+  double sampler_distance = 0;     // roadmap.sampler_distance
+  double retract_distance = 0;     // roadmap.retract_distance
+  double squeeze_radius = 0;       // roadmap.squeeze_radius (auto: the robot's half thickness)
+  double stretch_modulus = 0;      // membrane model: Young's modulus x thickness [N/L]; 0: springs
+  double friction_kinetic = 0;     // contact.friction.kinetic (auto: the static coefficient)
   double friction_slip_speed = 0;  // contact.friction.slip_speed (auto: 0.01 R/s); 0: no friction
 };
 

@@ -3,8 +3,8 @@
 //   path force (a uniform acceleration on every node) -> integrate -> contact -> volume -> limits.
 // With friction (contact.friction) the nodes pressed on an obstacle in one step carry the
 // smoothed Coulomb force of solvers/Friction.h, with that step's normals and normal forces, into
-// the next step's implicit solve. The pipeline says what became of the step; what to do about a broken limit (retry, prune,
-// replan) is the path query's replanning policy, not the pipeline's.
+// the next step's implicit solve. The pipeline says what became of the step; what to do about a
+// broken limit (retry, prune, replan) is the path query's replanning policy, not the pipeline's.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>
@@ -35,8 +35,8 @@ struct StepResult {
 struct StepPipelineParams {
   double dt = 0.005;
   core::LimitsConfig limits;
-  Eigen::AlignedBox3d workspace;  // leaving it by more than its diagonal is divergence
-  double contact_penalty = 0;     // contact planes for implicit integrators (PathQueryParams)
+  Eigen::AlignedBox3d workspace;     // leaving it by more than its diagonal is divergence
+  double contact_penalty = 0;        // contact planes for implicit integrators (PathQueryParams)
   solvers::FrictionParams friction;  // contact.friction (PathQueryParams); inactive: none
 };
 

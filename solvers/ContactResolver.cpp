@@ -456,9 +456,9 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   // The inward speed each contact node lost in the whole resolution (swept stop, projection,
   // feature pushes).
   for (NodeContact& c : m.contacts)
-    c.removed_speed = std::max(
-        0.0, c.velocity_normal.dot(V.segment<3>(3 * c.node) -
-                                   m.integrated_velocity.segment<3>(3 * c.node)));
+    c.removed_speed =
+        std::max(0.0, c.velocity_normal.dot(V.segment<3>(3 * c.node) -
+                                            m.integrated_velocity.segment<3>(3 * c.node)));
   // Features that could not be pushed out (e.g. a spike deeper than a face) are measured.
   // The pushed features are measured again: one that could not be pushed out (a spike deeper
   // than a face) shows up as penetration.

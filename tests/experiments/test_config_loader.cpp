@@ -271,7 +271,8 @@ TEST(ConfigLoader, FrictionDefaultsToNoneAndKineticToStatic) {
   EXPECT_EQ(d.contact.friction.static_coefficient, 0.0);
   EXPECT_TRUE(isAuto(d.contact.friction.kinetic_coefficient));
   EXPECT_TRUE(isAuto(d.contact.friction.slip_speed));
-  const ExperimentConfig c = parse(kMinimal + "contact:\n  friction: {static: 0.6, kinetic: 0.4}\n");
+  const ExperimentConfig c =
+      parse(kMinimal + "contact:\n  friction: {static: 0.6, kinetic: 0.4}\n");
   EXPECT_EQ(c.contact.friction.static_coefficient, 0.6);
   EXPECT_EQ(c.contact.friction.kinetic_coefficient, 0.4);
   const nlohmann::json j = configToJson(c);
@@ -365,16 +366,16 @@ INSTANTIATE_TEST_SUITE_P(
                   kMinimal + "contact:\n  friction: {static: 0.3, slip_speed: 0}\n",
                   {},
                   {"contact.friction.slip_speed: must be a positive number, got 0"}},
-        Rejection{"FrictionWithCvode",
-                  kMinimal + "simulation: {integrator: cvode}\ncontact:\n  friction: {static: 0.3}\n",
-                  {},
-                  {"contact.friction.static: needs simulation.integrator: implicit_euler",
-                   "got cvode"}},
-        Rejection{"FrictionWithRefactorNever",
-                  kMinimal,
-                  {"simulation.refactor=never", "contact.friction.static=0.1"},
-                  {"contact.friction.static: needs simulation.integrator: implicit_euler",
-                   "with never"}},
+        Rejection{
+            "FrictionWithCvode",
+            kMinimal + "simulation: {integrator: cvode}\ncontact:\n  friction: {static: 0.3}\n",
+            {},
+            {"contact.friction.static: needs simulation.integrator: implicit_euler", "got cvode"}},
+        Rejection{
+            "FrictionWithRefactorNever",
+            kMinimal,
+            {"simulation.refactor=never", "contact.friction.static=0.1"},
+            {"contact.friction.static: needs simulation.integrator: implicit_euler", "with never"}},
         Rejection{"FrictionNotANumber",
                   kMinimal + "contact:\n  friction: {static: high}\n",
                   {},

@@ -47,8 +47,7 @@ InclineRun slideOnIncline(double theta, double mu_s, double mu_k) {
   core::TriangleMesh plane = geometry::box(Eigen::Vector3d(-12, -4, -1), Eigen::Vector3d(12, 4, 0));
   // Standing on its end, just inside the contact band (half the tolerance above the plane).
   core::TriangleMesh block = geometry::cylinder(0.5, 1.0, 12, 4, Eigen::Vector3d::UnitZ());
-  block.transform(1.0, Eigen::Matrix3d::Identity(),
-                  Eigen::Vector3d(-6, 0, 0.5 + 0.5 * kTolerance));
+  block.transform(1.0, Eigen::Matrix3d::Identity(), Eigen::Vector3d(-6, 0, 0.5 + 0.5 * kTolerance));
   core::SpringNetworkParams np;
   np.mass = 1.0;
   np.edge_stiffness = 400;
@@ -90,7 +89,8 @@ InclineRun slideOnIncline(double theta, double mu_s, double mu_k) {
     // Tilted slowly (a smoothstep over the settling), so that the undamped block is not set
     // swinging: a sudden tilt overshoots the shear load on the contacts twofold.
     const double ramp = std::min(1.0, 2.0 * s / settle);
-    const double tilt = ramp <= 0.5 ? 0.0 : theta * (3 - 2 * (2 * ramp - 1)) * std::pow(2 * ramp - 1, 2);
+    const double tilt =
+        ramp <= 0.5 ? 0.0 : theta * (3 - 2 * (2 * ramp - 1)) * std::pow(2 * ramp - 1, 2);
     const Eigen::Vector3d gravity = kG * Eigen::Vector3d(std::sin(tilt), 0, -std::cos(tilt));
     const planning::StepResult r = pipeline.step(gravity, s, X, V);
     EXPECT_EQ(r.status, planning::StepStatus::Ok) << "step " << s << ": " << r.detail;
@@ -102,8 +102,8 @@ InclineRun slideOnIncline(double theta, double mu_s, double mu_k) {
   run.displacement = (net.centroid(X) - start).dot(down_slope);
   // d v_c / dt = g (sin theta - mu_k cos theta) - damping v_c, averaged over the half-second.
   const double half = 0.5 * steps * kDt;
-  run.acceleration = (slope_speed() - v_half) / half +
-                     damping * (net.centroid(X) - x_half).dot(down_slope) / half;
+  run.acceleration =
+      (slope_speed() - v_half) / half + damping * (net.centroid(X) - x_half).dot(down_slope) / half;
   return run;
 }
 

@@ -41,9 +41,9 @@ TEST(Friction, GradientAndHessianMatchFiniteDifferencesInEveryRange) {
       Eigen::Matrix3d fd_hessian;
       for (int k = 0; k < 3; ++k) {
         const Eigen::Vector3d e = step * Eigen::Vector3d::Unit(k);
-        fd_gradient[k] = (solvers::frictionPotential(p, c, v + e) -
-                          solvers::frictionPotential(p, c, v - e)) /
-                         (2 * step);
+        fd_gradient[k] =
+            (solvers::frictionPotential(p, c, v + e) - solvers::frictionPotential(p, c, v - e)) /
+            (2 * step);
         fd_hessian.col(k) =
             (solvers::frictionGradient(p, c, v + e) - solvers::frictionGradient(p, c, v - e)) /
             (2 * step);
@@ -91,7 +91,8 @@ TEST(Friction, TheImplicitStepHoldsBelowAndSlidesAboveTheStaticLimit) {
   const solvers::FrictionParams p{ms, mk, 0.01};
   for (const double pull : {0.9 * ms * m * g, 1.2 * ms * m * g}) {
     test_support::TwoNodeSpring pair(m, 10.0, 1.0);
-    pair.dyn.setFriction(p, {{0, Eigen::Vector3d::UnitZ(), m * g}, {1, Eigen::Vector3d::UnitZ(), m * g}});
+    pair.dyn.setFriction(
+        p, {{0, Eigen::Vector3d::UnitZ(), m * g}, {1, Eigen::Vector3d::UnitZ(), m * g}});
     auto integrator = solvers::Integrator::create("implicit_euler");
     ASSERT_TRUE(integrator->caps().friction);
     Eigen::VectorXd X = pair.net.restPositions(), V = Eigen::VectorXd::Zero(6);
