@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "core/EnumNames.h"
+
 namespace softpath::core {
 
 inline constexpr double kAuto = std::numeric_limits<double>::quiet_NaN();
@@ -85,7 +87,7 @@ struct SpringsConfig {
 // membrane of St. Venant-Kirchhoff triangles whose moduli are per unit area, so that the same
 // material behaves the same at any mesh resolution.
 struct MaterialConfig {
-  std::string model = "springs";  // springs | membrane
+  MaterialModel model = MaterialModel::kSprings;
   // Young's modulus [Pa] and shell thickness [L] of the membrane; their product is its stretch
   // modulus. auto: the stretch modulus of the spring network's lattice, 2 k_edge / sqrt(3).
   double youngs_modulus = kAuto;
@@ -145,9 +147,9 @@ struct SimulationConfig {
   // a preconditioner and refactor only when it stops converging quickly (same answer, cheaper);
   // never: one constant matrix per robot and dt (Liu et al. 2013), chord iterations on the exact
   // nonlinear residual.
-  std::string refactor = "when_needed";
-  std::string cholmod = "auto";  // auto | supernodal | simplicial: CHOLMOD's factorisation method
-  double cg_tolerance = 1e-10;   // relative residual at which the cg solver stops
+  RefactorPolicy refactor = RefactorPolicy::kWhenNeeded;
+  CholmodMode cholmod = CholmodMode::kAuto;  // CHOLMOD's factorisation method
+  double cg_tolerance = 1e-10;               // relative residual at which the cg solver stops
   // cvode's error control: relative tolerance, and absolute tolerance on positions (length;
   // velocities get atol / dt); auto = rtol R.
   double rtol = 1e-4;

@@ -73,15 +73,13 @@ const FieldTable<SpringsConfig>& springsFields() {
   return table;
 }
 
-std::vector<std::string> materialModels() { return {"springs", "membrane"}; }
-
 const FieldTable<MaterialConfig>& materialFields() {
   static const FieldTable<MaterialConfig> table{
       "robot.material",
       "The skin's material.",
       {
-          choiceField<MaterialConfig>(
-              "model", &MaterialConfig::model, materialModels,
+          enumField<MaterialConfig>(
+              "model", &MaterialConfig::model,
               "*springs*: the paper's mass-spring network, a spring of k_edge on every edge. "
               "*membrane*: one St. Venant-Kirchhoff triangle per face, of the moduli below per "
               "unit area, so that a finer mesh of the same material is the same material; the "

@@ -11,6 +11,7 @@
 // listed once in experiments/ConfigAlternatives.cpp.
 #include <climits>
 #include <functional>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
@@ -18,15 +19,23 @@
 #include <Eigen/Core>
 
 #include "core/Config.h"
+#include "core/EnumNames.h"
 
 namespace softpath::core {
 
 enum class Bound { Any, Positive, NonNegative, OpenUnit };
 
+// A closed choice's member (core/EnumNames.h), read and written as its words.
+template <class S>
+struct EnumAccess {
+  std::function<std::string(const S&)> get;
+  std::function<bool(S&, const std::string&)> set;  // false: not one of the words
+};
+
 template <class S>
 struct Field {
-  using Member =
-      std::variant<double S::*, int S::*, bool S::*, std::string S::*, Eigen::Vector3d S::*>;
+  using Member = std::variant<double S::*, int S::*, bool S::*, std::string S::*,
+                              Eigen::Vector3d S::*, EnumAccess<S>>;
   std::string name;
   Member member;
   Bound bound = Bound::Any;                           // numbers
@@ -69,6 +78,26 @@ Field<S> choiceField(std::string name, std::string S::*m,
                      std::function<std::vector<std::string>()> choices, std::string doc) {
   return {std::move(name),    m,  Bound::Any,    false, 0, INT_MAX,
           std::move(choices), "", std::move(doc)};
+}
+
+// A closed choice: an enum member, its words from core/EnumNames.h.
+template <class S, class E>
+Field<S> enumField(std::string name, E S::*m, std::string doc) {
+  EnumAccess<S> access{[m](const S& s) { return enumWord(s.*m); },
+                       [m](S& s, const std::string& word) {
+                         const std::optional<E> v = enumFromWord<E>(word);
+                         if (v) s.*m = *v;
+                         return v.has_value();
+                       }};
+  return {std::move(name),
+          std::move(access),
+          Bound::Any,
+          false,
+          0,
+          INT_MAX,
+          [] { return enumWordList<E>(); },
+          "",
+          std::move(doc)};
 }
 
 template <class S>
@@ -136,7 +165,6 @@ void checkFields(const S& section, const FieldTable<S>& table) {
 // The tables of core's own sections.
 const FieldTable<SpringsConfig>& springsFields();
 const FieldTable<MaterialConfig>& materialFields();
-std::vector<std::string> materialModels();
 const FieldTable<PressureConfig>& pressureFields();
 const FieldTable<LimitsConfig>& limitsFields();
 const FieldTable<OutputConfig>& outputFields();

@@ -208,6 +208,10 @@ void parseFields(const Section& s, S& obj, const core::FieldTable<S>& table) {
       s.boolean(f.name, obj.*(*mb));
     } else if (auto mv = std::get_if<Eigen::Vector3d S::*>(&f.member)) {
       s.vec3(f.name, obj.*(*mv));
+    } else if (auto me = std::get_if<core::EnumAccess<S>>(&f.member)) {
+      std::string word = me->get(obj);
+      s.choice(f.name, word, f.choices());
+      me->set(obj, word);
     } else if (auto ms = std::get_if<std::string S::*>(&f.member)) {
       if (f.choices) {
         s.choice(f.name, obj.*(*ms), f.choices());
@@ -253,6 +257,8 @@ OrderedJson tableJson(const S& obj, const core::FieldTable<S>& table) {
       j[f.name] = OrderedJson::array({v.x(), v.y(), v.z()});
     } else if (auto ms = std::get_if<std::string S::*>(&f.member)) {
       j[f.name] = obj.*(*ms);
+    } else if (auto me = std::get_if<core::EnumAccess<S>>(&f.member)) {
+      j[f.name] = me->get(obj);
     }
   }
   return j;

@@ -253,7 +253,8 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
                                             : sc.integrator + " takes cholmod, ldlt or cg"),
            {sim.path("integrator")});
   // never factorises one constant matrix; cg has no factor to keep.
-  if (sc.refactor == "never" && sc.integrator == "implicit_euler" && sc.linear_solver == "cg")
+  if (sc.refactor == core::RefactorPolicy::kNever && sc.integrator == "implicit_euler" &&
+      sc.linear_solver == "cg")
     failAt(ctx, sim.path("refactor"), sim.where("refactor"),
            "'never' needs a direct solver (simulation.linear_solver: cholmod or ldlt): it "
            "factorises one constant matrix",
@@ -272,7 +273,8 @@ core::ExperimentConfig parseTree(const Ctx& ctx, const YAML::Node& root) {
                fmt(fc.kinetic_coefficient),
            {friction.path("static")});
   // Friction enters the linearised implicit step (the secant of solvers/Friction.h).
-  if (fc.static_coefficient > 0 && (sc.integrator != "implicit_euler" || sc.refactor == "never"))
+  if (fc.static_coefficient > 0 &&
+      (sc.integrator != "implicit_euler" || sc.refactor == core::RefactorPolicy::kNever))
     failAt(ctx, friction.path("static"), friction.where("static"),
            "needs simulation.integrator: implicit_euler with simulation.refactor: every_step or "
            "when_needed (friction enters the linearised implicit step), got " +

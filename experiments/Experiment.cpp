@@ -87,7 +87,7 @@ core::SpringNetworkParams networkParams(const core::ExperimentConfig& cfg, Resol
   p.edge_stiffness = r.edge_stiffness;
   p.bending_fraction = rc.springs.bending;
   const core::MaterialConfig& m = rc.material;
-  if (m.model != "membrane") return p;
+  if (m.model != core::MaterialModel::kMembrane) return p;
   if (!(m.poisson < 0.5))
     throw core::InputError(cfg.where("robot.material.poisson") + ": must be below 0.5, got " +
                            std::to_string(m.poisson));
@@ -96,7 +96,7 @@ core::SpringNetworkParams networkParams(const core::ExperimentConfig& cfg, Resol
                            ": membrane needs an implicit integrator (simulation.integrator: "
                            "implicit_euler or cvode): the explicit stability estimate is the "
                            "springs'");
-  if (cfg.simulation.refactor == "never")
+  if (cfg.simulation.refactor == core::RefactorPolicy::kNever)
     throw core::InputError(cfg.where("robot.material.model") +
                            ": membrane cannot use simulation.refactor: never, whose constant "
                            "matrix bounds the springs' stiffness only");

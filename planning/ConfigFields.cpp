@@ -169,8 +169,8 @@ const FieldTable<SimulationConfig>& simulationFields() {
               "as for `implicit_euler`; `klu` factorises CVODE's full 6N Newton matrix with "
               "SUNDIALS' KLU (gas term left out of its Jacobian). `klu` is rejected with any other "
               "integrator."),
-          choiceField<SimulationConfig>(
-              "refactor", &SimulationConfig::refactor, solvers::Integrator::refactorPolicies,
+          enumField<SimulationConfig>(
+              "refactor", &SimulationConfig::refactor,
               "When the implicit step refactorises its matrix. *every_step*: one Newton step of "
               "backward Euler linearised at the current state (Baraff and Witkin), a fresh "
               "factorisation each step. *when_needed*: the last factorisation preconditions "
@@ -194,8 +194,8 @@ const FieldTable<SimulationConfig>& simulationFields() {
               "`cg` both solve afresh. Not used by `explicit` or by `cvode`, which sets up its "
               "Newton matrix when CVODE's own heuristics ask for it. `timing.factorizations` in "
               "result.json counts the factorisations (one per run with *never*)."),
-          choiceField<SimulationConfig>(
-              "cholmod", &SimulationConfig::cholmod, solvers::LinearSolver::cholmodModes,
+          enumField<SimulationConfig>(
+              "cholmod", &SimulationConfig::cholmod,
               "CHOLMOD's factorisation method (`linear_solver: cholmod`): *auto* lets CHOLMOD "
               "choose by the flops per non-zero of the factor; the others force one, for solver "
               "ablations."),

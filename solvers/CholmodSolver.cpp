@@ -15,7 +15,7 @@ namespace {
 
 class CholmodSolver final : public LinearSolver {
  public:
-  explicit CholmodSolver(const std::string& mode) {
+  explicit CholmodSolver(core::CholmodMode mode) {
     pinLoadedLibraryThreads();
     cholmod_start(&common_);
     common_.print = 0;
@@ -24,9 +24,9 @@ class CholmodSolver final : public LinearSolver {
     common_.final_ll = 1;
     // auto lets CHOLMOD choose by the flops per non-zero of the factor (supernodal for all but
     // the smallest robots here); the others force one method, for ablations.
-    common_.supernodal = mode == "supernodal"   ? CHOLMOD_SUPERNODAL
-                         : mode == "simplicial" ? CHOLMOD_SIMPLICIAL
-                                                : CHOLMOD_AUTO;
+    common_.supernodal = mode == core::CholmodMode::kSupernodal   ? CHOLMOD_SUPERNODAL
+                         : mode == core::CholmodMode::kSimplicial ? CHOLMOD_SIMPLICIAL
+                                                                  : CHOLMOD_AUTO;
     // Try AMD and METIS and keep the ordering with the smaller factor. CHOLMOD's default
     // (nmethods = 0) tries METIS only when AMD's flops per factor entry reach 500; on the robots'
     // surface meshes they stay below (429 at 10242 nodes), so it kept AMD, whose factor there has

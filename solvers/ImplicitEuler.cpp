@@ -25,8 +25,8 @@ class ImplicitEuler final : public Integrator {
  public:
   explicit ImplicitEuler(const IntegratorOptions& o)
       : solver_(LinearSolver::create(o.linear_solver, o.solver)),
-        reuse_(o.refactor == "when_needed" && solver_->caps().direct),
-        constant_(o.refactor == "never") {
+        reuse_(o.refactor == core::RefactorPolicy::kWhenNeeded && solver_->caps().direct),
+        constant_(o.refactor == core::RefactorPolicy::kNever) {
     if (constant_ && !solver_->caps().direct)
       throw core::InputError(
           "simulation.refactor: 'never' needs a direct solver (cholmod or ldlt): it factorises one "

@@ -37,15 +37,7 @@ StepStats Integrator::step(const RobotDynamics& dynamics,
 
 std::unique_ptr<Integrator> Integrator::create(const std::string& name,
                                                const IntegratorOptions& options) {
-  const std::vector<std::string> policies = refactorPolicies();
-  if (std::find(policies.begin(), policies.end(), options.refactor) == policies.end())
-    throw core::InputError("simulation.refactor: unknown policy '" + options.refactor +
-                           "' (known: every_step, when_needed, never)");
   return registry().find(name)(options);
-}
-
-std::vector<std::string> Integrator::refactorPolicies() {
-  return {"every_step", "when_needed", "never"};
 }
 
 std::vector<std::string> Integrator::names() { return registry().names(); }

@@ -26,9 +26,9 @@ struct StepStats {
 };
 
 struct IntegratorOptions {
-  std::string linear_solver = "cholmod";  // simulation.linear_solver
-  std::string refactor = "when_needed";   // simulation.refactor: every_step | when_needed | never
-  double rtol = 1e-4;                     // simulation.rtol (cvode)
+  std::string linear_solver = "cholmod";                              // simulation.linear_solver
+  core::RefactorPolicy refactor = core::RefactorPolicy::kWhenNeeded;  // simulation.refactor
+  double rtol = 1e-4;                                                 // simulation.rtol (cvode)
   double atol = 1e-4;               // simulation.atol (cvode): positions [L]; velocities atol / h
   LinearSolverOptions solver = {};  // simulation.cholmod, simulation.cg_tolerance
 };
@@ -45,9 +45,6 @@ class Integrator {
   static std::unique_ptr<Integrator> create(const std::string& name,
                                             const IntegratorOptions& options = {});
   static std::vector<std::string> names();
-  // The values of simulation.refactor (IntegratorOptions::refactor), in the order messages list
-  // them.
-  static std::vector<std::string> refactorPolicies();
 
  protected:
   virtual StepStats doStep(const RobotDynamics& dynamics,

@@ -23,17 +23,9 @@ const core::Registry<LinearSolverFactory>& registry() {
 
 std::unique_ptr<LinearSolver> LinearSolver::create(const std::string& name,
                                                    const LinearSolverOptions& options) {
-  const std::vector<std::string> modes = cholmodModes();
-  if (std::find(modes.begin(), modes.end(), options.cholmod) == modes.end())
-    throw core::InputError("simulation.cholmod: unknown mode '" + options.cholmod +
-                           "' (known: auto, supernodal, simplicial)");
   // The simulation table's bound (planning/ConfigFields.cpp), for options built by hand.
   core::checkNumber("simulation.cg_tolerance", options.cg_tolerance, core::Bound::OpenUnit);
   return registry().find(name)(options);
-}
-
-std::vector<std::string> LinearSolver::cholmodModes() {
-  return {"auto", "supernodal", "simplicial"};
 }
 
 std::vector<std::string> LinearSolver::names() { return registry().names(); }

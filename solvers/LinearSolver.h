@@ -9,11 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "core/EnumNames.h"
+
 namespace softpath::solvers {
 
 struct LinearSolverOptions {
-  std::string cholmod = "auto";  // simulation.cholmod: auto | supernodal | simplicial
-  double cg_tolerance = 1e-10;   // simulation.cg_tolerance: relative residual of cg
+  core::CholmodMode cholmod = core::CholmodMode::kAuto;  // simulation.cholmod
+  double cg_tolerance = 1e-10;  // simulation.cg_tolerance: relative residual of cg
 };
 
 struct LinearSolverCaps {
@@ -42,8 +44,6 @@ class LinearSolver {
                                               const LinearSolverOptions& options = {});
   // throws InputError for an unknown name or option
   static std::vector<std::string> names();
-  // The values of simulation.cholmod (LinearSolverOptions::cholmod).
-  static std::vector<std::string> cholmodModes();
 };
 
 using LinearSolverFactory =

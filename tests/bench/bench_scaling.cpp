@@ -53,7 +53,10 @@ Ball& ball(int subdivisions, double k) {
 
 solvers::IntegratorOptions options(const char* solver, const char* refactor) {
   // cvode: its default tolerances (rtol 1e-4, atol = rtol R with R ~ 1).
-  return {.linear_solver = solver, .refactor = refactor, .rtol = 1e-4, .atol = 1e-4};
+  return {.linear_solver = solver,
+          .refactor = core::enumFromWord<core::RefactorPolicy>(refactor).value(),
+          .rtol = 1e-4,
+          .atol = 1e-4};
 }
 
 // Stable at dt: over max(20 steps, 0.2 s) of the damped free oscillation every step succeeds, the

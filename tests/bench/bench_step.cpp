@@ -60,8 +60,9 @@ SqueezedBall& ball() {
 void BM_IntegratorStep(benchmark::State& state, const char* integrator, const char* solver,
                        const char* refactor) {
   SqueezedBall& b = ball();
-  auto integ =
-      solvers::Integrator::create(integrator, {.linear_solver = solver, .refactor = refactor});
+  auto integ = solvers::Integrator::create(
+      integrator, {.linear_solver = solver,
+                   .refactor = core::enumFromWord<core::RefactorPolicy>(refactor).value()});
   Eigen::VectorXd X = b.X, V = b.V;
   int factorisations = 0, steps = 0;
   for (auto _ : state) {

@@ -252,18 +252,20 @@ TEST(ConfigLoader, DefaultsFilledWhenKeysAbsent) {
 }
 
 TEST(ConfigLoader, RefactorPolicies) {
-  EXPECT_EQ(parse(kMinimal).simulation.refactor, "when_needed");
+  using softpath::core::enumWord;
+  EXPECT_EQ(enumWord(parse(kMinimal).simulation.refactor), "when_needed");
   for (const std::string policy : {"every_step", "when_needed", "never"})
-    EXPECT_EQ(parse(kMinimal + "simulation: {refactor: " + policy + "}\n").simulation.refactor,
-              policy);
-  EXPECT_EQ(
-      parse(kMinimal + "simulation: {refactor: never, linear_solver: ldlt}\n").simulation.refactor,
-      "never");
+    EXPECT_EQ(
+        enumWord(parse(kMinimal + "simulation: {refactor: " + policy + "}\n").simulation.refactor),
+        policy);
+  EXPECT_EQ(enumWord(parse(kMinimal + "simulation: {refactor: never, linear_solver: ldlt}\n")
+                         .simulation.refactor),
+            "never");
   // cvode and explicit do not use the policy, so any value passes with them.
-  EXPECT_EQ(
-      parse(kMinimal + "simulation: {integrator: cvode, refactor: never, linear_solver: cg}\n")
-          .simulation.refactor,
-      "never");
+  EXPECT_EQ(enumWord(parse(kMinimal +
+                           "simulation: {integrator: cvode, refactor: never, linear_solver: cg}\n")
+                         .simulation.refactor),
+            "never");
 }
 
 TEST(ConfigLoader, FrictionDefaultsToNoneAndKineticToStatic) {

@@ -124,9 +124,11 @@ TEST(Cvode, MeetsItsToleranceOnAnExactSolution) {
   const double period = 2 * std::numbers::pi / w, T = 2 * period;
   auto error = [&](const std::string& solver, double rtol, double h,
                    const std::string& integrator = "cvode") {
-    auto integ = solvers::Integrator::create(
-        integrator,
-        {.linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol});
+    auto integ =
+        solvers::Integrator::create(integrator, {.linear_solver = solver,
+                                                 .refactor = core::RefactorPolicy::kWhenNeeded,
+                                                 .rtol = rtol,
+                                                 .atol = rtol});
     Eigen::VectorXd X = (1 + a) * X0, V = Eigen::VectorXd::Zero(X0.size());
     double worst = 0;
     const int steps = static_cast<int>(std::lround(T / h));
@@ -180,8 +182,10 @@ TEST(Cvode, CholmodAndKluRoutesGiveTheSameTrajectory) {
   // state is that of a new integrator: EveryStepStartsAfreshFromTheGivenState); otherwise CVODE
   // goes on across the planner steps.
   auto run = [&](const std::string& solver, double rtol, bool restart) {
-    const solvers::IntegratorOptions o{
-        .linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+    const solvers::IntegratorOptions o{.linear_solver = solver,
+                                       .refactor = core::RefactorPolicy::kWhenNeeded,
+                                       .rtol = rtol,
+                                       .atol = rtol};
     auto integ = solvers::Integrator::create("cvode", o);
     Eigen::VectorXd X = deformed(b.net, 1.02), V = Eigen::VectorXd::Zero(X.size());
     for (int k = 0; k < steps; ++k) {
@@ -215,15 +219,20 @@ TEST(Cvode, EveryStepStartsAfreshFromTheGivenState) {
   Ball b(200.0, 2.0, 1, {.nRT = 300.0});
   const Eigen::VectorXd F = gravity(b.net);
   for (const std::string solver : {"cholmod", "klu"}) {
-    auto used = solvers::Integrator::create(
-        "cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
+    auto used = solvers::Integrator::create("cvode", {.linear_solver = solver,
+                                                      .refactor = core::RefactorPolicy::kWhenNeeded,
+                                                      .rtol = 1e-5,
+                                                      .atol = 1e-5});
     Eigen::VectorXd X = deformed(b.net, 1.1), V = Eigen::VectorXd::Zero(X.size());
     for (int k = 0; k < 10; ++k) ASSERT_TRUE(used->step(b.dyn, F, 0.0025, X, V).ok);
     V *= -0.5;  // a velocity correction as after a contact
     Eigen::VectorXd X2 = X, V2 = V;
     ASSERT_TRUE(used->step(b.dyn, F, 0.0025, X, V).ok);
-    auto fresh = solvers::Integrator::create(
-        "cvode", {.linear_solver = solver, .refactor = "when_needed", .rtol = 1e-5, .atol = 1e-5});
+    auto fresh =
+        solvers::Integrator::create("cvode", {.linear_solver = solver,
+                                              .refactor = core::RefactorPolicy::kWhenNeeded,
+                                              .rtol = 1e-5,
+                                              .atol = 1e-5});
     ASSERT_TRUE(fresh->step(b.dyn, F, 0.0025, X2, V2).ok);
     EXPECT_LT((X - X2).norm(), 1e-10 * X.norm()) << solver;
     EXPECT_LT((V - V2).norm(), 1e-8 * V.norm()) << solver;
@@ -239,8 +248,10 @@ TEST(Cvode, GoesOnAcrossPlannerStepsWhileNothingChangesTheState) {
   const double rtol = 1e-5;
   const int steps = 40;
   for (const std::string solver : {"cholmod", "klu"}) {
-    const solvers::IntegratorOptions o{
-        .linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+    const solvers::IntegratorOptions o{.linear_solver = solver,
+                                       .refactor = core::RefactorPolicy::kWhenNeeded,
+                                       .rtol = rtol,
+                                       .atol = rtol};
     struct Run {
       Eigen::VectorXd X;
       int iterations = 0, factorizations = 0;
@@ -284,16 +295,16 @@ TEST(Cvode, IsImplicitAndStableAtLargeSteps) {
 
 TEST(Cvode, RejectsBadOptions) {
   EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "lu"}), core::InputError);
-  EXPECT_THROW(
-      solvers::Integrator::create(
-          "cvode",
-          {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 0.0, .atol = 1e-4}),
-      core::InputError);
-  EXPECT_THROW(
-      solvers::Integrator::create(
-          "cvode",
-          {.linear_solver = "cholmod", .refactor = "when_needed", .rtol = 1e-4, .atol = -1.0}),
-      core::InputError);
+  EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "cholmod",
+                                                     .refactor = core::RefactorPolicy::kWhenNeeded,
+                                                     .rtol = 0.0,
+                                                     .atol = 1e-4}),
+               core::InputError);
+  EXPECT_THROW(solvers::Integrator::create("cvode", {.linear_solver = "cholmod",
+                                                     .refactor = core::RefactorPolicy::kWhenNeeded,
+                                                     .rtol = 1e-4,
+                                                     .atol = -1.0}),
+               core::InputError);
   EXPECT_NO_THROW(solvers::Integrator::create("cvode", {.linear_solver = "klu"}));
   EXPECT_NO_THROW(solvers::Integrator::create("cvode", {.linear_solver = "ldlt"}));
   // KLU is CVODE's: implicit Euler solves 3N SPD systems.

@@ -272,10 +272,11 @@ TEST(Integrators, UnknownNameIsAnInputError) {
 
 TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
   Ball b(200.0, 2.0, 2);
-  auto every = solvers::Integrator::create("implicit_euler",
-                                           {.linear_solver = "cholmod", .refactor = "every_step"});
-  auto reuse = solvers::Integrator::create("implicit_euler",
-                                           {.linear_solver = "cholmod", .refactor = "when_needed"});
+  auto every = solvers::Integrator::create(
+      "implicit_euler", {.linear_solver = "cholmod", .refactor = core::RefactorPolicy::kEveryStep});
+  auto reuse = solvers::Integrator::create(
+      "implicit_euler",
+      {.linear_solver = "cholmod", .refactor = core::RefactorPolicy::kWhenNeeded});
   Eigen::VectorXd X1 = deformed(b.net, 1.15), V1 = Eigen::VectorXd::Zero(X1.size());
   Eigen::VectorXd X2 = X1, V2 = V1;
   int factorisations = 0;
@@ -288,9 +289,6 @@ TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
   EXPECT_LT((X1 - X2).norm(), 1e-7 * X1.norm());
   EXPECT_LT(factorisations, 50);
   EXPECT_GE(factorisations, 1);
-  EXPECT_THROW(solvers::Integrator::create("implicit_euler",
-                                           {.linear_solver = "cholmod", .refactor = "sometimes"}),
-               std::exception);
 }
 
 TEST(Integrators, ImplicitEulerEnergyNeverGrowsOnADampedFreeOscillation) {
@@ -317,16 +315,15 @@ TEST(LinearSolvers, CholmodMethodsAndCgToleranceAreHonoured) {
   for (int d = 0; d < A.rows(); ++d) A.coeffRef(d, d) += b.dyn.massDiagonal()[d];
   A.makeCompressed();
   const Eigen::VectorXd rhs = Eigen::VectorXd::Random(A.rows());
-  for (const std::string mode : {"auto", "supernodal", "simplicial"}) {
+  for (const core::CholmodMode mode :
+       {core::CholmodMode::kAuto, core::CholmodMode::kSupernodal, core::CholmodMode::kSimplicial}) {
     auto s = solvers::LinearSolver::create("cholmod", {.cholmod = mode});
     s->analyzePattern(A);
-    ASSERT_TRUE(s->factorize(A)) << mode;
+    ASSERT_TRUE(s->factorize(A)) << core::enumWord(mode);
     Eigen::VectorXd x;
-    ASSERT_TRUE(s->solve(rhs, x)) << mode;
-    EXPECT_LT((A * x - rhs).norm(), 1e-10 * rhs.norm()) << mode;
+    ASSERT_TRUE(s->solve(rhs, x)) << core::enumWord(mode);
+    EXPECT_LT((A * x - rhs).norm(), 1e-10 * rhs.norm()) << core::enumWord(mode);
   }
-  EXPECT_THROW(solvers::LinearSolver::create("cholmod", {.cholmod = "multifrontal"}),
-               std::exception);
   int iterations[2];
   double tolerance[2] = {1e-4, 1e-12};
   for (int k = 0; k < 2; ++k) {

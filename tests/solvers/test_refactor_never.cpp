@@ -29,7 +29,8 @@ Eigen::VectorXd rotated(const Eigen::VectorXd& X, const Eigen::Matrix3d& R) {
 }
 
 solvers::IntegratorOptions policy(const char* refactor, const char* solver = "cholmod") {
-  return {.linear_solver = solver, .refactor = refactor};
+  return {.linear_solver = solver,
+          .refactor = core::enumFromWord<core::RefactorPolicy>(refactor).value()};
 }
 
 }  // namespace

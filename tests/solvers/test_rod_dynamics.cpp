@@ -81,7 +81,8 @@ double settledTipDeflection(int segments, const std::string& linear_solver, doub
       3.516 * std::sqrt(p.material.bending_stiffness / (p.mass / p.length * std::pow(p.length, 4)));
   const solvers::RobotDynamics dyn(rod, gas, 2 * omega1);
   auto integ = solvers::Integrator::create(
-      "implicit_euler", {.linear_solver = linear_solver, .refactor = "when_needed"});
+      "implicit_euler",
+      {.linear_solver = linear_solver, .refactor = core::RefactorPolicy::kWhenNeeded});
   Eigen::VectorXd X = rod.restPositions(), V = Eigen::VectorXd::Zero(X.size());
   const double h = 0.005;
   for (int k = 0; k < 1200; ++k) EXPECT_TRUE(integ->step(dyn, weight, h, X, V).ok);

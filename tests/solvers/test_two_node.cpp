@@ -60,14 +60,18 @@ TEST(TwoNodeSpring, ExplicitAndImplicitEulerConvergeAtFirstOrder) {
   TwoNodeSpring s(1.0, 50.0, 1.0);
   const double T = 2 * std::numbers::pi / s.omega();  // one period
   struct Case {
-    std::string integrator, refactor;
+    std::string integrator;
+    core::RefactorPolicy refactor;
   };
-  for (const Case& c : {Case{"explicit", "every_step"}, Case{"implicit_euler", "every_step"},
-                        Case{"implicit_euler", "when_needed"}, Case{"implicit_euler", "never"}}) {
+  using core::RefactorPolicy;
+  for (const Case& c : {Case{"explicit", RefactorPolicy::kEveryStep},
+                        Case{"implicit_euler", RefactorPolicy::kEveryStep},
+                        Case{"implicit_euler", RefactorPolicy::kWhenNeeded},
+                        Case{"implicit_euler", RefactorPolicy::kNever}}) {
     const solvers::IntegratorOptions o{.linear_solver = "cholmod", .refactor = c.refactor};
     double e[4];
     for (int j = 0; j < 4; ++j) e[j] = worstError(s, c.integrator, o, T / (400 << j), T);
-    const std::string what = c.integrator + "/" + c.refactor;
+    const std::string what = c.integrator + "/" + core::enumWord(c.refactor);
     // Halving h halves the error.
     for (int j = 0; j < 3; ++j) EXPECT_NEAR(e[j] / e[j + 1], 2.0, 0.1) << what << " " << j;
     // And the error is the size first order predicts, not a fluke of cancellation: about
@@ -84,8 +88,10 @@ TEST(TwoNodeSpring, CvodeMeetsItsTolerance) {
   for (const std::string solver : {"cholmod", "klu"}) {
     double previous = 1;
     for (const double rtol : {1e-4, 1e-6, 1e-8}) {
-      const solvers::IntegratorOptions o{
-          .linear_solver = solver, .refactor = "when_needed", .rtol = rtol, .atol = rtol};
+      const solvers::IntegratorOptions o{.linear_solver = solver,
+                                         .refactor = core::RefactorPolicy::kWhenNeeded,
+                                         .rtol = rtol,
+                                         .atol = rtol};
       // One call over two periods: CVODE's error control over the whole interval.
       const double err = worstError(s, "cvode", o, T, T);
       EXPECT_LT(err, 50 * rtol) << solver << " rtol " << rtol;
