@@ -2,37 +2,26 @@
 // out, in the key order of the config reference.
 #include <algorithm>
 
-#include "experiments/ConfigAlternatives.h"
-#include "experiments/ConfigFields.h"
-#include "experiments/ConfigInternal.h"
+#include "experiments/ConfigSections.h"
 #include "experiments/JsonForms.h"
-#include "planning/ConfigFields.h"
-#include "solvers/ConfigFields.h"
 
 namespace softpath::experiments {
 namespace config_detail {
 OrderedJson toOrderedJson(const core::ExperimentConfig& c) {
-  OrderedJson j = tableJson(c, topLevelFields());
-  j["workspace"] = tableJson(c.workspace, planning::workspaceFields());
-  j["obstacles"] = OrderedJson::array();
-  for (const auto& o : c.obstacles)
-    j["obstacles"].push_back(alternativeJson(obstacleAlternatives(), o));
-  const auto& r = c.robot;
-  OrderedJson robot = OrderedJson::object();
-  robot["shape"] = alternativeJson(shapeAlternatives(), r.shape);
-  const OrderedJson own = tableJson(r, core::robotFields());  // start, goal, mass
-  for (const auto& [key, value] : own.items()) robot[key] = value;
-  robot["springs"] = tableJson(r.springs, core::springsFields());
-  robot["material"] = tableJson(r.material, core::materialFields());
-  robot["pressure"] = tableJson(r.pressure, core::pressureFields());
-  robot["limits"] = tableJson(r.limits, core::limitsFields());
-  j["robot"] = robot;
-  j["roadmap"] = tableJson(c.roadmap, planning::roadmapFields());
-  j["simulation"] = tableJson(c.simulation, planning::simulationFields());
-  j["volume"] = tableJson(c.volume, solvers::volumeFields());
-  j["contact"] = tableJson(c.contact, solvers::contactFields());
-  j["contact"]["friction"] = tableJson(c.contact.friction, solvers::frictionFields());
-  j["output"] = tableJson(c.output, core::outputFields());
+  OrderedJson j = OrderedJson::object();
+  for (const ConfigSection& s : configSections()) {
+    OrderedJson value = s.json(c);
+    // The object the section sits in, and its own key there ("" for the top level's keys).
+    OrderedJson* at = &j;
+    std::string key = s.path;
+    for (std::size_t dot; (dot = key.find('.')) != std::string::npos; key = key.substr(dot + 1))
+      at = &(*at)[key.substr(0, dot)];
+    OrderedJson* into = key.empty() ? at : &(*at)[key];
+    if (into->is_object() && value.is_object())
+      for (auto& [k, v] : value.items()) (*into)[k] = std::move(v);
+    else
+      *into = std::move(value);
+  }
   return j;
 }
 

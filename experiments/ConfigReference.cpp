@@ -3,76 +3,30 @@
 #include <climits>
 #include <cstdio>
 #include <fstream>
-#include <functional>
-#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "core/ConfigFields.h"
 #include "core/Error.h"
 #include "core/Files.h"
-#include "experiments/ConfigAlternatives.h"
-#include "experiments/ConfigFields.h"
-#include "experiments/ConfigInternal.h"
-#include "experiments/ConfigTableRows.h"
-#include "planning/ConfigFields.h"
-#include "solvers/ConfigFields.h"
+#include "experiments/ConfigSections.h"
 
 namespace softpath::experiments {
 namespace {
-
-using config_detail::alternativeRows;
-using config_detail::kTableHeader;
-using config_detail::sectionRow;
-using config_detail::tableRows;
-
-template <class S>
-std::string table(const core::FieldTable<S>& t) {
-  return kTableHeader + tableRows(t);
-}
-
-const std::map<std::string, std::function<std::string()>>& generators() {
-  static const std::map<std::string, std::function<std::string()>> g = {
-      {"top level", [] { return kTableHeader + tableRows(topLevelFields(), false); }},
-      {"workspace", [] { return table(planning::workspaceFields()); }},
-      {"obstacles",
-       [] {
-         return kTableHeader + sectionRow("obstacles", "list", "`[]`", "The obstacles.") +
-                alternativeRows(config_detail::obstacleAlternatives());
-       }},
-      {"robot", [] { return table(core::robotFields()); }},
-      {"robot.shape",
-       [] { return kTableHeader + alternativeRows(config_detail::shapeAlternatives()); }},
-      {"robot.springs", [] { return table(core::springsFields()); }},
-      {"robot.material", [] { return table(core::materialFields()); }},
-      {"robot.pressure", [] { return table(core::pressureFields()); }},
-      {"robot.limits", [] { return table(core::limitsFields()); }},
-      {"roadmap", [] { return table(planning::roadmapFields()); }},
-      {"simulation", [] { return table(planning::simulationFields()); }},
-      {"volume", [] { return table(solvers::volumeFields()); }},
-      {"contact", [] { return table(solvers::contactFields()); }},
-      {"contact.friction", [] { return table(solvers::frictionFields()); }},
-      {"output", [] { return table(core::outputFields()); }},
-  };
-  return g;
-}
 
 const char* const kEnd = "<!-- end generated -->";
 
 }  // namespace
 
 std::vector<std::string> referenceSections() {
-  return {"top level",    "workspace",        "obstacles",      "robot",
-          "robot.shape",  "robot.springs",    "robot.material", "robot.pressure",
-          "robot.limits", "roadmap",          "simulation",     "volume",
-          "contact",      "contact.friction", "output"};
+  std::vector<std::string> names;
+  for (const auto& s : config_detail::configSections()) names.push_back(s.reference_name);
+  return names;
 }
 
 std::string referenceTable(const std::string& path) {
-  const auto it = generators().find(path);
-  if (it == generators().end())
-    throw core::InputError("config-reference: no table for '" + path + "'");
-  return it->second();
+  for (const auto& s : config_detail::configSections())
+    if (s.reference_name == path) return s.reference();
+  throw core::InputError("config-reference: no table for '" + path + "'");
 }
 
 std::string updateReference(const std::string& page, std::vector<std::string>& stale) {

@@ -2,11 +2,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "experiments/ConfigAlternatives.h"
-#include "experiments/ConfigFields.h"
-#include "experiments/ConfigInternal.h"
-#include "planning/ConfigFields.h"
-#include "solvers/ConfigFields.h"
+#include "experiments/ConfigSections.h"
 
 namespace softpath::experiments {
 
@@ -57,35 +53,45 @@ std::optional<std::string> didYouMean(const std::string& word,
 namespace config_detail {
 namespace {
 
-KeySpec section(std::string name, std::vector<KeySpec> children) {
-  return {std::move(name), std::move(children), false};
-}
-KeySpec listOf(std::string name, std::vector<KeySpec> item_keys) {
-  return {std::move(name), std::move(item_keys), true};
+// Adds `keys` below the node at `parent` (a dotted path, created where missing), merged into a
+// child of the same name if there is one.
+void place(KeySpec& root, const std::string& parent, KeySpec keys) {
+  KeySpec* at = &root;
+  std::size_t from = 0;
+  while (from < parent.size()) {
+    const std::size_t dot = std::min(parent.find('.', from), parent.size());
+    const std::string name = parent.substr(from, dot - from);
+    auto it = std::find_if(at->children.begin(), at->children.end(),
+                           [&](const KeySpec& c) { return c.name == name; });
+    if (it == at->children.end()) {
+      at->children.push_back({name, {}, false});
+      it = std::prev(at->children.end());
+    }
+    at = &*it;
+    from = dot + 1;
+  }
+  if (keys.name.empty()) {
+    for (KeySpec& c : keys.children) at->children.push_back(std::move(c));
+    return;
+  }
+  for (KeySpec& c : at->children)
+    if (c.name == keys.name && !c.list && !keys.list) {
+      for (KeySpec& k : keys.children) c.children.push_back(std::move(k));
+      return;
+    }
+  at->children.push_back(std::move(keys));
 }
 
 }  // namespace
 
 const KeySpec& schema() {
   static const KeySpec root = [] {
-    std::vector<KeySpec> top = tableLeaves(topLevelFields());
-    top.push_back(tableSpec(planning::workspaceFields()));
-    top.push_back(listOf("obstacles", alternativesSpec(obstacleAlternatives())));
-    std::vector<KeySpec> robot = {section("shape", alternativesSpec(shapeAlternatives()))};
-    for (KeySpec& leaf : tableLeaves(core::robotFields())) robot.push_back(std::move(leaf));
-    robot.push_back(tableSpec(core::springsFields()));
-    robot.push_back(tableSpec(core::materialFields()));
-    robot.push_back(tableSpec(core::pressureFields()));
-    robot.push_back(tableSpec(core::limitsFields()));
-    top.push_back(section("robot", std::move(robot)));
-    top.push_back(tableSpec(planning::roadmapFields()));
-    top.push_back(tableSpec(planning::simulationFields()));
-    top.push_back(tableSpec(solvers::volumeFields()));
-    KeySpec contact = tableSpec(solvers::contactFields());
-    contact.children.push_back(tableSpec(solvers::frictionFields()));
-    top.push_back(std::move(contact));
-    top.push_back(tableSpec(core::outputFields()));
-    return section("", std::move(top));
+    KeySpec top{"", {}, false};
+    for (const ConfigSection& s : configSections()) {
+      const std::size_t dot = s.path.rfind('.');
+      place(top, dot == std::string::npos ? "" : s.path.substr(0, dot), s.keys());
+    }
+    return top;
   }();
   return root;
 }

@@ -1,3 +1,5 @@
+// The field tables of workspace, roadmap and simulation. A table is data, one row per key, so
+// the functions that hold the two long ones run past the 80 lines a function of logic keeps to.
 #include "planning/ConfigFields.h"
 
 #include "planning/MilestoneSamplers.h"
