@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "core/Error.h"
+#include "core/Processes.h"
 
 namespace softpath::core {
 
@@ -15,16 +16,7 @@ void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp" + std::to_string(getpid());
   const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw IoError("cannot write " + tmp + ": " + std::strerror(errno));
-  int err = 0;
-  for (std::size_t off = 0; off < text.size();) {
-    const ssize_t n = ::write(fd, text.data() + off, text.size() - off);
-    if (n < 0 && errno == EINTR) continue;
-    if (n < 0) {
-      err = errno;
-      break;
-    }
-    off += static_cast<std::size_t>(n);
-  }
+  int err = writeAll(fd, text.data(), text.size());
   if (::close(fd) != 0 && err == 0) err = errno;
   if (err == 0 && std::rename(tmp.c_str(), path.c_str()) != 0) err = errno;
   if (err != 0) {

@@ -55,21 +55,4 @@ pid_t spawnProcess(const SpawnSpec& spec, int* error) {
   return rc == 0 ? pid : -1;
 }
 
-int waitForProcess(pid_t pid, const std::atomic<bool>* stop) {
-  int status = 0;
-  bool stopped = false;
-  // With a stop flag, look at it every 20 ms: a signal that came just before waitpid would not
-  // interrupt it.
-  for (;;) {
-    const pid_t w = waitpid(pid, &status, stop ? WNOHANG : 0);
-    if (w == pid || (w < 0 && errno != EINTR)) return status;
-    if (!stop) continue;
-    if (stop->load() && !stopped) {
-      kill(pid, SIGTERM);
-      stopped = true;
-    }
-    usleep(20000);
-  }
-}
-
 }  // namespace softpath::experiments

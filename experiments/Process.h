@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/Processes.h"
+
 namespace softpath::experiments {
 
 struct SpawnSpec {
@@ -25,8 +27,7 @@ struct SpawnSpec {
 // Starts the process. Returns its pid, or -1 with the error number in *error.
 pid_t spawnProcess(const SpawnSpec& spec, int* error = nullptr);
 
-// Waits for pid to end (retrying when a signal interrupts the wait); returns its wait status.
-// With `stop`, the child gets SIGTERM (once) as soon as *stop is set, and is waited for.
-int waitForProcess(pid_t pid, const std::atomic<bool>* stop = nullptr);
+// core::waitForProcess, here too for the callers that start processes with spawnProcess.
+using core::waitForProcess;
 
 }  // namespace softpath::experiments

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "core/Processes.h"
 #include "geometry/ChildProcessCall.h"
 #include "geometry/MeshChecks.h"
 #include "geometry/MeshReaders.h"
@@ -164,7 +165,7 @@ std::string importIsolated(const std::string& path, PolygonSoup& soup) {
       if (!r.output.empty() && r.output[0] == 'S' && decodeSoup(r.output, soup)) return "";
       throw std::logic_error("Assimp import: the child process returned a malformed result");
     case ChildCallResult::Status::kCrashed:
-      return prefix + "the importer crashed on it (" + describeSignal(r.signal) +
+      return prefix + "the importer crashed on it (" + core::describeSignal(r.signal) +
              "): the file is malformed, or uses a feature this Assimp cannot read";
     case ChildCallResult::Status::kTimedOut:
       return prefix + "the importer did not finish within " +

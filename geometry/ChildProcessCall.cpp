@@ -12,22 +12,14 @@
 #include <cstring>
 #include <exception>
 
+#include "core/Processes.h"
+
 namespace softpath::geometry {
 namespace {
 
 // The child's first byte says how `work` ended.
 constexpr char kDone = 'D';
 constexpr char kThrew = 'X';
-
-void writeAll(int fd, const std::string& bytes) {
-  std::size_t done = 0;
-  while (done < bytes.size()) {
-    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) return;
-    done += static_cast<std::size_t>(n);
-  }
-}
 
 [[noreturn]] void runChild(int fd, const std::function<std::string()>& work) {
   for (int s : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGTRAP, SIGSYS}) std::signal(s, SIG_DFL);
@@ -39,7 +31,7 @@ void writeAll(int fd, const std::string& bytes) {
   } catch (...) {
     message = kThrew + std::string("unknown exception");
   }
-  writeAll(fd, message);
+  core::writeAll(fd, message.data(), message.size());
   ::close(fd);
   // Without exit handlers or static destructors: they belong to the parent.
   ::_exit(0);
@@ -63,24 +55,7 @@ bool readUntilClosed(int fd, std::chrono::steady_clock::time_point deadline, std
   }
 }
 
-int waitFor(pid_t pid) {
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
-  return status;
-}
-
 }  // namespace
-
-std::string describeSignal(int signal) {
-  const char* name = signal == SIGSEGV   ? "SIGSEGV (segmentation fault)"
-                     : signal == SIGBUS  ? "SIGBUS (bus error)"
-                     : signal == SIGFPE  ? "SIGFPE (arithmetic error)"
-                     : signal == SIGILL  ? "SIGILL (illegal instruction)"
-                     : signal == SIGABRT ? "SIGABRT (abort)"
-                     : signal == SIGKILL ? "SIGKILL"
-                                         : nullptr;
-  return name ? name : "signal " + std::to_string(signal);
-}
 
 ChildCallResult callInChildProcess(const std::function<std::string()>& work,
                                    double timeout_seconds) {
@@ -108,7 +83,7 @@ ChildCallResult callInChildProcess(const std::function<std::string()>& work,
   const bool finished = readUntilClosed(fds[0], deadline, bytes);
   ::close(fds[0]);
   if (!finished) ::kill(pid, SIGKILL);
-  const int status = waitFor(pid);
+  const int status = core::waitForProcess(pid);
   if (!finished) {
     result.status = ChildCallResult::Status::kTimedOut;
   } else if (WIFSIGNALED(status)) {

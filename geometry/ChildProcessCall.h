@@ -22,7 +22,4 @@ struct ChildCallResult {
 ChildCallResult callInChildProcess(const std::function<std::string()>& work,
                                    double timeout_seconds);
 
-// "SIGSEGV (segmentation fault)", or "signal N".
-std::string describeSignal(int signal);
-
 }  // namespace softpath::geometry

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "core/Processes.h"
 #include "geometry/ChildProcessCall.h"
 
 using softpath::geometry::callInChildProcess;
@@ -29,7 +30,7 @@ TEST(ChildProcessCall, ACrashEndsTheChildAndNotThisProcess) {
       30);
   EXPECT_EQ(r.status, ChildCallResult::Status::kCrashed);
   EXPECT_EQ(r.signal, SIGSEGV);
-  EXPECT_EQ(softpath::geometry::describeSignal(r.signal), "SIGSEGV (segmentation fault)");
+  EXPECT_EQ(softpath::core::describeSignal(r.signal), "SIGSEGV (segmentation fault)");
 }
 
 TEST(ChildProcessCall, AnExceptionIsReportedWithItsMessage) {
