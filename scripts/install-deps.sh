@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages softpath builds with (run as root, or with sudo available).
+# libbullet-dev builds only the Bullet peer benchmark (docs/peer-benchmark.md).
 # nodejs and npm build the viewer (softpath view); chromium and chromium-driver run softpath figures
 # and the browser test.
 set -euo pipefail
@@ -14,7 +15,7 @@ $SUDO apt-get install -y -qq --no-install-recommends \
   libboost-system-dev libboost-program-options-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev \
   libgtest-dev libgmock-dev libbenchmark-dev python3 python3-matplotlib python3-numpy ompl-demos \
   chromium chromium-driver clang clang-format libclang-rt-14-dev \
-  pybind11-dev python3-dev python3-pytest libassimp-dev
+  pybind11-dev python3-dev python3-pytest libassimp-dev libbullet-dev
 # Debian's nodejs and npm, unless a Node.js that carries its own npm is installed already (such
 # packages conflict with Debian's npm).
 if ! command -v npm >/dev/null 2>&1; then

@@ -42,6 +42,28 @@ if(bench_sources)
   target_include_directories(softpath_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
+# The Bullet peer of Ball in Cup (bench/peer/, docs/peer-benchmark.md), for
+# experiments/peer_benchmark.py: built when Debian's libbullet-dev is installed, benchmark only,
+# never linked into softpath.
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet)
+endif()
+if(BULLET_FOUND)
+  add_executable(softpath_bullet_peer bench/peer/bullet_ball_in_cup.cpp)
+  target_link_libraries(softpath_bullet_peer PRIVATE PkgConfig::BULLET Eigen3::Eigen nlohmann_json::nlohmann_json softpath_warnings)
+  # The script and the peer on one Ball in Cup run at one step (not a measurement: that is the
+  # script's own, docs/peer-benchmark.md).
+  if(EXISTS /usr/bin/python3)
+    add_test(NAME bench_bullet_peer
+             COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/experiments/peer_benchmark.py --runs 1
+                     --dts 0.004 --binary $<TARGET_FILE:softpath>
+                     --peer $<TARGET_FILE:softpath_bullet_peer> --out ${CMAKE_CURRENT_BINARY_DIR}/peer_benchmark)
+    set_tests_properties(bench_bullet_peer PROPERTIES LABELS bench TIMEOUT 300
+                         PASS_REGULAR_EXPRESSION "ratio \\(no-gas\\): Bullet.s penetration-free run")
+  endif()
+endif()
+
 # docs/config-reference.md's generated tables against the field tables (also test_config_fields.cpp).
 add_test(NAME experiments_config_reference
          COMMAND $<TARGET_FILE:softpath> config-reference ${PROJECT_SOURCE_DIR}/docs/config-reference.md)
