@@ -44,9 +44,10 @@ endif()
 
 # The Bullet peer of Ball in Cup (bench/peer/, docs/peer-benchmark.md), for
 # experiments/peer_benchmark.py: built when Debian's libbullet-dev is installed, benchmark only,
-# never linked into softpath.
+# never linked into softpath; not in sanitizer trees, whose flags would instrument Bullet's inline
+# headers (the peer is a measurement, not code of ours under test).
 find_package(PkgConfig QUIET)
-if(PKG_CONFIG_FOUND)
+if(PKG_CONFIG_FOUND AND NOT SOFTPATH_SANITIZE)
   pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet)
 endif()
 if(BULLET_FOUND)
