@@ -56,8 +56,19 @@ struct WorkspaceConfig {
   Eigen::Vector3d max = Eigen::Vector3d::Ones();
 };
 
+// An open rod (core/Rod.h): straight at rest along `axis`, centred at robot.start, with its
+// material in physical units so that a finer rod is the same rod.
+struct RodShapeConfig {
+  double length = 1.0;
+  double radius = 0.02;  // of the round cross-section: contact capsules, bending strain r kappa
+  int segments = 20;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();  // from the tail to the tip, which leads
+  double stretch_stiffness = 1e4;                   // EA [N]
+  double bending_stiffness = 0.05;                  // EI [N L^2]
+};
+
 struct RobotShapeConfig {
-  enum class Kind { Icosphere, Cylinder, Mesh } kind = Kind::Icosphere;
+  enum class Kind { Icosphere, Cylinder, Mesh, Rod } kind = Kind::Icosphere;
   // icosphere
   double radius = 1.0;
   int subdivisions = 2;
@@ -70,6 +81,7 @@ struct RobotShapeConfig {
       false;  // hemispherical ends (a capsule of the same length) instead of flat caps
   // mesh
   std::string mesh;
+  RodShapeConfig rod;
 };
 
 struct SpringsConfig {

@@ -12,6 +12,8 @@ std::string toString(LimitViolation v) {
       return "max_pressure_change";
     case LimitViolation::Inverted:
       return "inverted";
+    case LimitViolation::Bend:
+      return "max_bend";
   }
   return "unknown";
 }
@@ -20,6 +22,14 @@ LimitCheck checkLimits(const SpringNetwork& net, const PressureModel& gas,
                        const Eigen::Ref<const Eigen::VectorXd>& X, const LimitsConfig& limits) {
   LimitCheck c;
   c.max_strain = net.maxEdgeStrain(X, &c.max_strain_spring);
+  if (net.isRod()) {
+    c.max_bend = net.rodMaterial().radius * net.maxRodCurvature(X);
+    if (c.max_strain > limits.max_strain)
+      c.violation = LimitViolation::Strain;
+    else if (c.max_bend > limits.max_strain)
+      c.violation = LimitViolation::Bend;
+    return c;
+  }
   c.volume = prismVolume(X, net.faces());
   if (!(c.volume > 0)) {
     c.violation = LimitViolation::Inverted;

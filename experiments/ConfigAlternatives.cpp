@@ -42,6 +42,9 @@ const Alternatives<core::RobotShapeConfig>& shapeAlternatives() {
           alternative<R>("cylinder", R::Kind::Cylinder, geometry::cylinderShapeFields(), false,
                          whole),
           alternative<R>("mesh", R::Kind::Mesh, geometry::meshShapeFields(), true, whole),
+          alternative<R>(
+              "rod", R::Kind::Rod, geometry::rodShapeFields(), false,
+              [](auto& r) -> auto& { return r.rod; }),
       }};
   return alts;
 }

@@ -74,6 +74,10 @@ core::ObstacleConfig parseObstacle(const Ctx& ctx, const YAML::Node& item,
 
 void parseShape(const Ctx& ctx, const Section& s, core::RobotShapeConfig& shape) {
   parseAlternative(s, shapeAlternatives(), shape);
+  if (shape.kind == core::RobotShapeConfig::Kind::Rod && shape.rod.axis.norm() == 0.0) {
+    const Section rod = s.sub("rod");
+    failAt(ctx, rod.path("axis"), rod.where("axis"), "must not be the zero vector");
+  }
   if (shape.kind != core::RobotShapeConfig::Kind::Cylinder) return;
   const Section cyl = s.sub("cylinder");
   if (shape.round_ends && shape.length < 2.0 * shape.radius)

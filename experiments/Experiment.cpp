@@ -15,11 +15,13 @@
 #include "experiments/InputLimits.h"
 #include "experiments/JsonForms.h"
 #include "experiments/OutputWriter.h"
+#include "experiments/RobotSetup.h"
 #include "geometry/ExactVolume.h"
 #include "planning/RoadmapBuilder.h"
 #include "solvers/ContactResolver.h"
 #include "solvers/Integrator.h"
 #include "solvers/RobotDynamics.h"
+#include "solvers/RodContact.h"
 #include "solvers/VolumeMethod.h"
 
 namespace softpath::experiments {
@@ -76,41 +78,6 @@ void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig&
                          " is above the explicit integrator's stability estimate of " +
                          num(e.resolved.explicit_dt_limit) +
                          " for this robot; expect divergence (use implicit_euler or a smaller dt)");
-}
-
-// The network's parameters: the springs of robot.springs and, for robot.material.model:
-// membrane, the moduli per unit area of its triangles (resolved.stretch_modulus).
-core::SpringNetworkParams networkParams(const core::ExperimentConfig& cfg, ResolvedParameters& r) {
-  const core::RobotConfig& rc = cfg.robot;
-  core::SpringNetworkParams p;
-  p.mass = rc.mass;
-  p.edge_stiffness = r.edge_stiffness;
-  p.bending_fraction = rc.springs.bending;
-  const core::MaterialConfig& m = rc.material;
-  if (m.model != core::MaterialModel::kMembrane) return p;
-  if (!(m.poisson < 0.5))
-    throw core::InputError(cfg.where("robot.material.poisson") + ": must be below 0.5, got " +
-                           std::to_string(m.poisson));
-  if (cfg.simulation.integrator == "explicit")
-    throw core::InputError(cfg.where("robot.material.model") +
-                           ": membrane needs an implicit integrator (simulation.integrator: "
-                           "implicit_euler or cvode): the explicit stability estimate is the "
-                           "springs'");
-  if (cfg.simulation.refactor == core::RefactorPolicy::kNever)
-    throw core::InputError(cfg.where("robot.material.model") +
-                           ": membrane cannot use simulation.refactor: never, whose constant "
-                           "matrix bounds the springs' stiffness only");
-  const double thickness = core::isAuto(m.thickness) ? 1.0 : m.thickness;
-  const double youngs = core::isAuto(m.youngs_modulus)
-                            ? 2.0 * r.edge_stiffness / std::sqrt(3.0) / thickness
-                            : m.youngs_modulus;
-  r.stretch_modulus = youngs * thickness;
-  if (!(r.stretch_modulus > 0 && r.stretch_modulus <= std::numeric_limits<double>::max()))
-    throw core::InputError(cfg.where("robot.material.youngs_modulus") +
-                           ": youngs_modulus x thickness is not a finite positive number");
-  p.membrane = true;
-  p.membrane_lame = core::membraneLame(youngs, m.poisson, thickness);
-  return p;
 }
 
 }  // namespace
@@ -175,9 +142,14 @@ void resolveAutoLengths(PreparedExperiment& e) {
   const core::ExperimentConfig& cfg = e.config;
   const double R = e.resolved.radius;
   const core::SimulationConfig& s = cfg.simulation;
-  e.resolved.goal_tolerance = orAuto(s.goal_tolerance, 0.1 * R);
+  // A rod's R is its radius: the passages it threads are about its width. Its tip leads, so the
+  // goal counts as reached when the tip is within a radius of it, and the carrot runs a tenth of
+  // the rod ahead of the tip (at R the rod would crawl: the drive's speed scales with it).
+  const bool rod = e.robot->isRod();
+  const double rod_length = cfg.robot.shape.rod.length;
+  e.resolved.goal_tolerance = orAuto(s.goal_tolerance, rod ? R : 0.1 * R);
   e.resolved.contact_tolerance = orAuto(cfg.contact.tolerance, 0.01 * R);
-  e.resolved.lookahead = orAuto(s.lookahead, R);
+  e.resolved.lookahead = orAuto(s.lookahead, rod ? std::max(R, 0.1 * rod_length) : R);
   e.resolved.path_damping = orAuto(s.path_damping, 2.0 * std::sqrt(s.path_gain));
   e.resolved.atol = orAuto(s.atol, s.rtol * R);
   e.resolved.centering_distance = orAuto(cfg.roadmap.centering_distance, 3.0 * R);
@@ -188,7 +160,8 @@ void resolveAutoLengths(PreparedExperiment& e) {
   e.resolved.retract_distance = orAuto(cfg.roadmap.retract_distance, e.resolved.centering_distance);
   // A passage is narrow for the robot when it is narrower than the robot's thinnest width (the
   // radius of a capsule, not the larger radius of the ball of its volume).
-  e.resolved.squeeze_radius = orAuto(cfg.roadmap.squeeze_radius, e.robot->halfThickness());
+  e.resolved.squeeze_radius =
+      orAuto(cfg.roadmap.squeeze_radius, rod ? R : e.robot->halfThickness());
   const core::FrictionConfig& f = cfg.contact.friction;
   if (f.static_coefficient > 0) {
     e.resolved.friction_kinetic = orAuto(f.kinetic_coefficient, f.static_coefficient);
@@ -245,28 +218,7 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
     for (const auto& w : r.warnings)
       e.warnings.push_back(w.rfind(r.path, 0) == 0 ? w : r.path + ": " + w);
 
-  const core::RobotConfig& rc = cfg.robot;
-  e.resolved.edge_stiffness = rc.springs.stiffness * rc.mass;
-  if (!(e.resolved.edge_stiffness <= std::numeric_limits<double>::max()))
-    throw core::InputError(cfg.where("robot.springs.stiffness") +
-                           ": robot.springs.stiffness x robot.mass overflows (" +
-                           std::to_string(rc.springs.stiffness) + " x " + std::to_string(rc.mass) +
-                           ")");
-  const core::SpringNetworkParams params = networkParams(cfg, e.resolved);
-  core::SpringNetwork rest(e.scene.robot, params);
-  // Place the robot with its mass centroid at the start.
-  core::TriangleMesh placed = e.scene.robot;
-  placed.transform(1.0, Eigen::Matrix3d::Identity(),
-                   rc.start - rest.centroid(rest.restPositions()));
-  e.robot = std::make_unique<core::SpringNetwork>(placed, params);
-  const double R = e.robot->characteristicRadius();
-  e.resolved.radius = R;
-  e.resolved.nRT =
-      core::isAuto(rc.pressure.nRT)
-          ? core::PressureModel::autoNRT(rc.pressure.bulk_ratio, e.resolved.edge_stiffness, R,
-                                         e.robot->restVolume())
-          : rc.pressure.nRT;
-  e.gas = std::make_unique<core::PressureModel>(e.resolved.nRT, e.robot->restVolume());
+  buildRobot(e);
   resolveAutoLengths(e);
   e.resolved.explicit_dt_limit = explicitDtLimit(*e.robot);
   if (cfg.simulation.integrator == "explicit") checkExplicitStability(e, cfg);
@@ -288,11 +240,13 @@ namespace {
 // Collects log rows, frames and path estimates while the path query runs.
 class RunRecorder final : public planning::PathQueryObserver {
  public:
-  RunRecorder(OutputWriter& out, const core::SpringNetwork& robot, int frames_every, bool progress,
+  RunRecorder(OutputWriter& out, const core::SpringNetwork& robot,
+              const geometry::ObstacleSet& obstacles, int frames_every, bool progress,
               const Eigen::Vector3d& goal, double exact_V0,
               const std::function<void(const planning::StepRecord&)>& on_step)
       : out_(out),
         robot_(robot),
+        obstacles_(obstacles),
         frames_every_(frames_every),
         progress_(progress),
         goal_(goal),
@@ -323,19 +277,28 @@ class RunRecorder final : public planning::PathQueryObserver {
   // The prism volume the run used, checked with CGAL's exact volume on every frame written (at
   // the frame, not kept for later: a long run writes more frames than memory holds); it costs
   // less than writing the frame.
+  // A rod has no volume: its frames measure how deep its capsules (segments of its radius) reach
+  // into the obstacles instead.
   void measureExactVolume(const Eigen::VectorXd& X) {
+    ++measured_frames;
+    if (robot_.isRod()) {
+      max_contact_depth =
+          std::max(max_contact_depth, solvers::rodCapsuleDepth(obstacles_, robot_, X));
+      return;
+    }
     const double V = geometry::exactVolume(robot_.surface(X));
     max_volume_error_exact = std::max(max_volume_error_exact, std::abs(V - exact_V0_) / exact_V0_);
-    ++measured_frames;
   }
 
   std::vector<std::vector<int>> paths;
   int prunes = 0, last_frame = -1, measured_frames = 0;
   double max_volume_error_exact = 0;
+  double max_contact_depth = 0;  // rods: deepest capsule point inside an obstacle in a frame
 
  private:
   OutputWriter& out_;
   const core::SpringNetwork& robot_;
+  const geometry::ObstacleSet& obstacles_;
   int frames_every_;
   bool progress_;
   Eigen::Vector3d goal_;
@@ -412,7 +375,7 @@ struct RunTimes {
 
 nlohmann::json resultJson(const PreparedExperiment& e, const planning::Roadmap& roadmap,
                           const planning::RoadmapQuery& query, const planning::PathQueryOutcome& r,
-                          double max_volume_error_exact, const RunTimes& times) {
+                          const RunRecorder& recorder, const RunTimes& times) {
   const core::ExperimentConfig& cfg = e.config;
   const core::SpringNetwork& robot = *e.robot;
   nlohmann::json j;
@@ -453,12 +416,19 @@ nlohmann::json resultJson(const PreparedExperiment& e, const planning::Roadmap& 
                {"pruned_links", roadmap.numPruned()},
                {"prune_reasons", r.prune_reasons}};
   j["physics"] = {{"max_volume_error", r.max_volume_error},
-                  {"max_volume_error_exact", max_volume_error_exact},
+                  {"max_volume_error_exact", recorder.max_volume_error_exact},
                   {"max_strain", r.max_strain},
                   {"max_penetration", r.max_penetration},
                   {"final_goal_distance", r.final_goal_distance},
                   {"max_pressure_change", r.max_pressure_change},
                   {"simulated_time", r.simulated_time}};
+  if (robot.isRod()) {
+    // A rod's own measures: the bending strain r kappa, the segments' stretch, and the depth its
+    // capsule reached into an obstacle in a written frame.
+    j["physics"]["max_bend"] = r.max_bend;
+    j["physics"]["max_stretch"] = r.max_strain;
+    j["physics"]["max_contact_depth"] = recorder.max_contact_depth;
+  }
   j["roadmap"] = roadmapJson(roadmap, query);
   j["resolved"] = resolvedToJson(e.resolved);
   j["warnings"] = e.warnings;
@@ -545,8 +515,9 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   auto volume_method = solvers::VolumeMethod::create(cfg.volume);
   path_query.setVolumeMethod(volume_method.get());
   const Eigen::VectorXd X0 = robot.restPositions();
-  RunRecorder recorder(out, robot, cfg.output.frames_every, options.progress, cfg.robot.goal,
-                       geometry::exactVolume(robot.surface(X0)), options.on_step);
+  RunRecorder recorder(
+      out, robot, e.obstacles, cfg.output.frames_every, options.progress, cfg.robot.goal,
+      robot.isRod() ? 0.0 : geometry::exactVolume(robot.surface(X0)), options.on_step);
   recordRestState(out, e, dynamics, X0, query.start);
   const planning::PathQueryOutcome r =
       path_query.run(X0, Eigen::VectorXd::Zero(X0.size()), &recorder, options.interrupt);
@@ -562,7 +533,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
 
   times.total_s = secondsSince(t_total);
-  const nlohmann::json j = resultJson(e, roadmap, query, r, recorder.max_volume_error_exact, times);
+  const nlohmann::json j = resultJson(e, roadmap, query, r, recorder, times);
   out.writeResult(j);
   out.commit();
 

@@ -30,6 +30,15 @@ std::string objText(const core::TriangleMesh& mesh) {
                   mesh.F(f, 2) + 1);
     s += buf;
   }
+  // A robot without faces is an open rod: its nodes in order along it, one polyline.
+  if (mesh.numFaces() == 0 && mesh.numVertices() > 1) {
+    s += "l";
+    for (int i = 0; i < mesh.numVertices(); ++i) {
+      std::snprintf(buf, sizeof buf, " %d", i + 1);
+      s += buf;
+    }
+    s += "\n";
+  }
   return s;
 }
 

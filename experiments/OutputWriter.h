@@ -18,6 +18,7 @@
 
 namespace softpath::experiments {
 
+// OBJ text: `v` and `f` lines; a mesh without faces (an open rod's nodes) is one `l` polyline.
 std::string objText(const core::TriangleMesh& mesh);
 
 class OutputWriter {

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "core/Error.h"
+#include "core/Rod.h"
 #include "geometry/Primitives.h"
 
 namespace softpath::experiments {
@@ -20,6 +21,18 @@ Eigen::Matrix3d eulerXyzDegrees(const Eigen::Vector3d& deg) {
           Eigen::AngleAxisd(r.y(), Eigen::Vector3d::UnitY()) *
           Eigen::AngleAxisd(r.x(), Eigen::Vector3d::UnitX()))
       .toRotationMatrix();
+}
+
+core::RodParams rodParams(const core::ExperimentConfig& cfg, const Eigen::Vector3d& centre) {
+  const core::RodShapeConfig& r = cfg.robot.shape.rod;
+  core::RodParams p;
+  p.direction = r.axis.normalized();
+  p.base = centre - 0.5 * r.length * p.direction;
+  p.length = r.length;
+  p.segments = r.segments;
+  p.mass = cfg.robot.mass;
+  p.material = {r.stretch_stiffness, r.bending_stiffness, r.radius};
+  return p;
 }
 
 SceneParts buildScene(const core::ExperimentConfig& cfg) {
@@ -74,6 +87,12 @@ SceneParts buildScene(const core::ExperimentConfig& cfg) {
         geometry::MeshLoadReport report;
         s.robot = geometry::loadMesh(shape.mesh, geometry::MeshRole::Robot, &report);
         s.reports.push_back(report);
+        break;
+      }
+      case core::RobotShapeConfig::Kind::Rod: {
+        // The nodes alone (no faces), centred on the origin like the generated meshes.
+        const Eigen::VectorXd X = core::rodRestPositions(rodParams(cfg, Eigen::Vector3d::Zero()));
+        s.robot.V = X.reshaped(3, X.size() / 3).transpose();
         break;
       }
     }

@@ -124,6 +124,7 @@ std::string base64Of(const std::vector<T>& v) {
 struct Obj {
   std::vector<double> v;         // xyz per vertex
   std::vector<std::uint32_t> f;  // 0-based triangle indices
+  std::vector<std::uint32_t> l;  // 0-based line segments (pairs): an open rod's polyline
 };
 
 // The statements an OBJ file may hold; anything else (random bytes, a binary file) is not one.
@@ -160,6 +161,22 @@ Obj readObj(const fs::path& p) {
         o.v.push_back(x);
         s = end;
       }
+    } else if (line[0] == 'l' && line[1] == ' ') {
+      poly.clear();
+      std::istringstream ls(line.substr(2));
+      const long nv = static_cast<long>(o.v.size() / 3);
+      for (std::string tok; ls >> tok;) {
+        char* end = nullptr;
+        const long idx = std::strtol(tok.c_str(), &end, 10);
+        if (end == tok.c_str() || idx < 1 || idx > nv)
+          throw InputError(p.string() + ":" + std::to_string(line_no) +
+                           ": malformed or out-of-range line index: " + line);
+        poly.push_back(idx - 1);
+      }
+      for (std::size_t k = 1; k < poly.size(); ++k) {
+        o.l.push_back(static_cast<std::uint32_t>(poly[k - 1]));
+        o.l.push_back(static_cast<std::uint32_t>(poly[k]));
+      }
     } else if (line[0] == 'f' && line[1] == ' ') {
       poly.clear();
       std::istringstream ls(line.substr(2));
@@ -191,10 +208,12 @@ Obj readObj(const fs::path& p) {
 
 json meshJson(const Obj& o) {
   std::vector<float> pos(o.v.begin(), o.v.end());
-  return {{"positions", base64Of(pos)},
-          {"faces", base64Of(o.f)},
-          {"vertices", o.v.size() / 3},
-          {"triangles", o.f.size() / 3}};
+  json j = {{"positions", base64Of(pos)},
+            {"faces", base64Of(o.f)},
+            {"vertices", o.v.size() / 3},
+            {"triangles", o.f.size() / 3}};
+  if (!o.l.empty()) j["lines"] = base64Of(o.l);  // a rod: its segments, drawn as lines
+  return j;
 }
 
 // ---- frames ---------------------------------------------------------------------------------
@@ -353,8 +372,8 @@ json viewerData(const fs::path& out_dir) {
     throw InputError(rest_path.string() + ": missing: " + out_dir.string() +
                      " is not the output of softpath run");
   const Obj rest = readObj(rest_path);
-  if (rest.v.empty() || rest.f.empty())
-    throw InputError(rest_path.string() + ": no vertices or no faces");
+  if (rest.v.empty() || (rest.f.empty() && rest.l.empty()))
+    throw InputError(rest_path.string() + ": no vertices, or neither faces nor a rod's lines");
   json d;
   d["format"] = 1;
   d["rest"] = meshJson(rest);

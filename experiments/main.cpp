@@ -174,13 +174,21 @@ int cmdValidate(const std::string& config_path) {
       "  obstacles: %d triangles in all, %s\n", e.obstacles.numTriangles(),
       e.obstacles.closed() ? "closed" : "not closed (inside tests fall back to surface distance)");
   const auto& robot = *e.robot;
-  std::printf(
-      "  robot: %d nodes, %d triangles, %d springs (%d on edges), volume %.6g (exact %.6g), radius "
-      "%.4g, mass %g\n",
-      robot.numNodes(), static_cast<int>(robot.faces().rows()),
-      static_cast<int>(robot.springs().size()), robot.numEdgeSprings(), robot.restVolume(),
-      geometry::exactVolume(robot.surface(robot.restPositions())), robot.characteristicRadius(),
-      robot.totalMass());
+  if (robot.isRod()) {
+    const core::RodMaterial& m = robot.rodMaterial();
+    std::printf("  robot: a rod of %d segments, radius %.4g, EA %g, EI %g, mass %g\n",
+                robot.numNodes() - 1, m.radius, m.stretch_stiffness, m.bending_stiffness,
+                robot.totalMass());
+  } else {
+    std::printf(
+        "  robot: %d nodes, %d triangles, %d springs (%d on edges), volume %.6g (exact %.6g), "
+        "radius "
+        "%.4g, mass %g\n",
+        robot.numNodes(), static_cast<int>(robot.faces().rows()),
+        static_cast<int>(robot.springs().size()), robot.numEdgeSprings(), robot.restVolume(),
+        geometry::exactVolume(robot.surface(robot.restPositions())), robot.characteristicRadius(),
+        robot.totalMass());
+  }
   std::printf("  resolved: %s\n", experiments::resolvedToJson(e.resolved).dump().c_str());
   for (const auto& w : e.warnings) std::printf("  warning: %s\n", w.c_str());
   return 0;

@@ -8,6 +8,7 @@ using core::CupObstacleConfig;
 using core::FieldTable;
 using core::MeshObstacleConfig;
 using core::RobotShapeConfig;
+using core::RodShapeConfig;
 using core::SphereObstacleConfig;
 
 const FieldTable<MeshObstacleConfig>& meshObstacleFields() {
@@ -124,13 +125,45 @@ const FieldTable<RobotShapeConfig>& meshShapeFields() {
   using R = RobotShapeConfig;
   static const FieldTable<R> table{
       "robot.shape",
-      "The rest shape: exactly one of `icosphere`, `cylinder`, `mesh` (default: an icosphere).",
+      "The rest shape: exactly one of `icosphere`, `cylinder`, `mesh`, `rod` (default: an "
+      "icosphere).",
       {
           core::fileField<R>(
               "mesh", &R::mesh,
               "A closed, outward-oriented triangle mesh file: OBJ, OFF, STL, PLY, or through "
               "Assimp "
               "COLLADA, glTF/GLB, 3DS, FBX and the rest it imports (usage.md#mesh-files)."),
+      }};
+  return table;
+}
+
+const FieldTable<RodShapeConfig>& rodShapeFields() {
+  using R = RodShapeConfig;
+  static const FieldTable<R> table{
+      "robot.shape.rod",
+      "An open rod (docs/rods.md): a chain of `segments` equal segments, straight at rest along "
+      "`axis` with its mass centroid at `robot.start`, a stretch spring on every segment and a "
+      "bending hinge at every interior node; its mass is `robot.mass`. It has no volume: no "
+      "gas, `volume.method: global_nlopt` and `simulation.refactor: never` are refused. The path "
+      "force pulls its tip (the end `axis` points to) and the rest follows.",
+      {
+          core::numberField<R>("length", &R::length, Bound::Positive, "L", "Length at rest."),
+          core::numberField<R>("radius", &R::radius, Bound::Positive, "L",
+                               "Radius of the round cross-section; this is R for the auto lengths "
+                               "(docs/rods.md#auto-lengths) and the bending strain is radius × "
+                               "curvature."),
+          core::integerField<R>("segments", &R::segments, 2, kMaxSegments,
+                                "Segments along the length: a finer rod of the same material is "
+                                "the same rod."),
+          core::vectorField<R>("axis", &R::axis, "",
+                               "Direction from the tail to the leading tip (any length, not "
+                               "zero)."),
+          core::numberField<R>("stretch_stiffness", &R::stretch_stiffness, Bound::Positive, "N",
+                               "EA: each segment of rest length h is a spring of k = EA / h."),
+          core::numberField<R>(
+              "bending_stiffness", &R::bending_stiffness, Bound::Positive, "N·L²",
+              "EI: the discrete elastic rod's bending energy EI / (2 l) · |κb|² at each interior "
+              "node (l its Voronoi length)."),
       }};
   return table;
 }

@@ -1,8 +1,8 @@
 #pragma once
 // The key tables of the config sections geometry owns (core/ConfigFields.h): the obstacle kinds
 // (a mesh file, or a sphere, box or cup made here) and the robot's rest shapes (an icosphere, a
-// cylinder or a mesh file). Each alternative is a table of its own; which alternatives a section
-// holds is listed in experiments/ConfigAlternatives.cpp.
+// cylinder, a mesh file, or an open rod). Each alternative is a table of its own; which
+// alternatives a section holds is listed in experiments/ConfigAlternatives.cpp.
 #include "core/ConfigFields.h"
 
 namespace softpath::geometry {
@@ -22,5 +22,7 @@ const core::FieldTable<core::CupObstacleConfig>& cupObstacleFields();
 const core::FieldTable<core::RobotShapeConfig>& icosphereShapeFields();
 const core::FieldTable<core::RobotShapeConfig>& cylinderShapeFields();
 const core::FieldTable<core::RobotShapeConfig>& meshShapeFields();
+// An open rod (core/Rod.h), its keys under robot.shape.rod.
+const core::FieldTable<core::RodShapeConfig>& rodShapeFields();
 
 }  // namespace softpath::geometry

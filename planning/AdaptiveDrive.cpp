@@ -38,7 +38,7 @@ void AdaptiveDrive::observe(const core::LimitCheck& check, const core::LimitsCon
                             double penetration, double stalled_for, double dt) {
   if (!params_.enabled) return;
   const double use = std::max(
-      {limits.max_strain > 0 ? check.max_strain / limits.max_strain : 0.0,
+      {limits.max_strain > 0 ? std::max(check.max_strain, check.max_bend) / limits.max_strain : 0.0,
        limits.max_pressure_change > 0 ? check.pressure_change / limits.max_pressure_change : 0.0,
        params_.penetration_scale > 0 ? penetration / params_.penetration_scale : 0.0});
   const double target = easeFactor(use, params_);

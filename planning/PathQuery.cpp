@@ -84,7 +84,7 @@ class PathQuery::Run {
   PathFollower follower_;
   int reached_ = 0;                               // links of ids_ completed
   std::vector<std::pair<int, int>> area_pruned_;  // links pruned only for passing near a failure
-  std::vector<Eigen::Vector3d> failures_;         // the centroid where each pruned link failed
+  std::vector<Eigen::Vector3d> failures_;         // the lead point where each pruned link failed
   double best_progress_ = -std::numeric_limits<double>::infinity(), progress_time_ = 0;
 };
 
@@ -100,8 +100,8 @@ std::vector<int> PathQuery::Run::plan(int from) {
   return ids;
 }
 
-// Follows the milestones `ids` from the robot's centroid `from` (near ids[0]), centred in the
-// free space when enabled.
+// Follows the milestones `ids` from the robot's lead point `from` (its centroid, or a rod's tip;
+// near ids[0]), centred in the free space when enabled.
 void PathQuery::Run::follow(std::vector<int> ids, const Eigen::Vector3d& from) {
   std::vector<Eigen::Vector3d> pts;
   for (int id : ids) pts.push_back(q_.roadmap_.milestone(id).position);
@@ -143,7 +143,7 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
   const int a = ids_[seg], b = ids_[std::min<int>(seg + 1, ids_.size() - 1)];
   const ReplanPolicy::Decision decision = policy_.decide(a, b, failure.kind);
   if (decision == ReplanPolicy::Decision::GiveUp) return false;
-  const Eigen::Vector3d where = net_.centroid(X);
+  const Eigen::Vector3d where = leadPoint(net_, X);
   const MilestoneArrival* back = policy_.arrival(a);
   // At rest: the robot takes the link afresh instead of with the momentum it first had.
   X = back->X;
@@ -156,7 +156,7 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
 
   if (decision == ReplanPolicy::Decision::RetryGentler) {
     std::vector<int> rest(ids_.begin() + seg, ids_.end());
-    follow(std::move(rest), net_.centroid(X));
+    follow(std::move(rest), leadPoint(net_, X));
     drive_.soften();
     return true;
   }
@@ -191,7 +191,7 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
   failures_.push_back(where);
   if (ids.empty()) ids = regrow(a, where, X);
   if (ids.empty()) return false;
-  follow(std::move(ids), net_.centroid(X));
+  follow(std::move(ids), leadPoint(net_, X));
   drive_.restore();
   return true;
 }
@@ -226,7 +226,9 @@ std::vector<int> PathQuery::Run::regrow(int from, const Eigen::Vector3d& where,
 }
 
 void PathQuery::Run::record(int step, const StepResult& r, const Eigen::VectorXd& X) {
-  const double volume_error = std::abs(r.limits.volume - net_.restVolume()) / net_.restVolume();
+  const double volume_error =
+      net_.restVolume() > 0 ? std::abs(r.limits.volume - net_.restVolume()) / net_.restVolume() : 0;
+  out_.max_bend = std::max(out_.max_bend, r.limits.max_bend);
   out_.max_volume_error = std::max(out_.max_volume_error, volume_error);
   out_.max_strain = std::max(out_.max_strain, r.limits.max_strain);
   out_.max_pressure_change = std::max(out_.max_pressure_change, r.limits.pressure_change);
@@ -264,7 +266,7 @@ PathQueryOutcome PathQuery::Run::finish(QueryStop why, const Eigen::VectorXd& X,
     out_.solver_iterations = counters_->solver_iterations;
   }
   out_.final_goal_distance =
-      (net_.centroid(X) - q_.roadmap_.milestone(q_.query_.goal).position).norm();
+      (leadPoint(net_, X) - q_.roadmap_.milestone(q_.query_.goal).position).norm();
   out_.X = X;
   out_.V = V;
   return out_;
@@ -281,7 +283,7 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
   std::vector<int> first = plan(q_.query_.start);
   if (first.empty()) return finish(QueryStop::NoPath, X, V);
   policy_.recordArrival(q_.query_.start, X, V, 0);
-  follow(std::move(first), net_.centroid(X));
+  follow(std::move(first), leadPoint(net_, X));
 
   StepPipeline pipeline(q_.dynamics_, q_.integrator_, q_.contact_, q_.volume_,
                         {p.dt, p.limits, p.workspace, p.contact_penalty, p.friction});
@@ -290,7 +292,9 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
   for (int step = 1; step <= p.max_steps; ++step) {
     if (interrupt && interrupt->load()) return finish(QueryStop::Interrupted, X, V);
     if (secondsSince(t_start_) > p.max_wall_s) return finish(QueryStop::MaxWall, X, V);
-    const Eigen::Vector3d c = net_.centroid(X);
+    // The path's damping acts on the centroid's velocity, a rod's too: its tip node alone is
+    // light, and its own velocity fed back through a step would ring against its segment.
+    const Eigen::Vector3d c = leadPoint(net_, X);
     Eigen::Vector3d vc = Eigen::Vector3d::Zero();
     for (int i = 0; i < net_.numNodes(); ++i) vc += masses[i] * V.segment<3>(3 * i);
     vc /= net_.totalMass();
@@ -327,7 +331,7 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
                    std::max(r.contact.node_penetration, r.contact.feature_penetration),
                    t_ - progress_time_, p.dt);
     record(step, r, X);
-    if ((net_.centroid(X) - goal).norm() <= p.goal_tolerance) {
+    if ((leadPoint(net_, X) - goal).norm() <= p.goal_tolerance) {
       if (out_.followed.back() != q_.query_.goal) out_.followed.push_back(q_.query_.goal);
       return finish(QueryStop::Goal, X, V);
     }

@@ -93,8 +93,9 @@ struct PathQueryOutcome {
   int factorizations = 0;      // numeric factorisations of the implicit system
   long solver_iterations = 0;  // iterations of iterative solves (CG, reuse)
   double max_volume_error = 0, max_strain = 0, max_penetration = 0, max_pressure_change = 0;
-  double final_goal_distance = 0;
-  Eigen::VectorXd X, V;  // the last good state
+  double max_bend = 0;             // an open rod's largest bending strain r kappa
+  double final_goal_distance = 0;  // of the lead point: the centroid, or a rod's tip
+  Eigen::VectorXd X, V;            // the last good state
 };
 
 class PathQueryObserver {

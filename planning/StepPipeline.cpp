@@ -16,6 +16,13 @@ using core::secondsSince;
 constexpr double kDivergedStrainFactor = 10;
 }  // namespace
 
+int leadNode(const core::SpringNetwork& net) { return net.isRod() ? net.numNodes() - 1 : -1; }
+
+Eigen::Vector3d leadPoint(const core::SpringNetwork& net, const Eigen::VectorXd& X) {
+  const int lead = leadNode(net);
+  return lead >= 0 ? Eigen::Vector3d(X.segment<3>(3 * lead)) : net.centroid(X);
+}
+
 StepPipeline::StepPipeline(solvers::RobotDynamics& dynamics, solvers::Integrator& integrator,
                            solvers::ContactResolver& contact, solvers::VolumeMethod* volume,
                            StepPipelineParams params)
@@ -80,7 +87,8 @@ void StepPipeline::setContactPlanes() {
 // (kinetic + deformation) above that of the whole robot crossing that diagonal within one step
 // (no path force supplies it: only an unstable integration grows the energy so far), a strain
 // far beyond the limit, or a limit broken away from every obstacle, where nothing deforms the
-// robot but the integration itself (the path force is uniform).
+// robot but the integration itself (the path force is uniform; a rod's tip-led drive bends it
+// wherever the path turns, so a rod's limits are honest in free flight).
 std::string StepPipeline::divergence(const Eigen::VectorXd& X, const Eigen::VectorXd& V,
                                      const core::LimitCheck& check, bool free_flight) const {
   if (!X.allFinite() || !V.allFinite()) return "non-finite node position or velocity";
@@ -103,7 +111,7 @@ std::string StepPipeline::divergence(const Eigen::VectorXd& X, const Eigen::Vect
   if (check.max_strain > kDivergedStrainFactor * params_.limits.max_strain)
     return "strain " + std::to_string(check.max_strain) +
            " beyond 10 times robot.limits.max_strain";
-  if (free_flight && !check.ok())
+  if (free_flight && !check.ok() && !net.isRod())
     return "limit " + core::toString(check.violation) + " broken in free flight";
   return "";
 }
@@ -113,7 +121,13 @@ StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eige
   const core::SpringNetwork& net = dynamics_.network();
   StepResult r;
   external_.resize(X.size());
-  for (int i = 0; i < net.numNodes(); ++i) external_.segment<3>(3 * i) = net.masses()[i] * accel;
+  const int lead = leadNode(net);
+  if (lead >= 0) {
+    external_.setZero();
+    external_.segment<3>(3 * lead) = net.totalMass() * accel;
+  } else {
+    for (int i = 0; i < net.numNodes(); ++i) external_.segment<3>(3 * i) = net.masses()[i] * accel;
+  }
   X_prev_ = X;
   V_prev_ = V;
   auto diverged = [&](const std::string& why) {

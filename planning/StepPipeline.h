@@ -1,6 +1,8 @@
 #pragma once
 // One planner step of the constraint-based simulation (paper IV.B), as a fixed pipeline:
 //   path force (a uniform acceleration on every node) -> integrate -> contact -> volume -> limits.
+// An open rod is led by its tip instead: the whole rod's mass times the acceleration acts on the
+// tip node alone (leadNode), and the rest follows through the segments' tension.
 // With friction (contact.friction) the nodes pressed on an obstacle in one step carry the
 // smoothed Coulomb force of solvers/Friction.h, with that step's normals and normal forces, into
 // the next step's implicit solve. The pipeline says what became of the step; what to do about a
@@ -47,6 +49,12 @@ struct StepCounters {
   int factorizations = 0;
   long solver_iterations = 0;
 };
+
+// The node the path force pulls and whose position follows the path: an open rod's tip (its last
+// node), or -1 for a closed robot, driven as a whole by its centroid.
+int leadNode(const core::SpringNetwork& net);
+// The lead node's position, or the mass centroid's.
+Eigen::Vector3d leadPoint(const core::SpringNetwork& net, const Eigen::VectorXd& X);
 
 class StepPipeline {
  public:

@@ -8,6 +8,7 @@
 
 #include "geometry/ObstacleFeatures.h"
 #include "geometry/TriangleKernels.h"
+#include "solvers/RodContact.h"
 
 namespace softpath::solvers {
 
@@ -463,6 +464,12 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   // The pushed features are measured again: one that could not be pushed out (a spike deeper
   // than a face) shows up as penetration.
   if (stats.feature_pushes > 0) stats.feature_penetration = m.deepestOf(X, m.pushed_features);
+  if (m.robot.isRod()) {
+    const RodContactStats rod = resolveRodSegments(m.obstacles, m.robot, tolerance_, X_prev, X, V);
+    stats.capsule_pushes = rod.capsule_pushes;
+    stats.restored_nodes = rod.restored_nodes;
+    stats.node_penetration = std::max(stats.node_penetration, rod.capsule_depth);
+  }
   if (m.report_nearby) {
     const auto& F = m.robot.faces();
     for (int fp : m.candidate_features) {

@@ -8,7 +8,9 @@
 //     component that points into the obstacle (frictionless contact);
 //  3. obstacle features: every obstacle vertex, and points sampled along sharp edges at half
 //     the robot's edge length, that poke through a robot face push that face's nodes back
-//     (weighted by barycentric coordinates), so that obstacle edges cannot cut between nodes.
+//     (weighted by barycentric coordinates), so that obstacle edges cannot cut between nodes;
+//  4. an open rod's segments, as capsules of its radius, and no segment through a wall between
+//     its nodes (solvers/RodContact.h).
 #include <Eigen/Core>
 #include <array>
 #include <memory>
@@ -44,8 +46,10 @@ struct ContactStats {
   int swept_entries = 0;           // nodes stopped by the continuous test
   int projections = 0;             // nodes projected out
   int feature_pushes = 0;          // obstacle feature points pushed out of the robot
-  double node_penetration = 0;     // deepest node inside an obstacle after resolution
+  double node_penetration = 0;     // deepest node (rods: capsule) inside an obstacle after it
   double feature_penetration = 0;  // deepest obstacle feature inside the robot after resolution
+  int capsule_pushes = 0;          // rods: points of a segment pushed out to the rod's radius
+  int restored_nodes = 0;          // rods: nodes sent back by a segment through an obstacle
   double min_clearance = 0;        // smallest node distance to an obstacle (inf: none near)
 };
 

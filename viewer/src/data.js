@@ -22,7 +22,9 @@ function decode(s, kind) {
 
 function mesh(m) {
   if (!m) return null;
-  return { positions: decode(m.positions, 'f32'), faces: decode(m.faces, 'u32') };
+  // A rod's mesh has no faces and its segments as line pairs.
+  const lines = m.lines ? decode(m.lines, 'u32') : new Uint32Array(0);
+  return { positions: decode(m.positions, 'f32'), faces: decode(m.faces, 'u32'), lines };
 }
 
 export class Frames {

@@ -62,7 +62,9 @@ class Viewer {
     }
     else this.strainScale = limits && limits.max_strain > 0 ? limits.max_strain : 0.35;
     this.positions = new Float32Array(run.rest.positions.length);
-    this.strain = new Strain(run.rest.positions, run.rest.faces);
+    this.strain = new Strain(run.rest.positions, run.rest.faces, run.rest.lines);
+    // A rod has no surface to colour: its segments are drawn as lines coloured by their strain.
+    if (!run.rest.faces.length && run.rest.lines.length) this.colorMode = 'edge';
     // One render at the end of the set-up, not one per step of it: in software (SwiftShader) each
     // costs a full multisampled frame.
     this.deferRender = true;
@@ -168,6 +170,7 @@ class Viewer {
       ['none', 'plain'],
     ])
       this.colorSelect.append(el('option', { value: v }, t));
+    this.colorSelect.value = this.colorMode;
     this.colorSelect.addEventListener('change', () => {
       this.colorMode = this.colorSelect.value;
       this.updateRobot();

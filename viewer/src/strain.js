@@ -1,4 +1,4 @@
-// Strain of the robot's surface edges against rest.obj: e = |l / l0 - 1| per edge, and per vertex
+// Strain of the robot's surface edges (a rod's segments) against rest.obj: e = |l / l0 - 1| per edge, and per vertex
 // the mean or the maximum over its incident edges.
 
 export function surfaceEdges(faces) {
@@ -28,8 +28,9 @@ function len(p, a, b) {
 }
 
 export class Strain {
-  constructor(restPositions, faces) {
-    this.edges = surfaceEdges(faces);
+  // A rod (no faces) measures the stretch of its segments, `lines` (index pairs).
+  constructor(restPositions, faces, lines) {
+    this.edges = faces.length || !lines ? surfaceEdges(faces) : Uint32Array.from(lines);
     const ne = this.edges.length / 2;
     this.rest = new Float32Array(ne);
     for (let e = 0; e < ne; ++e) this.rest[e] = len(restPositions, this.edges[2 * e], this.edges[2 * e + 1]);
