@@ -205,6 +205,7 @@ TEST(ConfigLoader, KnownKeysMatchWhatTheLoaderWrites) {
   leafPaths(configToJson(richConfig()), "", written);
   leafPaths(configToJson(parse(kMinimal)), "", written);
   leafPaths(configToJson(parse(kMinimal + "  shape: {mesh: meshes/robot.obj}\n")), "", written);
+  leafPaths(configToJson(parse(kMinimal + "  shape: {rod: {length: 2}}\n")), "", written);
   for (const auto& w : written) EXPECT_TRUE(key_set.count(w)) << "written but unknown: " << w;
   for (const auto& k : keys) {
     const bool is_leaf = std::none_of(keys.begin(), keys.end(), [&](const std::string& o) {
