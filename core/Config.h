@@ -43,12 +43,29 @@ struct CupObstacleConfig {
   double wall = 0.15;  // floor thickness and rim lip height scale
   int segments = 42;
 };
+// Scripted rigid motion of an obstacle (obstacles[].motion, docs/moving-obstacles.md): its pose
+// at time t maps the obstacle as configured to where it is, x = R(t) p + T(t). Either a constant
+// velocity and angular velocity about `pivot`, or keyframes interpolated linearly in translation
+// and by slerp in rotation.
+struct MotionKeyframe {
+  double t = 0;
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+  Eigen::Vector3d rotation_deg = Eigen::Vector3d::Zero();  // axis times angle, in degrees
+};
+struct MotionConfig {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d angular_velocity_deg = Eigen::Vector3d::Zero();  // axis times deg/s
+  Eigen::Vector3d pivot = Eigen::Vector3d::Zero();                 // rotation centre at t = 0
+  std::vector<MotionKeyframe> keyframes;  // non-empty: keyframed (no velocity keys then)
+  double period = 0;  // keyframes: the pose at t is the pose at t mod period; 0: no repeat
+};
 struct ObstacleConfig {
   enum class Kind { Mesh, Sphere, Box, Cup } kind = Kind::Box;
   MeshObstacleConfig mesh;
   SphereObstacleConfig sphere;
   BoxObstacleConfig box;
   CupObstacleConfig cup;
+  std::optional<MotionConfig> motion;  // absent: a static obstacle
 };
 
 struct WorkspaceConfig {
@@ -180,6 +197,9 @@ struct SimulationConfig {
   double prune_radius =
       kAuto;  // links passing this near a failure are pruned with it; auto = 1.5 R
   double max_wall_s = 3600.0;
+  // Longest wait, in simulated seconds, for a moving obstacle to clear the path ahead before the
+  // link counts as failed (planning/MovingWait.h).
+  double max_wait = 10.0;
 };
 
 struct VolumeConfig {

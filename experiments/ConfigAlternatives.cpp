@@ -28,6 +28,33 @@ const Alternatives<core::ObstacleConfig>& obstacleAlternatives() {
   return alts;
 }
 
+KeySpec motionSpec() {
+  std::vector<KeySpec> keys = tableLeaves(geometry::velocityMotionFields());
+  for (KeySpec& k : tableLeaves(geometry::keyframedMotionFields())) keys.push_back(std::move(k));
+  keys.push_back({"keyframes", tableLeaves(geometry::keyframeFields()), true});
+  return {"motion", std::move(keys), false};
+}
+
+// Only the keys of the motion's kind, so that the output loads back.
+OrderedJson motionJson(const core::MotionConfig& m) {
+  if (m.keyframes.empty()) return tableJson(m, geometry::velocityMotionFields());
+  OrderedJson j = tableJson(m, geometry::keyframedMotionFields());
+  j["keyframes"] = OrderedJson::array();
+  for (const core::MotionKeyframe& k : m.keyframes)
+    j["keyframes"].push_back(tableJson(k, geometry::keyframeFields()));
+  return j;
+}
+
+std::string motionRows() {
+  return sectionRow("obstacles[].motion", "map", "", geometry::velocityMotionFields().doc) +
+         tableRows(geometry::velocityMotionFields(), false) +
+         tableRows(geometry::keyframedMotionFields(), false) +
+         sectionRow("obstacles[].motion.keyframes", "list", "",
+                    "The keyframes, in increasing `t` (at least one).") +
+         sectionRow(geometry::keyframeFields().path, "map", "", geometry::keyframeFields().doc) +
+         tableRows(geometry::keyframeFields(), false);
+}
+
 const Alternatives<core::RobotShapeConfig>& shapeAlternatives() {
   using R = core::RobotShapeConfig;
   auto whole = [](auto& r) -> auto& { return r; };

@@ -66,6 +66,10 @@ Alternative<P> alternative(std::string name, typename P::Kind kind,
 }
 
 const Alternatives<core::ObstacleConfig>& obstacleAlternatives();
+// obstacles[].motion, beside the obstacle's alternative (geometry/ConfigFields.h's tables).
+KeySpec motionSpec();
+OrderedJson motionJson(const core::MotionConfig& m);
+std::string motionRows();
 const Alternatives<core::RobotShapeConfig>& shapeAlternatives();
 
 // The schema's children of a section with alternatives.

@@ -108,6 +108,7 @@ void recordLocations(const Ctx& ctx, const YAML::Node& root, core::ExperimentCon
         obstacles.IsSequence() && i < obstacles.size() ? obstacles[i] : YAML::Node();
     record(key, item);
     record(key + ".mesh", item.IsMap() && item["mesh"].IsDefined() ? item["mesh"] : item);
+    record(key + ".motion", item.IsMap() && item["motion"].IsDefined() ? item["motion"] : item);
   }
 }
 

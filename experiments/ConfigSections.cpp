@@ -8,6 +8,7 @@
 #include "core/InputLimits.h"
 #include "experiments/ConfigAlternatives.h"
 #include "experiments/ConfigFields.h"
+#include "geometry/ConfigFields.h"
 #include "planning/ConfigFields.h"
 #include "solvers/ConfigFields.h"
 
@@ -58,6 +59,44 @@ void checkCup(const Ctx& ctx, const Section& c, const core::CupObstacleConfig& c
                      " (room for the floor and the rim lip), got " + fmt(cup.wall));
 }
 
+// obstacles[i].motion: a constant velocity or keyframes (geometry/ObstacleMotion.h), never both;
+// keyframes non-empty, in increasing t, within the period when there is one.
+core::MotionConfig parseMotion(const Ctx& ctx, const Section& m) {
+  core::MotionConfig c;
+  parseFields(m, c, geometry::velocityMotionFields());
+  parseFields(m, c, geometry::keyframedMotionFields());
+  const bool velocity = m.has("velocity") || m.has("angular_velocity") || m.has("pivot");
+  if (!m.has("keyframes")) {
+    if (m.has("period"))
+      failAt(ctx, m.path("period"), m.where("period"), "only applies to a keyframed motion");
+    if (!velocity) failAt(ctx, m.path(), m.node(), "needs velocity, angular_velocity or keyframes");
+    return c;
+  }
+  const YAML::Node list = m.at("keyframes");
+  const std::string path = m.path("keyframes");
+  if (!list.IsSequence() || list.size() == 0)
+    failAt(ctx, path, m.where("keyframes"),
+           "must be a non-empty list of {t, translation, rotation}");
+  for (const char* k : {"velocity", "angular_velocity", "pivot"})
+    if (m.has(k))
+      failAt(ctx, m.path(k), m.where(k),
+             "only applies to a velocity motion, this one has keyframes");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const Section k(ctx, list[i], path + "[" + std::to_string(i) + "]");
+    core::MotionKeyframe f;
+    parseFields(k, f, geometry::keyframeFields());
+    if (!c.keyframes.empty() && !(f.t > c.keyframes.back().t))
+      failAt(ctx, k.path("t"), k.where("t"),
+             "must be greater than the previous keyframe's t = " + fmt(c.keyframes.back().t) +
+                 ", got " + fmt(f.t));
+    if (c.period > 0 && (f.t < 0 || f.t > c.period))
+      failAt(ctx, k.path("t"), k.where("t"),
+             "must lie in [0, period = " + fmt(c.period) + "], got " + fmt(f.t));
+    c.keyframes.push_back(f);
+  }
+  return c;
+}
+
 core::ObstacleConfig parseObstacle(const Ctx& ctx, const YAML::Node& item,
                                    const std::string& path) {
   const Section s(ctx, item, path);
@@ -69,6 +108,7 @@ core::ObstacleConfig parseObstacle(const Ctx& ctx, const YAML::Node& item,
   } else if (o.kind == core::ObstacleConfig::Kind::Cup) {
     checkCup(ctx, s.sub("cup"), o.cup);
   }
+  if (s.has("motion")) o.motion = parseMotion(ctx, s.sub("motion"));
   return o;
 }
 
@@ -177,7 +217,11 @@ ConfigSection topLevelSection() {
 ConfigSection obstaclesSection() {
   ConfigSection s;
   s.path = s.reference_name = "obstacles";
-  s.keys = [] { return KeySpec{"obstacles", alternativesSpec(obstacleAlternatives()), true}; };
+  s.keys = [] {
+    std::vector<KeySpec> item = alternativesSpec(obstacleAlternatives());
+    item.push_back(motionSpec());
+    return KeySpec{"obstacles", std::move(item), true};
+  };
   s.parse = [](const Section& top, core::ExperimentConfig& cfg) {
     if (!top.has("obstacles")) return;
     int i = 0;
@@ -187,12 +231,16 @@ ConfigSection obstaclesSection() {
   };
   s.json = [](const core::ExperimentConfig& cfg) {
     OrderedJson list = OrderedJson::array();
-    for (const auto& o : cfg.obstacles) list.push_back(alternativeJson(obstacleAlternatives(), o));
+    for (const auto& o : cfg.obstacles) {
+      OrderedJson item = alternativeJson(obstacleAlternatives(), o);
+      if (o.motion) item["motion"] = motionJson(*o.motion);
+      list.push_back(std::move(item));
+    }
     return list;
   };
   s.reference = [] {
     return kTableHeader + sectionRow("obstacles", "list", "`[]`", "The obstacles.") +
-           alternativeRows(obstacleAlternatives());
+           alternativeRows(obstacleAlternatives()) + motionRows();
   };
   return s;
 }

@@ -14,6 +14,7 @@
 #include "experiments/ConfigLoader.h"
 #include "experiments/InputLimits.h"
 #include "experiments/JsonForms.h"
+#include "experiments/MovingScene.h"
 #include "experiments/OutputWriter.h"
 #include "experiments/RobotSetup.h"
 #include "geometry/ExactVolume.h"
@@ -121,6 +122,8 @@ planning::PathQueryParams PreparedExperiment::pathQueryParams() const {
   p.prune_radius = resolved.prune_radius;
   p.stall_distance = 0.02 * resolved.radius;
   p.max_wall_s = s.max_wall_s;
+  p.max_wait = s.max_wait;
+  p.wait_clearance = resolved.radius;
   p.contact_penalty = config.contact.penalty;
   if (resolved.friction_slip_speed > 0)
     p.friction = {config.contact.friction.static_coefficient, resolved.friction_kinetic,
@@ -223,15 +226,16 @@ PreparedExperiment prepareExperiment(const core::ExperimentConfig& cfg) {
   e.resolved.explicit_dt_limit = explicitDtLimit(*e.robot);
   if (cfg.simulation.integrator == "explicit") checkExplicitStability(e, cfg);
 
-  for (std::size_t i = 0; i < e.scene.obstacles.size(); ++i) e.obstacles.add(e.scene.obstacles[i]);
   const double margin =
       std::max(2.0 * e.robot->longestRestEdge(), 4.0 * e.resolved.contact_tolerance);
+  e.moving = splitObstacles(cfg, e.scene, e.obstacles, e.robot->longestRestEdge(), margin);
   e.obstacles.finalize(e.robot->longestRestEdge(), margin);
   if (!e.obstacles.empty() && !e.obstacles.closed())
     e.warnings.push_back(
         "obstacles are not all closed: inside tests fall back to surface distance");
 
   checkStartPlacement(e);
+  checkMovingStart(cfg, e.moving, e.robot->restPositions());
   return e;
 }
 
@@ -388,6 +392,9 @@ nlohmann::json resultJson(const PreparedExperiment& e, const planning::Roadmap& 
   j["robot_triangles"] = robot.faces().rows();
   j["robot_nodes"] = robot.numNodes();
   j["robot_springs"] = static_cast<int>(robot.springs().size());
+  if (!e.moving.empty())  // static scenes' result.json stays as it was
+    j["moving_obstacles"] = {
+        {"count", e.moving.size()}, {"waits", r.waits}, {"waited_s", r.waited_s}};
   j["timing"] = {{"roadmap_s", times.roadmap_s},
                  {"path_estimation_s", r.path_estimation_s},
                  {"simulation_s", r.simulation_s},
@@ -490,6 +497,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
                                   e.resolved.atol,
                                   {cfg.simulation.cholmod, cfg.simulation.cg_tolerance}});
   solvers::ContactResolver contact(e.obstacles, robot, e.resolved.contact_tolerance);
+  for (const geometry::MovingObstacle& m : e.moving) contact.addMoving(m);
   auto validate = [&](int a, int b) {
     return !e.obstacles.segmentCollides(roadmap.milestone(a).position,
                                         roadmap.milestone(b).position);
@@ -499,6 +507,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   planning::PathQuery path_query(roadmap, query, dynamics, *integrator, contact, query_params,
                                  validate);
   path_query.setObstacles(&e.obstacles);
+  if (!e.moving.empty()) path_query.setMovingDistance(movingDistance(e.moving));
   if (builder->regrows())
     path_query.setRegrow(
         [&](const planning::RegrowRequest& r) { return builder->regrow(roadmap, r, stop); });
@@ -531,6 +540,11 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   if (recorder.measured_frames == 0) recorder.measureExactVolume(r.X);
   out.flush();
   out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
+  for (const geometry::MovingObstacle& m : e.moving)
+    out.writeMesh("moving_" + std::to_string(m.index) + ".obj", m.rest.merged());
+  if (!e.moving.empty())
+    out.writeJson("moving_obstacles.json",
+                  movingFramesJson(e.moving, cfg.simulation.dt, r.steps, cfg.output.frames_every));
 
   times.total_s = secondsSince(t_total);
   const nlohmann::json j = resultJson(e, roadmap, query, r, recorder, times);

@@ -11,6 +11,7 @@
 #include "core/PressureModel.h"
 #include "core/SpringNetwork.h"
 #include "experiments/Scene.h"
+#include "geometry/ObstacleMotion.h"
 #include "geometry/ObstacleSet.h"
 #include "planning/PathQuery.h"
 
@@ -38,8 +39,9 @@ struct ResolvedParameters {
 struct PreparedExperiment {
   core::ExperimentConfig config;
   SceneParts scene;
-  geometry::ObstacleSet obstacles;
-  std::unique_ptr<core::SpringNetwork> robot;  // rest positions placed at robot.start
+  geometry::ObstacleSet obstacles;               // the static ones (the roadmap's)
+  std::vector<geometry::MovingObstacle> moving;  // those with a motion, in their rest frames
+  std::unique_ptr<core::SpringNetwork> robot;    // rest positions placed at robot.start
   std::unique_ptr<core::PressureModel> gas;
   ResolvedParameters resolved;
   std::vector<std::string> warnings;

@@ -155,6 +155,10 @@ void OutputWriter::writeRoadmap(const planning::Roadmap& roadmap, int start, int
   write("roadmap.json", j.dump(1));
 }
 
+void OutputWriter::writeJson(const std::string& name, const nlohmann::json& j) {
+  write(name, j.dump(1) + "\n");
+}
+
 void OutputWriter::writeResult(const nlohmann::json& result) {
   write("result.json", result.dump(2) + "\n");
 }

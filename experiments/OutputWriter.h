@@ -35,6 +35,7 @@ class OutputWriter {
   void writeRoadmap(const planning::Roadmap& roadmap, int start, int goal,
                     const std::vector<std::vector<int>>& paths);
   void writeResult(const nlohmann::json& result);
+  void writeJson(const std::string& name, const nlohmann::json& j);  // moving_obstacles.json
   // Ends the log. Call once, after the last logStep().
   void flush();
   // Moves the staged files into DIR. Call once, after writeResult().

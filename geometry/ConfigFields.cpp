@@ -168,4 +168,54 @@ const FieldTable<RodShapeConfig>& rodShapeFields() {
   return table;
 }
 
+const FieldTable<core::MotionConfig>& velocityMotionFields() {
+  using M = core::MotionConfig;
+  static const FieldTable<M> table{
+      "obstacles[].motion",
+      "Scripted rigid motion (docs/moving-obstacles.md): a constant velocity and angular "
+      "velocity, or `keyframes`. Absent: the obstacle is static.",
+      {
+          core::vectorField<M>("velocity", &M::velocity, "L/s",
+                               "Constant velocity (not with `keyframes`)."),
+          core::vectorField<M>("angular_velocity", &M::angular_velocity_deg, "degrees/s",
+                               "Constant angular velocity, axis times rate, about `pivot` (not "
+                               "with `keyframes`)."),
+          core::vectorField<M>("pivot", &M::pivot, "L",
+                               "Centre of the rotation at t = 0 (not with `keyframes`)."),
+      }};
+  return table;
+}
+
+const FieldTable<core::MotionConfig>& keyframedMotionFields() {
+  using M = core::MotionConfig;
+  static const FieldTable<M> table{
+      "obstacles[].motion",
+      "",
+      {
+          core::numberField<M>("period", &M::period, Bound::NonNegative, "s",
+                               "Keyframes only: the pose at t is the pose at t mod period, so the "
+                               "motion repeats forever (every keyframe's t in [0, period]; end "
+                               "on the first pose for a smooth loop); 0: the last pose is held."),
+      }};
+  return table;
+}
+
+const FieldTable<core::MotionKeyframe>& keyframeFields() {
+  using K = core::MotionKeyframe;
+  static const FieldTable<K> table{
+      "obstacles[].motion.keyframes[]",
+      "A pose of the obstacle at time t: translation linear and rotation slerped (the shorter "
+      "way) between neighbours, held before the first and after the last.",
+      {
+          core::required(core::numberField<K>("t", &K::t, Bound::Any, "s",
+                                              "Time; greater than the previous keyframe's.")),
+          core::vectorField<K>("translation", &K::translation, "L",
+                               "Translation applied after the rotation."),
+          core::vectorField<K>("rotation", &K::rotation_deg, "degrees",
+                               "Rotation about the origin as a rotation vector: axis times "
+                               "angle in degrees."),
+      }};
+  return table;
+}
+
 }  // namespace softpath::geometry

@@ -25,4 +25,10 @@ const core::FieldTable<core::RobotShapeConfig>& meshShapeFields();
 // An open rod (core/Rod.h), its keys under robot.shape.rod.
 const core::FieldTable<core::RodShapeConfig>& rodShapeFields();
 
+// obstacles[].motion: a constant velocity motion's keys and a keyframed one's (period), and the
+// keys of each item of its `keyframes` list. Parsed and checked in experiments/ConfigLoader.cpp.
+const core::FieldTable<core::MotionConfig>& velocityMotionFields();
+const core::FieldTable<core::MotionConfig>& keyframedMotionFields();
+const core::FieldTable<core::MotionKeyframe>& keyframeFields();
+
 }  // namespace softpath::geometry

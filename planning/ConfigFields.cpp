@@ -248,6 +248,12 @@ const FieldTable<SimulationConfig>& simulationFields() {
               "replanned (from the state recorded at the link's first milestone). With "
               "`adaptive_drive` the drive grows from a quarter of it on."),
           numberField<SimulationConfig>(
+              "max_wait", &SimulationConfig::max_wait, Bound::Positive, "s, simulated",
+              "Moving obstacles only: longest the robot holds in front of a moving obstacle that "
+              "blocks the path ahead at the time it would get there; past it the link is pruned "
+              "and the path replanned as after a stall "
+              "([moving-obstacles.md](moving-obstacles.md))."),
+          numberField<SimulationConfig>(
               "max_wall_s", &SimulationConfig::max_wall_s, Bound::Positive, "s, wall clock",
               "Wall-clock budget of the run: roadmap build, path estimates and simulation; past it "
               "the run ends at the next step as `\"stopped\": \"max_wall\"`, exit 1, with what it "

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "core/Stopwatch.h"
+#include "planning/MovingWait.h"
 #include "planning/PathFollower.h"
 #include "planning/PathShortcut.h"
 #include "planning/ReplanPolicy.h"
@@ -86,6 +87,7 @@ class PathQuery::Run {
   std::vector<std::pair<int, int>> area_pruned_;  // links pruned only for passing near a failure
   std::vector<Eigen::Vector3d> failures_;         // the lead point where each pruned link failed
   double best_progress_ = -std::numeric_limits<double>::infinity(), progress_time_ = 0;
+  std::optional<MovingWait> wait_;  // with moving obstacles
 };
 
 // Path estimate (Dijkstra, then shortcuts) from a milestone; timed apart from the simulation.
@@ -148,6 +150,7 @@ bool PathQuery::Run::recover(const LinkFailure& failure, Eigen::VectorXd& X, Eig
   // At rest: the robot takes the link afresh instead of with the momentum it first had.
   X = back->X;
   V.setZero();
+  if (wait_) wait_->reset();
   ++out_.restores;
   if (observer_) observer_->onRestore(a, X);
   // The milestones after a were not part of the path finally followed.
@@ -265,6 +268,10 @@ PathQueryOutcome PathQuery::Run::finish(QueryStop why, const Eigen::VectorXd& X,
     out_.factorizations = counters_->factorizations;
     out_.solver_iterations = counters_->solver_iterations;
   }
+  if (wait_) {
+    out_.waits = wait_->waits();
+    out_.waited_s = wait_->waitedSeconds();
+  }
   out_.final_goal_distance =
       (leadPoint(net_, X) - q_.roadmap_.milestone(q_.query_.goal).position).norm();
   out_.X = X;
@@ -288,6 +295,9 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
   StepPipeline pipeline(q_.dynamics_, q_.integrator_, q_.contact_, q_.volume_,
                         {p.dt, p.limits, p.workspace, p.contact_penalty, p.friction});
   counters_ = &pipeline.counters();
+  if (q_.moving_distance_)
+    wait_.emplace(MovingWaitParams{q_.moving_distance_, p.wait_clearance, 3 * p.wait_clearance,
+                                   0.25 * p.wait_clearance, p.max_wait});
   const Eigen::VectorXd& masses = net_.masses();
   for (int step = 1; step <= p.max_steps; ++step) {
     if (interrupt && interrupt->load()) return finish(QueryStop::Interrupted, X, V);
@@ -300,7 +310,16 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
     vc /= net_.totalMass();
     follower_.update(c);
     noteArrivals(X, V);
-    const Eigen::Vector3d a = follower_.acceleration(c, vc, drive_.gain(), drive_.damping());
+    Eigen::Vector3d a = follower_.acceleration(c, vc, drive_.gain(), drive_.damping());
+    // Ahead clear at the time the robot gets there, estimated at the larger of its speed and the
+    // drive's cruising speed (the carrot's pull against the damping).
+    const double cruise = drive_.gain() * p.lookahead / drive_.damping();
+    const bool holding = wait_ && wait_->update(follower_, c, std::max(vc.norm(), cruise), t_);
+    if (holding) {
+      Eigen::Vector3d e = wait_->holdPoint() - c;
+      if (e.norm() > p.lookahead) e *= p.lookahead / e.norm();
+      a = drive_.gain() * e - drive_.damping() * vc;
+    }
 
     const StepResult r = pipeline.step(a, step, X, V);
     if (r.status == StepStatus::Diverged) {
@@ -312,6 +331,7 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
     out_.simulated_time = t_;
 
     const double progress = follower_.progress();
+    if (holding) progress_time_ = t_;  // waiting is not stalling
     if (progress > best_progress_ + p.stall_distance) {
       best_progress_ = progress;
       progress_time_ = t_;
@@ -321,6 +341,8 @@ PathQueryOutcome PathQuery::Run::go(Eigen::VectorXd X, Eigen::VectorXd V,
       failure = LinkFailure{LinkFailureKind::Limit, r.detail};
     else if (r.status == StepStatus::VolumeFailed)
       failure = LinkFailure{LinkFailureKind::Volume, r.detail};
+    else if (holding && wait_->timedOut(t_))
+      failure = LinkFailure{LinkFailureKind::Stall, "blocked by a moving obstacle"};
     else if (t_ - progress_time_ > p.stall_time)
       failure = LinkFailure{LinkFailureKind::Stall, "stalled"};
     if (failure) {

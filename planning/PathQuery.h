@@ -58,6 +58,10 @@ struct PathQueryParams {
   // A pruned link takes with it every link that passes within this distance of the robot's
   // centroid where it failed (Roadmap::pruneNear); 0: the failing link alone (the paper's).
   double prune_radius = 0;
+  // Moving obstacles (setMovingDistance): the longest hold for a blocked path ahead, and the
+  // distance from a moving obstacle at which a point of the path is blocked (the robot's R).
+  double max_wait = core::SimulationConfig{}.max_wait;
+  double wait_clearance = 1;
 };
 
 struct StepRecord {
@@ -95,6 +99,8 @@ struct PathQueryOutcome {
   double max_volume_error = 0, max_strain = 0, max_penetration = 0, max_pressure_change = 0;
   double max_bend = 0;             // an open rod's largest bending strain r kappa
   double final_goal_distance = 0;  // of the lead point: the centroid, or a rod's tip
+  int waits = 0;                   // holds for a moving obstacle blocking the path ahead
+  double waited_s = 0;             // simulated time spent holding
   Eigen::VectorXd X, V;            // the last good state
 };
 
@@ -133,6 +139,13 @@ class PathQuery {
   // run ends as no_path). Failures are kept prune_radius away (lookahead when that is 0).
   void setRegrow(std::function<int(const RegrowRequest&)> regrow) { regrow_ = std::move(regrow); }
 
+  // Distance from a point to the moving obstacles at time t (0 inside one): the robot holds
+  // while the path ahead is blocked at the time it would get there (planning/MovingWait.h).
+  // None: no moving obstacles.
+  void setMovingDistance(std::function<double(const Eigen::Vector3d&, double)> distance) {
+    moving_distance_ = std::move(distance);
+  }
+
   PathQueryOutcome run(Eigen::VectorXd X, Eigen::VectorXd V, PathQueryObserver* observer = nullptr,
                        const std::atomic<bool>* interrupt = nullptr);
 
@@ -149,6 +162,7 @@ class PathQuery {
   std::function<double(int, int)> link_clearance_;
   const geometry::ObstacleSet* obstacles_ = nullptr;
   std::function<int(const RegrowRequest&)> regrow_;
+  std::function<double(const Eigen::Vector3d&, double)> moving_distance_;
 };
 
 }  // namespace softpath::planning

@@ -58,8 +58,9 @@ void StepPipeline::keepFrictionContacts(const Eigen::VectorXd& X) {
   friction_contacts_.clear();
   for (const solvers::NodeContact& c : contact_.contacts())
     if (c.removed_speed > 0)
-      friction_contacts_.push_back(
-          {c.node, c.velocity_normal, masses[c.node] * c.removed_speed / params_.dt});
+      friction_contacts_.push_back({c.node, c.velocity_normal,
+                                    masses[c.node] * c.removed_speed / params_.dt,
+                                    c.surface_velocity});
   friction_from_ = X;
 }
 
@@ -154,7 +155,8 @@ StepResult StepPipeline::step(const Eigen::Vector3d& accel, int step_index, Eige
                         : "non-finite node position or velocity after the integration");
 
   const auto t_contact = Clock::now();
-  r.contact = contact_.resolve(X_prev_, X, V);
+  r.contact =
+      contact_.resolve(X_prev_, X, V, (step_index - 1) * params_.dt, step_index * params_.dt);
   counters_.contact_s += secondsSince(t_contact);
   if (volume_) {
     const auto t_volume = Clock::now();

@@ -8,6 +8,7 @@
 
 #include "geometry/ObstacleFeatures.h"
 #include "geometry/TriangleKernels.h"
+#include "solvers/MovingContact.h"
 #include "solvers/RodContact.h"
 
 namespace softpath::solvers {
@@ -393,8 +394,22 @@ void ContactResolver::setReportNearby(bool report) { impl_->report_nearby = repo
 
 int ContactResolver::numFeaturePoints() const { return static_cast<int>(impl_->features.size()); }
 
+void ContactResolver::addMoving(const geometry::MovingObstacle& obstacle) {
+  if (!moving_) moving_ = std::make_unique<MovingContact>(impl_->robot, tolerance_);
+  moving_->add(obstacle);
+}
+
 ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X,
-                                      Eigen::VectorXd& V) {
+                                      Eigen::VectorXd& V, double t_prev, double t) {
+  ContactStats stats = resolveStatic(X_prev, X, V);
+  if (moving_)
+    moving_->resolve(X_prev, X, V, t_prev, t, impl_->report_nearby, stats, impl_->contacts,
+                     impl_->nearby, impl_->nearby_features);
+  return stats;
+}
+
+ContactStats ContactResolver::resolveStatic(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X,
+                                            Eigen::VectorXd& V) {
   Impl& m = *impl_;
   ContactStats stats;
   stats.min_clearance = kInf;
@@ -482,8 +497,8 @@ ContactStats ContactResolver::resolve(const Eigen::VectorXd& X_prev, Eigen::Vect
   return stats;
 }
 
-double ContactResolver::nodePenetration(const Eigen::VectorXd& X) const {
-  double worst = 0;
+double ContactResolver::nodePenetration(const Eigen::VectorXd& X, double t) const {
+  double worst = moving_ ? moving_->nodePenetration(X, t) : 0.0;
   for (int i = 0; i < impl_->robot.numNodes(); ++i) {
     const auto prox = impl_->obstacles.proximity(X.segment<3>(3 * i), 0.0);
     if (prox && prox->inside) worst = std::max(worst, prox->distance);
@@ -491,7 +506,12 @@ double ContactResolver::nodePenetration(const Eigen::VectorXd& X) const {
   return worst;
 }
 
-double ContactResolver::featurePenetration(const Eigen::VectorXd& X) const {
+double ContactResolver::featurePenetration(const Eigen::VectorXd& X, double t) const {
+  const double moving = moving_ ? moving_->featurePenetration(X, t) : 0.0;
+  return std::max(moving, staticFeaturePenetration(X));
+}
+
+double ContactResolver::staticFeaturePenetration(const Eigen::VectorXd& X) const {
   Impl& m = *impl_;
   // Every node that is near an obstacle gathers the features around it.
   m.near_nodes.clear();

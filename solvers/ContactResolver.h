@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/SpringNetwork.h"
+#include "geometry/ObstacleMotion.h"
 #include "geometry/ObstacleSet.h"
 
 namespace softpath::solvers {
@@ -31,6 +32,7 @@ struct NodeContact {
   // the step is the normal force the contact exerted, which friction takes (solvers/Friction.h).
   Eigen::Vector3d velocity_normal = Eigen::Vector3d::Zero();
   double removed_speed = 0;
+  Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();  // the obstacle's, at `point`
 };
 
 // An obstacle feature point (a sharp vertex, or a sample along a sharp edge) at or near a robot
@@ -53,6 +55,8 @@ struct ContactStats {
   double min_clearance = 0;        // smallest node distance to an obstacle (inf: none near)
 };
 
+class MovingContact;
+
 class ContactResolver {
  public:
   ContactResolver(const geometry::ObstacleSet& obstacles, const core::SpringNetwork& robot,
@@ -71,19 +75,27 @@ class ContactResolver {
   // with that face.
   const std::vector<FaceContact>& nearbyFeatures() const;
   void setReportNearby(bool report);
-  // X_prev: node positions at the start of the step (outside every obstacle); X, V: after the
-  // integrator, corrected in place.
-  ContactStats resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V);
+  // A moving obstacle (solvers/MovingContact.h), resolved after the static ones at the step's
+  // times; it must outlive the resolver.
+  void addMoving(const geometry::MovingObstacle& obstacle);
+  // X_prev: node positions at the start of the step, time t_prev (outside every obstacle); X, V:
+  // after the integrator, at time t, corrected in place. The times only place moving obstacles.
+  ContactStats resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V,
+                       double t_prev = 0, double t = 0);
 
-  // Independent measurements of a configuration (used for frames read back and for tests).
-  double nodePenetration(const Eigen::VectorXd& X) const;
-  double featurePenetration(const Eigen::VectorXd& X) const;
+  // Independent measurements of a configuration at time t (used for frames read back and for
+  // tests).
+  double nodePenetration(const Eigen::VectorXd& X, double t = 0) const;
+  double featurePenetration(const Eigen::VectorXd& X, double t = 0) const;
   int numFeaturePoints() const;
 
  private:
+  ContactStats resolveStatic(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, Eigen::VectorXd& V);
+  double staticFeaturePenetration(const Eigen::VectorXd& X) const;
   struct Impl;
   std::unique_ptr<Impl> impl_;
   double tolerance_;
+  std::unique_ptr<MovingContact> moving_;
 };
 
 }  // namespace softpath::solvers

@@ -27,6 +27,8 @@ struct FrictionContact {
   int node = -1;
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, out of the obstacle
   double normal_force = 0;                            // lambda >= 0
+  // The obstacle's velocity at the contact: friction acts on the slip relative to it.
+  Eigen::Vector3d surface_velocity = Eigen::Vector3d::Zero();
 };
 
 // The scalar profile in the slip speed y >= 0, for normal force 1: mu(y) f1(y), its derivative

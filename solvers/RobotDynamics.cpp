@@ -36,14 +36,16 @@ void RobotDynamics::evaluate(const Eigen::Ref<const Eigen::VectorXd>& X,
         out.force.segment<3>(3 * p.nodes[k]) -= p.stiffness * gap * p.weights[k] * p.normal;
   }
   for (const FrictionContact& c : friction_contacts_)
-    out.force.segment<3>(3 * c.node) -= frictionGradient(friction_, c, V.segment<3>(3 * c.node));
+    out.force.segment<3>(3 * c.node) -=
+        frictionGradient(friction_, c, V.segment<3>(3 * c.node) - c.surface_velocity);
 }
 
 void RobotDynamics::addFrictionDamping(const Eigen::Ref<const Eigen::VectorXd>& V, double scale,
                                        SparseMatrix& A) const {
   double* values = A.valuePtr();
   for (const FrictionContact& c : friction_contacts_) {
-    const Eigen::Matrix3d S = scale * frictionSecant(friction_, c, V.segment<3>(3 * c.node));
+    const Eigen::Matrix3d S =
+        scale * frictionSecant(friction_, c, V.segment<3>(3 * c.node) - c.surface_velocity);
     for (int col = 0; col < 3; ++col)
       for (int row = 0; row < 3; ++row)
         values[slotOf(A, 3 * c.node + row, 3 * c.node + col)] += S(row, col);

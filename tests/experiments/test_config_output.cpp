@@ -129,6 +129,27 @@ TEST(ConfigLoader, YamlRoundTripGivesTheSameConfig) {
   }
 }
 
+TEST(ConfigLoader, ObstacleMotionRoundTripsWithOnlyItsKindsKeys) {
+  const ExperimentConfig c =
+      parse(kMinimal + "obstacles:\n  - box: {min: [0, 0, 0], max: [1, 1, 1]}\n"
+                       "    motion: {period: 4, keyframes: [{t: 0}, {t: 2, translation: [0, 2, 0], "
+                       "rotation: [0, 0, 45]}]}\n  - sphere: {}\n"
+                       "    motion: {angular_velocity: [0, 0, 30], pivot: [1, 0, 0]}\n"
+                       "  - sphere: {}\n");
+  ASSERT_TRUE(c.obstacles[0].motion && c.obstacles[1].motion);
+  EXPECT_FALSE(c.obstacles[2].motion);
+  ASSERT_EQ(c.obstacles[0].motion->keyframes.size(), 2u);
+  EXPECT_EQ(c.obstacles[0].motion->keyframes[1].rotation_deg, Eigen::Vector3d(0, 0, 45));
+  EXPECT_EQ(c.obstacles[0].motion->period, 4);
+  EXPECT_EQ(c.obstacles[1].motion->pivot, Eigen::Vector3d(1, 0, 0));
+  const nlohmann::json j = configToJson(c);
+  EXPECT_FALSE(j["obstacles"][0]["motion"].contains("velocity"));
+  EXPECT_FALSE(j["obstacles"][1]["motion"].contains("keyframes"));
+  EXPECT_FALSE(j["obstacles"][2].contains("motion"));
+  EXPECT_EQ(configToJson(parseConfig(j.dump(), "r.json", "/")), j);
+  EXPECT_EQ(configToJson(parseConfig(configToYaml(c), "r.yaml", "/")), j);
+}
+
 TEST(ConfigLoader, AutoValuesSurviveTheRoundTrip) {
   const ExperimentConfig c = richConfig();
   const nlohmann::json j = configToJson(c);
@@ -206,6 +227,12 @@ TEST(ConfigLoader, KnownKeysMatchWhatTheLoaderWrites) {
   leafPaths(configToJson(parse(kMinimal)), "", written);
   leafPaths(configToJson(parse(kMinimal + "  shape: {mesh: meshes/robot.obj}\n")), "", written);
   leafPaths(configToJson(parse(kMinimal + "  shape: {rod: {length: 2}}\n")), "", written);
+  // Both kinds of obstacle motion.
+  leafPaths(configToJson(parse(kMinimal +
+                               "obstacles:\n  - sphere: {}\n    motion: {velocity: [1, 0, 0]}\n"
+                               "  - sphere: {}\n    motion: {period: 2, keyframes: [{t: 0}, "
+                               "{t: 1, translation: [1, 0, 0], rotation: [0, 0, 90]}]}\n")),
+            "", written);
   for (const auto& w : written) EXPECT_TRUE(key_set.count(w)) << "written but unknown: " << w;
   for (const auto& k : keys) {
     const bool is_leaf = std::none_of(keys.begin(), keys.end(), [&](const std::string& o) {
