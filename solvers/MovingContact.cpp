@@ -72,24 +72,28 @@ void MovingContact::resolve(const Eigen::VectorXd& X_prev, Eigen::VectorXd& X, E
   }
 }
 
-double MovingContact::nodePenetration(const Eigen::VectorXd& X, double t) const {
+double MovingContact::worstInRest(
+    const Eigen::VectorXd& X, double t,
+    const std::function<double(const ContactResolver&, const Eigen::VectorXd&)>& measure) const {
   double worst = 0;
   Eigen::VectorXd rest;
   for (const Body& body : bodies_) {
     toRest(body.obstacle->motion.pose(t), X, rest);
-    worst = std::max(worst, body.resolver->nodePenetration(rest));
+    worst = std::max(worst, measure(*body.resolver, rest));
   }
   return worst;
 }
 
+double MovingContact::nodePenetration(const Eigen::VectorXd& X, double t) const {
+  return worstInRest(X, t, [](const ContactResolver& r, const Eigen::VectorXd& rest) {
+    return r.nodePenetration(rest);
+  });
+}
+
 double MovingContact::featurePenetration(const Eigen::VectorXd& X, double t) const {
-  double worst = 0;
-  Eigen::VectorXd rest;
-  for (const Body& body : bodies_) {
-    toRest(body.obstacle->motion.pose(t), X, rest);
-    worst = std::max(worst, body.resolver->featurePenetration(rest));
-  }
-  return worst;
+  return worstInRest(X, t, [](const ContactResolver& r, const Eigen::VectorXd& rest) {
+    return r.featurePenetration(rest);
+  });
 }
 
 }  // namespace softpath::solvers

@@ -7,6 +7,7 @@
 // node's motion relative to the obstacle, so a wall sweeping over a node catches it, and the
 // velocity that contact removes is the inward velocity relative to the obstacle.
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -38,6 +39,10 @@ class MovingContact {
     std::unique_ptr<ContactResolver> resolver;
   };
   // X at the obstacle's pose at t, in its rest frame.
+  // The largest of `measure` over the obstacles, each on X taken into its frame at t.
+  double worstInRest(
+      const Eigen::VectorXd& X, double t,
+      const std::function<double(const ContactResolver&, const Eigen::VectorXd&)>& measure) const;
   void toRest(const geometry::RigidPose& pose, const Eigen::VectorXd& X,
               Eigen::VectorXd& out) const;
 

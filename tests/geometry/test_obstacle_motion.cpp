@@ -42,7 +42,7 @@ TEST(ObstacleMotion, ConstantVelocityTurnsAboutItsPivot) {
   EXPECT_TRUE(p.apply(pivot + Eigen::Vector3d(1, 0, 0))
                   .isApprox(pivot + v + Eigen::Vector3d(0, 1, 0), 1e-12));
   for (double t : {0.0, 0.3, 2.7})
-    for (const Eigen::Vector3d x : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, -1, 2)})
+    for (const Eigen::Vector3d& x : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, -1, 2)})
       EXPECT_LT((m.pointVelocity(x, t) - differenced(m, x, t)).norm(), 1e-6) << "t " << t;
 }
 
@@ -63,7 +63,7 @@ TEST(ObstacleMotion, KeyframesInterpolateHoldAndRepeat) {
   EXPECT_TRUE(looped.pose(6.5).translation.isApprox(once.pose(0.5).translation, 1e-12));
   EXPECT_TRUE(looped.pose(6.5).rotation.isApprox(once.pose(0.5).rotation, 1e-12));
   for (double t : {0.25, 0.75, 1.5, 2.9, 3.4})
-    for (const Eigen::Vector3d x : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, -2, 0.5)})
+    for (const Eigen::Vector3d& x : {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, -2, 0.5)})
       EXPECT_LT((looped.pointVelocity(x, t) - differenced(looped, x, t)).norm(), 1e-6) << "t " << t;
 }
 

@@ -88,7 +88,8 @@ TEST(MovingContact, MovingObstacleFarAwayLeavesTheStepBitForBit) {
   Eigen::VectorXd X1 = X, V1 = V, X2 = X, V2 = V;
   const auto s1 = alone.resolve(Xp, X1, V1);
   const auto s2 = with.resolve(Xp, X2, V2, 1.0, 1.005);
-  EXPECT_GT(s1.projections, 0);
+  EXPECT_GT(s1.swept_entries, 0);  // the floor caught nodes moving into it
+  EXPECT_EQ(s1.swept_entries, s2.swept_entries);
   EXPECT_EQ(s1.projections, s2.projections);
   EXPECT_TRUE(X1 == X2);
   EXPECT_TRUE(V1 == V2);
