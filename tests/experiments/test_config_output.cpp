@@ -131,11 +131,12 @@ TEST(ConfigLoader, YamlRoundTripGivesTheSameConfig) {
 
 TEST(ConfigLoader, ObstacleMotionRoundTripsWithOnlyItsKindsKeys) {
   const ExperimentConfig c =
-      parse(kMinimal + "obstacles:\n  - box: {min: [0, 0, 0], max: [1, 1, 1]}\n"
-                       "    motion: {period: 4, keyframes: [{t: 0}, {t: 2, translation: [0, 2, 0], "
-                       "rotation: [0, 0, 45]}]}\n  - sphere: {}\n"
-                       "    motion: {angular_velocity: [0, 0, 30], pivot: [1, 0, 0]}\n"
-                       "  - sphere: {}\n");
+      parse(kMinimal +
+            "obstacles:\n  - box: {min: [0, 0, 0], max: [1, 1, 1]}\n"
+            "    motion: {period: 4, keyframes: [{t: 0}, {t: 2, translation: [0, 2, 0], "
+            "rotation: [0, 0, 45]}]}\n  - sphere: {}\n"
+            "    motion: {angular_velocity: [0, 0, 30], pivot: [1, 0, 0]}\n"
+            "  - sphere: {}\n");
   ASSERT_TRUE(c.obstacles[0].motion && c.obstacles[1].motion);
   EXPECT_FALSE(c.obstacles[2].motion);
   ASSERT_EQ(c.obstacles[0].motion->keyframes.size(), 2u);
