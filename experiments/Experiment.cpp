@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 
 #include "core/Error.h"
@@ -466,6 +467,29 @@ std::string summaryLine(const core::ExperimentConfig& cfg, const RunOptions& opt
   return out;
 }
 
+// Clearance along a link, sampled at a quarter of the robot's radius (exact distances).
+std::function<double(int, int)> linkClearance(const PreparedExperiment& e,
+                                              const planning::Roadmap& roadmap) {
+  const double step = 0.25 * e.resolved.radius;
+  return [&e, &roadmap, step](int a, int b) {
+    const Eigen::Vector3d pa = roadmap.milestone(a).position, pb = roadmap.milestone(b).position;
+    const int samples = 1 + static_cast<int>(std::ceil((pb - pa).norm() / step));
+    double c = std::numeric_limits<double>::infinity();
+    for (int k = 0; k <= samples; ++k)
+      c = std::min(c, e.obstacles.clearance(pa + (pb - pa) * (double(k) / samples)));
+    return c;
+  };
+}
+
+// The moving obstacles' rest meshes and their poses at every written frame.
+void writeMovingObstacles(OutputWriter& out, const PreparedExperiment& e, int steps) {
+  for (const geometry::MovingObstacle& m : e.moving)
+    out.writeMesh("moving_" + std::to_string(m.index) + ".obj", m.rest.merged());
+  if (!e.moving.empty())
+    out.writeJson("moving_obstacles.json", movingFramesJson(e.moving, e.config.simulation.dt, steps,
+                                                            e.config.output.frames_every));
+}
+
 }  // namespace
 
 RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
@@ -511,16 +535,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   if (builder->regrows())
     path_query.setRegrow(
         [&](const planning::RegrowRequest& r) { return builder->regrow(roadmap, r, stop); });
-  // Clearance along a link, sampled at a quarter of the robot's radius (exact distances).
-  const double clearance_step = 0.25 * e.resolved.radius;
-  path_query.setLinkClearance([&](int a, int b) {
-    const Eigen::Vector3d pa = roadmap.milestone(a).position, pb = roadmap.milestone(b).position;
-    const int samples = 1 + static_cast<int>(std::ceil((pb - pa).norm() / clearance_step));
-    double c = std::numeric_limits<double>::infinity();
-    for (int k = 0; k <= samples; ++k)
-      c = std::min(c, e.obstacles.clearance(pa + (pb - pa) * (double(k) / samples)));
-    return c;
-  });
+  path_query.setLinkClearance(linkClearance(e, roadmap));
   auto volume_method = solvers::VolumeMethod::create(cfg.volume);
   path_query.setVolumeMethod(volume_method.get());
   const Eigen::VectorXd X0 = robot.restPositions();
@@ -540,11 +555,7 @@ RunSummary runExperiment(PreparedExperiment& e, const RunOptions& options) {
   if (recorder.measured_frames == 0) recorder.measureExactVolume(r.X);
   out.flush();
   out.writeRoadmap(roadmap, query.start, query.goal, recorder.paths);
-  for (const geometry::MovingObstacle& m : e.moving)
-    out.writeMesh("moving_" + std::to_string(m.index) + ".obj", m.rest.merged());
-  if (!e.moving.empty())
-    out.writeJson("moving_obstacles.json",
-                  movingFramesJson(e.moving, cfg.simulation.dt, r.steps, cfg.output.frames_every));
+  writeMovingObstacles(out, e, r.steps);
 
   times.total_s = secondsSince(t_total);
   const nlohmann::json j = resultJson(e, roadmap, query, r, recorder, times);
