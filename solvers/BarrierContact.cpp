@@ -1,9 +1,9 @@
 // contact.model: barrier (solvers/ContactModel.h, docs/contact.md#the-barrier-inside-the-step).
 // Before each step, the pairs between the robot's and the static obstacles' surfaces closer than
 // dhat (the contact tolerance) go into the implicit solve as IPC's log barrier: robot nodes
-// against obstacle triangles, obstacle vertices against robot faces, robot edges against sharp
-// obstacle edges (an edge can only cut into a convex obstacle across a sharp edge; elsewhere one
-// of its nodes would be inside). After it, the additive CCD bound over the pairs the step could
+// against obstacle triangles, obstacle vertices against robot faces, robot edges against every
+// obstacle edge (a robot edge sags into a tessellated sphere between its vertices as it does
+// across a box's corner). After it, the additive CCD bound over the pairs the step could
 // bring together scales the step's displacement so that none of them closes below a tenth of its
 // distance. Pairs already through each other (a node inside an obstacle, an obstacle vertex
 // behind a robot face, a robot edge whose closest point is inside) are left out of both: the
@@ -79,6 +79,10 @@ bool near(double squared_distance, double reach) {
   return squared_distance > 0 && squared_distance < reach * reach;
 }
 
+bool lexLess(const Vec3& a, const Vec3& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
 // The step keeps at least this fraction of every pair's distance (the CCD bound's `keep`).
 constexpr double kKeepDistance = 0.1;
 
@@ -117,7 +121,7 @@ class BarrierContact final : public ContactModel {
   double dhat_, kappa_;
   std::vector<Vec3> vertices_;                  // obstacle vertices, each position once
   std::vector<std::array<Vec3, 3>> triangles_;  // obstacle triangles
-  std::vector<std::pair<Vec3, Vec3>> edges_;    // sharp obstacle edges
+  std::vector<std::pair<Vec3, Vec3>> edges_;    // obstacle edges, each once
   SampleGrid vertex_grid_, triangle_grid_, edge_grid_;
   std::vector<std::pair<int, int>> robot_edges_;  // each edge of the robot's faces once
   std::vector<int> stamp_;
@@ -145,9 +149,7 @@ BarrierContact::BarrierContact(const ContactModelContext& c)
     throw core::InputError("contact.model: 'barrier' needs contact.tolerance > 0 (its dhat)");
   const core::TriangleMesh& mesh = c.obstacles.merged();
   for (int v = 0; v < mesh.numVertices(); ++v) vertices_.push_back(mesh.vertex(v));
-  std::sort(vertices_.begin(), vertices_.end(), [](const Vec3& a, const Vec3& b) {
-    return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-  });
+  std::sort(vertices_.begin(), vertices_.end(), lexLess);
   vertices_.erase(std::unique(vertices_.begin(), vertices_.end()), vertices_.end());
   for (int v = 0; v < static_cast<int>(vertices_.size()); ++v)
     vertex_grid_.addPoint(vertices_[v], v);
@@ -156,15 +158,26 @@ BarrierContact::BarrierContact(const ContactModelContext& c)
         {mesh.vertex(mesh.F(f, 0)), mesh.vertex(mesh.F(f, 1)), mesh.vertex(mesh.F(f, 2))});
     triangle_grid_.addTriangle(triangles_[f][0], triangles_[f][1], triangles_[f][2], f);
   }
-  if (!c.obstacles.empty()) {
-    std::vector<int> sharp_vertices;
-    std::vector<std::pair<int, int>> sharp_edges;
-    c.obstacles.sharpFeaturesIn(c.obstacles.bounds(), sharp_vertices, sharp_edges);
-    for (const auto& [a, b] : sharp_edges) {
-      const int e = static_cast<int>(edges_.size());
-      edges_.emplace_back(mesh.vertex(a), mesh.vertex(b));
-      edge_grid_.addSegment(mesh.vertex(a), mesh.vertex(b), e);
+  // Every obstacle edge once, by its ends' positions (parts added as separate meshes may repeat
+  // a vertex), smooth ones too: a robot edge sags between a sphere's vertices as it does across a
+  // box's corner.
+  const auto id = [&](int v) {
+    const Vec3 p = mesh.vertex(v);
+    return static_cast<int>(std::lower_bound(vertices_.begin(), vertices_.end(), p, lexLess) -
+                            vertices_.begin());
+  };
+  std::vector<std::pair<int, int>> obstacle_edges;
+  for (int f = 0; f < mesh.numFaces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = id(mesh.F(f, k)), b = id(mesh.F(f, (k + 1) % 3));
+      if (a != b) obstacle_edges.emplace_back(std::min(a, b), std::max(a, b));
     }
+  std::sort(obstacle_edges.begin(), obstacle_edges.end());
+  obstacle_edges.erase(std::unique(obstacle_edges.begin(), obstacle_edges.end()),
+                       obstacle_edges.end());
+  for (const auto& [a, b] : obstacle_edges) {
+    edge_grid_.addSegment(vertices_[a], vertices_[b], static_cast<int>(edges_.size()));
+    edges_.emplace_back(vertices_[a], vertices_[b]);
   }
   const core::Faces& F = robot_.faces();
   for (int f = 0; f < F.rows(); ++f)
@@ -210,7 +223,7 @@ void BarrierContact::gatherFaces(const Eigen::VectorXd& X, double reach,
   }
 }
 
-// Robot edges against sharp obstacle edges, mollified by their rest lengths.
+// Robot edges against obstacle edges, mollified by their rest lengths.
 void BarrierContact::gatherEdges(const Eigen::VectorXd& X, double reach,
                                  std::vector<BarrierPair>& out) {
   const Eigen::VectorXd& rest = robot_.restPositions();

@@ -1,6 +1,7 @@
 // contact.model: barrier (solvers/ContactModel.h, BarrierEnergy.h). The barrier assembled over
 // the whole robot against finite differences of its total energy, with pairs of all three kinds
 // (robot node and obstacle face, obstacle vertex and robot face, robot edge and obstacle edge),
+// near a box's corner and near a smooth sphere (whose edges, none sharp, take edge-edge pairs),
 // and entering the dynamics' forces, energy and stiffness; a ball thrown at dt 0.05 onto a plate
 // 0.002 thick stays above it in every step; a post's top vertices pressing into the ball's
 // underside stay outside it in every step (checked by the frame check's winding numbers).
@@ -8,6 +9,8 @@
 
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "core/Error.h"
 #include "geometry/ObstacleSet.h"
@@ -42,24 +45,30 @@ Mesh toMesh(const core::TriangleMesh& m) {
   return out;
 }
 
-// The ball's underside just above a post's top corner: every kind of pair within dhat.
-TEST(BarrierContact, AssembledOverTheRobotMatchesFiniteDifferencesOfTheTotalEnergy) {
+struct PairCounts {
+  int node_face = 0, vertex_face = 0, edge_edge = 0;
+};
+
+// The barrier over the ball (nodes jittered: no ties between features) near `scene`, checked
+// against central differences of its total energy; returns its pairs by kind. The projected
+// Hessian is PSD; `indefinite`: the exact one is not (so the projection is needed).
+PairCounts checkAssembledAgainstFiniteDifferences(const core::TriangleMesh& scene,
+                                                  bool indefinite) {
   test_support::PressureBall ball(200.0, 2.0, 2);
-  const core::TriangleMesh post = geometry::box({-0.6, -0.6, -3.0}, {0.0, 0.0, -1.02});
-  const geometry::ObstacleSet obstacles = finalized(post, ball.net);
+  const geometry::ObstacleSet obstacles = finalized(scene, ball.net);
   const double dhat = 0.1, dt = 0.01;
   auto model = solvers::ContactModel::create("barrier", {obstacles, ball.net, dhat, dt});
   Eigen::VectorXd X = ball.net.restPositions();
-  X += 0.003 * Eigen::VectorXd::Random(X.size());  // generic: no ties between features
+  X += 0.003 * Eigen::VectorXd::Random(X.size());
   model->beforeStep(ball.dyn, X);
   const solvers::BarrierEnergy* barrier = ball.dyn.barrier();
-  ASSERT_NE(barrier, nullptr);
-  int node_face = 0, vertex_face = 0, edge_edge = 0;
+  PairCounts count;
+  if (barrier == nullptr) {
+    ADD_FAILURE() << "no barrier set";
+    return count;
+  }
   for (const solvers::BarrierPair& p : barrier->pairs())
-    (p.edge_edge ? edge_edge : p.nodes[0] >= 0 ? node_face : vertex_face) += 1;
-  EXPECT_GT(node_face, 0);
-  EXPECT_GT(vertex_face, 0);
-  EXPECT_GT(edge_edge, 0);
+    (p.edge_edge ? count.edge_edge : p.nodes[0] >= 0 ? count.node_face : count.vertex_face) += 1;
   EXPECT_DOUBLE_EQ(barrier->kappa(), ball.net.totalMass() / ball.net.numNodes() / (dt * dt));
 
   const int n = static_cast<int>(X.size());
@@ -87,8 +96,10 @@ TEST(BarrierContact, AssembledOverTheRobotMatchesFiniteDifferencesOfTheTotalEner
   // The projected Hessian is PSD and differs from the exact one (which is indefinite).
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(P).eigenvalues().minCoeff(),
             -1e-9 * P.norm());
-  EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff(),
-            -1e-6 * H.norm());
+  if (indefinite) {
+    EXPECT_LT(Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(H).eigenvalues().minCoeff(),
+              -1e-6 * H.norm());
+  }
 
   // In the dynamics: force, potential and stiffness carry exactly the barrier's share.
   const Eigen::VectorXd V = Eigen::VectorXd::Zero(n);
@@ -106,6 +117,32 @@ TEST(BarrierContact, AssembledOverTheRobotMatchesFiniteDifferencesOfTheTotalEner
   EXPECT_LT((without.force - with.force - g).norm(), 1e-9 * (1 + g.norm()));
   EXPECT_NEAR(e_with - ball.dyn.potentialEnergy(X), e_barrier, 1e-9 * (1 + std::abs(e_with)));
   EXPECT_LT((Eigen::MatrixXd(K_with - K_without) - P).norm(), 1e-9 * (1 + P.norm()));
+  return count;
+}
+
+// The ball's underside just above a post's top corner: every kind of pair within dhat.
+TEST(BarrierContact, AssembledOverTheRobotMatchesFiniteDifferencesOfTheTotalEnergy) {
+  const PairCounts c = checkAssembledAgainstFiniteDifferences(
+      geometry::box({-0.6, -0.6, -3.0}, {0.0, 0.0, -1.02}), true);
+  EXPECT_GT(c.node_face, 0);
+  EXPECT_GT(c.vertex_face, 0);
+  EXPECT_GT(c.edge_edge, 0);
+}
+
+// A smooth obstacle, a coarser sphere just under the ball: its edges, none of them sharp, take
+// edge-edge pairs with the ball's edges as well.
+TEST(BarrierContact, SmoothObstacleEdgesTakeEdgeEdgePairs) {
+  const core::TriangleMesh sphere = geometry::icosphere(0.9, 2, {0.05, 0.03, -1.94});
+  geometry::ObstacleSet smooth;
+  smooth.add(sphere);
+  smooth.finalize(0.1, 0.2);
+  std::vector<int> sharp_vertices;
+  std::vector<std::pair<int, int>> sharp_edges;
+  smooth.sharpFeaturesIn(smooth.bounds(), sharp_vertices, sharp_edges);
+  ASSERT_TRUE(sharp_edges.empty());  // no edge of it is sharp
+  const PairCounts c = checkAssembledAgainstFiniteDifferences(sphere, false);
+  EXPECT_GT(c.node_face, 0);
+  EXPECT_GT(c.edge_edge, 0);
 }
 
 struct Drop {
