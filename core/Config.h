@@ -116,12 +116,16 @@ struct SpringsConfig {
 // membrane of St. Venant-Kirchhoff triangles whose moduli are per unit area, so that the same
 // material behaves the same at any mesh resolution.
 struct MaterialConfig {
+  // A measured material (core/MaterialPresets.h) whose values the loader puts in before reading
+  // the section's other keys, so that explicit keys override it; "none": no preset.
+  std::string preset = "none";
   MaterialModel model = MaterialModel::kSprings;
   // Young's modulus [Pa] and shell thickness [L] of the membrane; their product is its stretch
   // modulus. auto: the stretch modulus of the spring network's lattice, 2 k_edge / sqrt(3).
   double youngs_modulus = kAuto;
   double thickness = kAuto;    // auto: 1 (youngs_modulus is then the stretch modulus itself)
   double poisson = 1.0 / 3.0;  // the spring lattice's; in [0, 0.5)
+  double density = kAuto;      // [kg/L^3]; robot.mass: auto is density x thickness x area
 };
 
 struct PressureConfig {
@@ -138,7 +142,7 @@ struct RobotConfig {
   RobotShapeConfig shape;
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
-  double mass = 1.0;
+  double mass = 1.0;  // total; auto: robot.material.density x thickness x surface area
   SpringsConfig springs;
   MaterialConfig material;
   PressureConfig pressure;

@@ -1,6 +1,7 @@
 #include "core/ConfigFields.h"
 
 #include "core/Error.h"
+#include "core/MaterialPresets.h"
 
 namespace softpath::core {
 
@@ -78,6 +79,12 @@ const FieldTable<MaterialConfig>& materialFields() {
       "robot.material",
       "The skin's material.",
       {
+          choiceField<MaterialConfig>(
+              "preset", &MaterialConfig::preset, materialPresetChoices,
+              "A measured material in SI units (docs/materials.md, with the sources): its "
+              "Young's modulus [Pa], Poisson's ratio, density [kg/m³] and a typical thickness [m], "
+              "and `model: membrane`. The other keys of this section, when given, override the "
+              "preset's values. *none*: no preset."),
           enumField<MaterialConfig>(
               "model", &MaterialConfig::model,
               "*springs*: the paper's mass-spring network, a spring of k_edge on every edge. "
@@ -98,6 +105,9 @@ const FieldTable<MaterialConfig>& materialFields() {
           numberField<MaterialConfig>("poisson", &MaterialConfig::poisson, Bound::NonNegative, "",
                                       "Poisson's ratio of the membrane, below 0.5; 1/3 is the "
                                       "spring lattice's."),
+          autoField<MaterialConfig>("density", &MaterialConfig::density, Bound::Positive, "kg/L³",
+                                    "Density of the skin, used by `robot.mass: auto` (mass = "
+                                    "density × `thickness` × surface area). *auto*: none given."),
       }};
   return table;
 }
@@ -167,9 +177,12 @@ const FieldTable<RobotConfig>& robotFields() {
           required(
               vectorField<RobotConfig>("goal", &RobotConfig::goal, "L",
                                        "Centroid of the robot at the goal; inside the workspace.")),
-          numberField<RobotConfig>("mass", &RobotConfig::mass, Bound::Positive, "kg",
-                                   "Total mass, spread over the nodes by lumped area; at most "
-                                   "1e12 (mass-weighted sums overflow beyond)."),
+          autoField<RobotConfig>(
+              "mass", &RobotConfig::mass, Bound::Positive, "kg",
+              "Total mass, spread over the nodes by lumped area; at most 1e12 (mass-weighted sums "
+              "overflow beyond). *auto*: `robot.material.density` × `robot.material.thickness` × "
+              "the rest surface area (both must be given, e.g. by `robot.material.preset`); not "
+              "for a rod."),
       }};
   return table;
 }

@@ -94,6 +94,7 @@ void recordLocations(const Ctx& ctx, const YAML::Node& root, core::ExperimentCon
   record("workspace", node({"workspace"}));
   record("robot.start", node({"robot", "start"}));
   record("robot.goal", node({"robot", "goal"}));
+  record("robot.mass", node({"robot", "mass"}));
   record("robot.shape", node({"robot", "shape"}));
   record("robot.shape.mesh", node({"robot", "shape", "mesh"}));
   record("robot.shape.rod.radius", node({"robot", "shape", "rod", "radius"}));

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/InputLimits.h"
+#include "core/MaterialPresets.h"
 #include "experiments/ConfigAlternatives.h"
 #include "experiments/ConfigFields.h"
 #include "geometry/ConfigFields.h"
@@ -260,6 +261,20 @@ ConfigSection shapeSection() {
   return s;
 }
 
+// robot.material: a preset's values go in first, so that the section's other keys override them.
+ConfigSection materialSection() {
+  ConfigSection s = tableSection(
+      core::materialFields, [](auto& c) -> auto& { return c.robot.material; });
+  s.parse = [](const Section& top, core::ExperimentConfig& cfg) {
+    const Section material = sectionAt(top, {"robot", "material"});
+    std::string preset = cfg.robot.material.preset;
+    material.choice("preset", preset, core::materialPresetChoices());
+    core::applyMaterialPreset(preset, cfg.robot.material);
+    parseFields(material, cfg.robot.material, core::materialFields());
+  };
+  return s;
+}
+
 }  // namespace
 
 namespace {
@@ -287,8 +302,7 @@ const std::vector<ConfigSection>& configSections() {
           core::robotFields, [](auto& c) -> auto& { return c.robot; }, checkRobot),
       tableSection(
           core::springsFields, [](auto& c) -> auto& { return c.robot.springs; }),
-      tableSection(
-          core::materialFields, [](auto& c) -> auto& { return c.robot.material; }),
+      materialSection(),
       tableSection(
           core::pressureFields, [](auto& c) -> auto& { return c.robot.pressure; }),
       tableSection(

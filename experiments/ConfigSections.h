@@ -31,7 +31,7 @@ struct ConfigSection {
 
 const std::vector<ConfigSection>& configSections();
 
-// The Section at a dotted path below the top level ("" is the top level itself).
+// The Section at a path of names below the top level (none: the top level itself).
 Section sectionAt(const Section& top, const std::vector<std::string>& names);
 
 // A section that is one field table: `member` maps the config to the table's struct (a generic

@@ -82,7 +82,8 @@ void checkExplicitStability(PreparedExperiment& e, const core::ExperimentConfig&
 }  // namespace
 
 nlohmann::json resolvedToJson(const ResolvedParameters& r) {
-  nlohmann::json j = {{"radius", r.radius},
+  nlohmann::json j = {{"mass", r.mass},
+                      {"radius", r.radius},
                       {"edge_stiffness", r.edge_stiffness},
                       {"nRT", r.nRT},
                       {"goal_tolerance", r.goal_tolerance},

@@ -20,6 +20,7 @@ namespace softpath::experiments {
 // The numbers the simulation actually uses, after "auto" is resolved (written to result.json;
 // resolvedToJson in experiments/JsonForms.h).
 struct ResolvedParameters {
+  double mass = 0;            // robot.mass (auto: density x thickness x surface area)
   double radius = 0;          // characteristic radius R of the robot (sphere of its volume)
   double edge_stiffness = 0;  // springs.stiffness * mass
   double nRT = 0;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "core/Error.h"
+#include "core/InputLimits.h"
 #include "core/Rod.h"
 
 namespace softpath::experiments {
@@ -16,7 +17,7 @@ namespace {
 core::SpringNetworkParams networkParams(const core::ExperimentConfig& cfg, ResolvedParameters& r) {
   const core::RobotConfig& rc = cfg.robot;
   core::SpringNetworkParams p;
-  p.mass = rc.mass;
+  p.mass = r.mass;
   p.edge_stiffness = r.edge_stiffness;
   p.bending_fraction = rc.springs.bending;
   const core::MaterialConfig& m = rc.material;
@@ -46,17 +47,45 @@ core::SpringNetworkParams networkParams(const core::ExperimentConfig& cfg, Resol
   return p;
 }
 
+double surfaceArea(const core::TriangleMesh& m) {
+  double area = 0;
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+    const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+    area += 0.5 * (b - a).cross(c - a).norm();
+  }
+  return area;
+}
+
+// robot.mass, or for auto the skin's: density x thickness x rest surface area.
+double robotMass(const core::ExperimentConfig& cfg, const core::TriangleMesh& surface) {
+  const core::RobotConfig& rc = cfg.robot;
+  if (!core::isAuto(rc.mass)) return rc.mass;
+  const auto require = [&](double value, const char* key) {
+    if (core::isAuto(value))
+      throw core::InputError(cfg.where("robot.mass") + ": auto needs robot.material." + key +
+                             " (give it, or a robot.material.preset)");
+  };
+  require(rc.material.density, "density");
+  require(rc.material.thickness, "thickness");
+  const double mass = rc.material.density * rc.material.thickness * surfaceArea(surface);
+  if (!(mass >= core::kMinMass && mass <= core::kMaxMass))
+    throw core::InputError(cfg.where("robot.mass") + ": auto gives " + std::to_string(mass) +
+                           " (density x thickness x area), outside 1e-12 .. 1e12");
+  return mass;
+}
+
 // A closed robot: the network of its surface placed with its mass centroid at the start, and
 // its gas.
 void buildClosedRobot(PreparedExperiment& e) {
   const core::ExperimentConfig& cfg = e.config;
   const core::RobotConfig& rc = cfg.robot;
-  e.resolved.edge_stiffness = rc.springs.stiffness * rc.mass;
+  e.resolved.mass = robotMass(cfg, e.scene.robot);
+  e.resolved.edge_stiffness = rc.springs.stiffness * e.resolved.mass;
   if (!(e.resolved.edge_stiffness <= std::numeric_limits<double>::max()))
     throw core::InputError(cfg.where("robot.springs.stiffness") +
                            ": robot.springs.stiffness x robot.mass overflows (" +
-                           std::to_string(rc.springs.stiffness) + " x " + std::to_string(rc.mass) +
-                           ")");
+                           std::to_string(rc.springs.stiffness) + " x " +
+                           std::to_string(e.resolved.mass) + ")");
   const core::SpringNetworkParams params = networkParams(cfg, e.resolved);
   core::SpringNetwork rest(e.scene.robot, params);
   // Place the robot with its mass centroid at the start.
@@ -97,6 +126,8 @@ void buildRod(PreparedExperiment& e) {
   if (rc.material.model != core::MaterialModel::kSprings)
     refuse("robot.material.model", "a rod has no surface for a membrane");
   if (!core::isAuto(rc.pressure.nRT)) refuse("robot.pressure.nRT", "a rod holds no gas");
+  if (core::isAuto(rc.mass)) refuse("robot.mass", "auto needs a surface, and a rod has none");
+  e.resolved.mass = rc.mass;
   const core::RodParams p = rodParams(cfg, rc.start);
   e.robot = std::make_unique<core::SpringNetwork>(core::makeRod(p));
   e.resolved.radius = p.material.radius;
