@@ -13,6 +13,7 @@
 
 #include "core/Error.h"
 
+#include "solvers/CgProgress.h"
 #include "solvers/Integrator.h"
 #include "solvers/LinearSolver.h"
 #include "solvers/ShermanMorrison.h"
@@ -83,6 +84,7 @@ class ImplicitEuler final : public Integrator {
  private:
   static constexpr int kMaxReuseIterations = 8;
   static constexpr double kReuseTolerance = 1e-8;
+  static constexpr double kHopelessMargin = 100;
   static constexpr int kMaxChordIterations = 20;
   static constexpr double kChordTolerance = 1e-5;
   static constexpr int kMaxHalvings = 4;
@@ -239,6 +241,7 @@ class ImplicitEuler final : public Integrator {
     r_ = rhs_ - apply(dv_);
     int it = 0;
     if (r_.norm() > target) {
+      const double first = r_.norm();
       if (!solver_->solve(r_, z_)) return false;
       p_ = z_;
       double rz = r_.dot(z_);
@@ -248,6 +251,10 @@ class ImplicitEuler final : public Integrator {
         dv_ += alpha * p_;
         r_ -= alpha * Ap;
         if (r_.norm() <= target) break;
+        // Hopeless attempts stop early: each iteration costs a solve, an eighth of a
+        // factorisation at 10242 nodes (docs/performance.md#step-cost-at-each-size-in-ball-in-cup).
+        if (cgCannotReach(first, r_.norm(), target, it, kMaxReuseIterations, kHopelessMargin))
+          return false;
         if (!solver_->solve(r_, z_)) return false;
         const double rz_next = r_.dot(z_);
         p_ = z_ + (rz_next / rz) * p_;

@@ -8,6 +8,7 @@
 #include "core/PressureModel.h"
 #include "core/SpringNetwork.h"
 #include "geometry/Primitives.h"
+#include "solvers/CgProgress.h"
 #include "solvers/Integrator.h"
 #include "solvers/LinearSolver.h"
 #include "solvers/RobotDynamics.h"
@@ -289,6 +290,20 @@ TEST(Integrators, ReusingTheFactorGivesTheSameStepsWithFewerFactorisations) {
   EXPECT_LT((X1 - X2).norm(), 1e-7 * X1.norm());
   EXPECT_LT(factorisations, 50);
   EXPECT_GE(factorisations, 1);
+}
+
+TEST(Integrators, ReuseGivesUpOnlyWhenTheResidualCannotReachTheTarget) {
+  using solvers::cgCannotReach;
+  // Contracting tenfold per iteration from 1, 1e-8 is reached at iteration 8.
+  EXPECT_FALSE(cgCannotReach(1, 1e-2, 1e-8, 2, 8, 100));
+  // Fifty times short of the target at the cap is still worth the iterations ...
+  EXPECT_FALSE(cgCannotReach(1, 1e-2, 2e-10, 2, 8, 100));
+  // ... a thousand times is not.
+  EXPECT_TRUE(cgCannotReach(1, 1e-2, 1e-11, 2, 8, 100));
+  EXPECT_TRUE(cgCannotReach(1, 0.5, 1e-8, 2, 8, 100));    // stalling
+  EXPECT_TRUE(cgCannotReach(1, 2, 1e-8, 3, 8, 100));      // growing
+  EXPECT_FALSE(cgCannotReach(1, 0.9, 1e-8, 1, 8, 100));   // one iteration is no trend
+  EXPECT_FALSE(cgCannotReach(1, 1e-9, 1e-8, 3, 8, 100));  // already there
 }
 
 TEST(Integrators, ImplicitEulerEnergyNeverGrowsOnADampedFreeOscillation) {
