@@ -153,6 +153,10 @@ SquaredDistance edgeEdgeDistance(const ContactPoints& x) {
   return assemble(x, k.a, k.b);
 }
 
+double pointTriangleSquaredDistance(const ContactPoints& x) { return pointTriangleClosest(x).d2; }
+
+double edgeEdgeSquaredDistance(const ContactPoints& x) { return edgeEdgeClosest(x).d2; }
+
 BarrierProfile barrierProfile(double d, double dhat) {
   if (!(d < dhat)) return {};
   constexpr double inf = std::numeric_limits<double>::infinity();

@@ -36,6 +36,11 @@ SquaredDistance pointTriangleDistance(const ContactPoints& x);
 // is exact for parallel segments; the mollifier below removes the jump this leaves.
 SquaredDistance edgeEdgeDistance(const ContactPoints& x);
 
+// The same squared distances alone, without derivatives: for broad phases, which test many
+// candidate pairs and keep few.
+double pointTriangleSquaredDistance(const ContactPoints& x);
+double edgeEdgeSquaredDistance(const ContactPoints& x);
+
 // IPC's barrier b(d) = -(d - dhat)^2 ln(d / dhat) for 0 < d < dhat, 0 beyond: C2 at dhat and
 // infinite at contact, so a step that keeps the energy finite keeps the surfaces apart.
 struct BarrierProfile {

@@ -83,6 +83,21 @@ bool lexLess(const Vec3& a, const Vec3& b) {
   return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
 }
 
+// Pairs found by one broad phase, each with its squared distance.
+struct Gathered {
+  std::vector<BarrierPair> pairs;
+  std::vector<double> squared;
+  void add(const BarrierPair& p, double d2) {
+    pairs.push_back(p);
+    squared.push_back(d2);
+  }
+};
+
+// The one broad phase of a step reaches this many times the last step's largest node
+// displacement (and at least dhat), so that its pairs serve the CCD after the step as well as
+// the solve; a step that moves farther gathers again.
+constexpr double kMotionMargin = 1.5;
+
 // The step keeps at least this fraction of every pair's distance (the CCD bound's `keep`).
 constexpr double kKeepDistance = 0.1;
 
@@ -91,20 +106,16 @@ class BarrierContact final : public ContactModel {
   explicit BarrierContact(const ContactModelContext& c);
   std::string name() const override { return "barrier"; }
   bool needsLinearisedStep() const override { return true; }
-  void beforeStep(RobotDynamics& dynamics, const Eigen::VectorXd& X) override {
-    energy_.set(dhat_, kappa_, gather(X, dhat_));
-    dynamics.setBarrier(&energy_);
-  }
+  void beforeStep(RobotDynamics& dynamics, const Eigen::VectorXd& X) override;
   ContactModelStats afterStep(RobotDynamics& dynamics, const Eigen::VectorXd& X_prev,
                               Eigen::VectorXd& X, Eigen::VectorXd& V) override;
 
-  // Every pair closer than `reach` at X.
-  std::vector<BarrierPair> gather(const Eigen::VectorXd& X, double reach);
-
  private:
-  void gatherNodes(const Eigen::VectorXd& X, double reach, std::vector<BarrierPair>& out);
-  void gatherFaces(const Eigen::VectorXd& X, double reach, std::vector<BarrierPair>& out);
-  void gatherEdges(const Eigen::VectorXd& X, double reach, std::vector<BarrierPair>& out);
+  // Every pair closer than `reach` at X.
+  Gathered gather(const Eigen::VectorXd& X, double reach);
+  void gatherNodes(const Eigen::VectorXd& X, double reach, Gathered& out);
+  void gatherFaces(const Eigen::VectorXd& X, double reach, Gathered& out);
+  void gatherEdges(const Eigen::VectorXd& X, double reach, Gathered& out);
   // Visits each id of `grid` near the box once per call.
   template <class F>
   void candidates(const SampleGrid& grid, const Vec3& lo, const Vec3& hi, double reach, F&& visit) {
@@ -127,6 +138,9 @@ class BarrierContact final : public ContactModel {
   std::vector<int> stamp_;
   int round_ = 0;
   BarrierEnergy energy_;
+  Eigen::VectorXd start_;  // the step's start, where near_ was gathered
+  Gathered near_;          // the pairs closer than reach_ there
+  double reach_ = 0, last_motion_ = 0;
 };
 
 BarrierContact::BarrierContact(const ContactModelContext& c)
@@ -192,22 +206,20 @@ BarrierContact::BarrierContact(const ContactModelContext& c)
 }
 
 // Robot nodes against obstacle triangles.
-void BarrierContact::gatherNodes(const Eigen::VectorXd& X, double reach,
-                                 std::vector<BarrierPair>& out) {
+void BarrierContact::gatherNodes(const Eigen::VectorXd& X, double reach, Gathered& out) {
   for (int i = 0; i < robot_.numNodes(); ++i) {
     const Vec3 x = X.segment<3>(3 * i);
     if (obstacles_.isInside(x)) continue;  // through already: the projection's
     candidates(triangle_grid_, x, x, reach, [&](int t) {
       const core::ContactPoints p{x, triangles_[t][0], triangles_[t][1], triangles_[t][2]};
-      if (near(core::pointTriangleDistance(p).value, reach))
-        out.push_back({false, {i, -1, -1, -1}, p, 0});
+      const double d2 = core::pointTriangleSquaredDistance(p);
+      if (near(d2, reach)) out.add({false, {i, -1, -1, -1}, p, 0}, d2);
     });
   }
 }
 
 // Obstacle vertices against robot faces.
-void BarrierContact::gatherFaces(const Eigen::VectorXd& X, double reach,
-                                 std::vector<BarrierPair>& out) {
+void BarrierContact::gatherFaces(const Eigen::VectorXd& X, double reach, Gathered& out) {
   const core::Faces& F = robot_.faces();
   for (int f = 0; f < F.rows(); ++f) {
     const std::array<int, 3> n{F(f, 0), F(f, 1), F(f, 2)};
@@ -217,15 +229,14 @@ void BarrierContact::gatherFaces(const Eigen::VectorXd& X, double reach,
                  const core::ContactPoints p{vertices_[v], a, b, c};
                  // On the face's inner side the vertex is through it: the projection's.
                  if ((b - a).cross(c - a).dot(vertices_[v] - a) <= 0) return;
-                 if (near(core::pointTriangleDistance(p).value, reach))
-                   out.push_back({false, {-1, n[0], n[1], n[2]}, p, 0});
+                 const double d2 = core::pointTriangleSquaredDistance(p);
+                 if (near(d2, reach)) out.add({false, {-1, n[0], n[1], n[2]}, p, 0}, d2);
                });
   }
 }
 
 // Robot edges against obstacle edges, mollified by their rest lengths.
-void BarrierContact::gatherEdges(const Eigen::VectorXd& X, double reach,
-                                 std::vector<BarrierPair>& out) {
+void BarrierContact::gatherEdges(const Eigen::VectorXd& X, double reach, Gathered& out) {
   const Eigen::VectorXd& rest = robot_.restPositions();
   for (const auto& edge : robot_edges_) {
     // Plain names, not a structured binding: clang before 16 cannot capture those in a lambda.
@@ -233,35 +244,49 @@ void BarrierContact::gatherEdges(const Eigen::VectorXd& X, double reach,
     const Vec3 a = X.segment<3>(3 * i), b = X.segment<3>(3 * j);
     candidates(edge_grid_, a.cwiseMin(b), a.cwiseMax(b), reach, [&](int e) {
       const core::ContactPoints p{a, b, edges_[e].first, edges_[e].second};
+      const double d2 = core::edgeEdgeSquaredDistance(p);
+      if (!near(d2, reach)) return;
       const core::SquaredDistance D = core::edgeEdgeDistance(p);
-      if (!near(D.value, reach)) return;
       // The robot edge's closest point, from grad D = 2 ((1 - s) r, s r, ...): inside an
       // obstacle the edge cuts through it already, and the pair is the projection's.
       const double w0 = D.gradient.segment<3>(0).norm(), w1 = D.gradient.segment<3>(3).norm();
       const double s = w0 + w1 > 0 ? w1 / (w0 + w1) : 0.5;
       if (obstacles_.isInside((1 - s) * a + s * b)) return;
       const double rest_length = (rest.segment<3>(3 * i) - rest.segment<3>(3 * j)).norm();
-      out.push_back({true,
-                     {i, j, -1, -1},
-                     p,
-                     core::edgeEdgeMollifierThreshold(
-                         rest_length, (edges_[e].second - edges_[e].first).norm())});
+      out.add({true,
+               {i, j, -1, -1},
+               p,
+               core::edgeEdgeMollifierThreshold(rest_length,
+                                                (edges_[e].second - edges_[e].first).norm())},
+              d2);
     });
   }
 }
 
-std::vector<BarrierPair> BarrierContact::gather(const Eigen::VectorXd& X, double reach) {
-  std::vector<BarrierPair> pairs;
+Gathered BarrierContact::gather(const Eigen::VectorXd& X, double reach) {
+  Gathered pairs;
   gatherNodes(X, reach, pairs);
   gatherFaces(X, reach, pairs);
   gatherEdges(X, reach, pairs);
   return pairs;
 }
 
+void BarrierContact::beforeStep(RobotDynamics& dynamics, const Eigen::VectorXd& X) {
+  start_ = X;
+  reach_ = std::max(dhat_, kMotionMargin * last_motion_);
+  near_ = gather(X, reach_);
+  std::vector<BarrierPair> active;
+  for (std::size_t k = 0; k < near_.pairs.size(); ++k)
+    if (near_.squared[k] < dhat_ * dhat_) active.push_back(near_.pairs[k]);
+  energy_.set(dhat_, kappa_, std::move(active));
+  dynamics.setBarrier(&energy_);
+}
+
 // The largest fraction of the step X_prev -> X along which no pair that the step could bring
 // together closes below kKeepDistance of its distance at X_prev; X and V are scaled back to it.
 // The pairs are those closer at X_prev than the largest node displacement (the obstacles are
-// static, so no other pair can meet).
+// static, so no other pair can meet): the step's broad phase found them when it reached that
+// far, and a step that moved farther gathers again.
 ContactModelStats BarrierContact::afterStep(RobotDynamics& dynamics, const Eigen::VectorXd& X_prev,
                                             Eigen::VectorXd& X, Eigen::VectorXd& V) {
   dynamics.setBarrier(nullptr);
@@ -272,12 +297,16 @@ ContactModelStats BarrierContact::afterStep(RobotDynamics& dynamics, const Eigen
   const Eigen::VectorXd P = X - X_prev;
   double reach = 0;
   for (int i = 0; i < robot_.numNodes(); ++i) reach = std::max(reach, P.segment<3>(3 * i).norm());
+  last_motion_ = reach;
   if (!(reach > 0)) return stats;
+  if (reach > reach_ || X_prev != start_) near_ = gather(X_prev, reach);
   double t = 1;
-  for (const BarrierPair& pair : gather(X_prev, reach)) {
+  for (std::size_t k = 0; k < near_.pairs.size(); ++k) {
+    if (!(near_.squared[k] < reach * reach)) continue;
+    const BarrierPair& pair = near_.pairs[k];
     core::ContactPoints p{Vec3::Zero(), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-    for (int k = 0; k < 4; ++k)
-      if (pair.nodes[k] >= 0) p[k] = P.segment<3>(3 * pair.nodes[k]);
+    for (int m = 0; m < 4; ++m)
+      if (pair.nodes[m] >= 0) p[m] = P.segment<3>(3 * pair.nodes[m]);
     const core::ContactPoints x = energy_.points(pair, X_prev);
     t = std::min(t, pair.edge_edge ? core::edgeEdgeStepBound(x, p, kKeepDistance)
                                    : core::pointTriangleStepBound(x, p, kKeepDistance));

@@ -102,6 +102,22 @@ double sampledDistance(const ContactPoints& x, bool edge_edge) {
   return best;
 }
 
+// The broad phase's value-only distances are the full kernels' values.
+TEST(ContactKernels, ValueOnlyDistancesAreTheKernelsValues) {
+  for (bool ee : {false, true}) {
+    std::vector<ContactPoints> cases = configurations(ee);
+    for (const ContactPoints& x : ties()) cases.push_back(x);
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+      const ContactPoints& x = cases[k];
+      const double full = ee ? softpath::core::edgeEdgeDistance(x).value
+                             : softpath::core::pointTriangleDistance(x).value;
+      const double alone = ee ? softpath::core::edgeEdgeSquaredDistance(x)
+                              : softpath::core::pointTriangleSquaredDistance(x);
+      EXPECT_NEAR(alone, full, 1e-12 * (1 + full)) << k << (ee ? " edge-edge" : " point-triangle");
+    }
+  }
+}
+
 TEST(ContactKernels, DistancesAreTheMinimaOverBothFeatures) {
   for (bool ee : {false, true}) {
     const auto all = configurations(ee);
