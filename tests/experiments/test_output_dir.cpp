@@ -166,11 +166,29 @@ TEST(OutputDir, TheUsersOwnFilesStayAndOnlyTheRunsFramesAreReplaced) {
   EXPECT_TRUE(fs::exists(out / "frames" / "frame_000000.obj"));
 }
 
+// Waits until process `pid` blocks `sig` (its /proc status' SigBlk mask), or it ends, or 60 s
+// pass.
+bool waitUntilBlocked(pid_t pid, int sig) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::string status = "/proc/" + std::to_string(pid) + "/status";
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::ifstream in(status);
+    for (std::string line; std::getline(in, line);)
+      if (line.rfind("SigBlk:", 0) == 0 &&
+          (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1) & 1))
+        return true;
+    if (waitpid(pid, nullptr, WNOHANG) != 0) return false;
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  return false;
+}
+
 // A SIGTERM at several moments from the very start: the launcher blocks it before the program's
-// libraries load, so even the first milliseconds end with complete output and exit 1. (Before the
-// process has run its first instruction, which on a busy machine can take a millisecond or two
-// after exec, no program can catch it: a parent that must be sure starts it blocked, as sweep
-// does.)
+// libraries load, so even the first milliseconds end with complete output and exit 1. The moments
+// count from that block: before the process has run its first instruction, which on a busy
+// machine can take several milliseconds after fork, no program can catch it (a parent that must
+// be sure starts it blocked, as sweep does), so a clock started at fork would test the machine's
+// load, not the program.
 class EarlySignal : public ::testing::TestWithParam<int> {};
 
 TEST_P(EarlySignal, SigtermInTheFirstMillisecondsStillLeavesCompleteOutput) {
@@ -178,6 +196,7 @@ TEST_P(EarlySignal, SigtermInTheFirstMillisecondsStillLeavesCompleteOutput) {
   const fs::path out = s.path / "out";
   const pid_t pid = start(out, kLongRun, s.path / "run.log");
   ASSERT_GT(pid, 0);
+  ASSERT_TRUE(waitUntilBlocked(pid, SIGTERM)) << readFile(s.path / "run.log");
   std::this_thread::sleep_for(std::chrono::milliseconds(GetParam()));
   ASSERT_EQ(kill(pid, SIGTERM), 0);
   const int status = waitOrKill(pid, std::chrono::seconds(120));
@@ -191,7 +210,7 @@ TEST_P(EarlySignal, SigtermInTheFirstMillisecondsStillLeavesCompleteOutput) {
   EXPECT_FALSE(fs::exists(out / ".softpath-staging"));
 }
 
-INSTANTIATE_TEST_SUITE_P(Moments, EarlySignal, ::testing::Values(5, 10, 20, 50, 100),
+INSTANTIATE_TEST_SUITE_P(Moments, EarlySignal, ::testing::Values(0, 5, 10, 20, 50, 100),
                          [](const ::testing::TestParamInfo<int>& info) {
                            return "After" + std::to_string(info.param) + "ms";
                          });
