@@ -155,7 +155,15 @@ SquaredDistance edgeEdgeDistance(const ContactPoints& x) {
 
 double pointTriangleSquaredDistance(const ContactPoints& x) { return pointTriangleClosest(x).d2; }
 
-double edgeEdgeSquaredDistance(const ContactPoints& x) { return edgeEdgeClosest(x).d2; }
+double edgeEdgeSquaredDistance(const ContactPoints& x, double* s) {
+  const Closest k = edgeEdgeClosest(x);
+  if (s) {
+    *s = 0;
+    for (int j = 0; j < k.a.n; ++j)
+      if (k.a.idx[j] == 1) *s += k.a.w[j];
+  }
+  return k.d2;
+}
 
 BarrierProfile barrierProfile(double d, double dhat) {
   if (!(d < dhat)) return {};

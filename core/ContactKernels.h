@@ -37,9 +37,10 @@ SquaredDistance pointTriangleDistance(const ContactPoints& x);
 SquaredDistance edgeEdgeDistance(const ContactPoints& x);
 
 // The same squared distances alone, without derivatives: for broad phases, which test many
-// candidate pairs and keep few.
+// candidate pairs and keep few. `s`, when given, receives where on the first segment the closest
+// point lies: (1 - s) x[0] + s x[1].
 double pointTriangleSquaredDistance(const ContactPoints& x);
-double edgeEdgeSquaredDistance(const ContactPoints& x);
+double edgeEdgeSquaredDistance(const ContactPoints& x, double* s = nullptr);
 
 // IPC's barrier b(d) = -(d - dhat)^2 ln(d / dhat) for 0 < d < dhat, 0 beyond: C2 at dhat and
 // infinite at contact, so a step that keeps the energy finite keeps the surfaces apart.

@@ -244,13 +244,11 @@ void BarrierContact::gatherEdges(const Eigen::VectorXd& X, double reach, Gathere
     const Vec3 a = X.segment<3>(3 * i), b = X.segment<3>(3 * j);
     candidates(edge_grid_, a.cwiseMin(b), a.cwiseMax(b), reach, [&](int e) {
       const core::ContactPoints p{a, b, edges_[e].first, edges_[e].second};
-      const double d2 = core::edgeEdgeSquaredDistance(p);
+      double s = 0;
+      const double d2 = core::edgeEdgeSquaredDistance(p, &s);
       if (!near(d2, reach)) return;
-      const core::SquaredDistance D = core::edgeEdgeDistance(p);
-      // The robot edge's closest point, from grad D = 2 ((1 - s) r, s r, ...): inside an
-      // obstacle the edge cuts through it already, and the pair is the projection's.
-      const double w0 = D.gradient.segment<3>(0).norm(), w1 = D.gradient.segment<3>(3).norm();
-      const double s = w0 + w1 > 0 ? w1 / (w0 + w1) : 0.5;
+      // Where the robot edge is closest: inside an obstacle the edge cuts through it already,
+      // and the pair is the projection's.
       if (obstacles_.isInside((1 - s) * a + s * b)) return;
       const double rest_length = (rest.segment<3>(3 * i) - rest.segment<3>(3 * j)).norm();
       out.add({true,

@@ -114,6 +114,16 @@ TEST(ContactKernels, ValueOnlyDistancesAreTheKernelsValues) {
       const double alone = ee ? softpath::core::edgeEdgeSquaredDistance(x)
                               : softpath::core::pointTriangleSquaredDistance(x);
       EXPECT_NEAR(alone, full, 1e-12 * (1 + full)) << k << (ee ? " edge-edge" : " point-triangle");
+      if (!ee) continue;
+      // The closest point's place on the first segment, against the one the gradient gives:
+      // grad D = 2 ((1 - s) r, s r, ...).
+      double s = -1;
+      softpath::core::edgeEdgeSquaredDistance(x, &s);
+      const auto g = softpath::core::edgeEdgeDistance(x).gradient;
+      const double w0 = g.segment<3>(0).norm(), w1 = g.segment<3>(3).norm();
+      if (w0 + w1 > 1e-9) {
+        EXPECT_NEAR(s, w1 / (w0 + w1), 1e-9) << k;
+      }
     }
   }
 }
